@@ -3,7 +3,7 @@
 Run: ``.venv/bin/python benchmarks/bench_classic.py``.  Ratios are measured in the same run
 (best of several repeats, interleaved) because the machine is noisy.
 
-Targets (DESIGN.md): ``vk.modes`` on a 1000-DOF chain within 1.5x of ``eigh(K, M)``;
+Targets (CONTRIBUTING.md, "Performance"): ``vk.modes`` on a 1000-DOF chain within 1.5x of ``eigh(K, M)``;
 ``python -c "import vibkit"`` under 0.3 s.
 """
 

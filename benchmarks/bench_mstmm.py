@@ -2,7 +2,7 @@
 
 Run: ``.venv/bin/python benchmarks/bench_mstmm.py``.
 
-Target (DESIGN.md): ``vibkit.mstmm.modes`` finds the first 20 natural frequencies of a
+Target (CONTRIBUTING.md, "Performance"): ``vibkit.mstmm.modes`` finds the first 20 natural frequencies of a
 cantilever made of 100 Beam elements to 1e-10 relative, with the Wittrick-Williams count
 verified, in less time than the eigen solve of an 800-DOF Hermite-beam finite-element model
 of the same beam (``scipy.linalg.eigh(K, M)``), which is accurate to only ~3e-4 on mode 20.

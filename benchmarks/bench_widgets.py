@@ -10,7 +10,7 @@ Baseline, measured interleaved in the same run: a bare Agg draw + PNG of a figur
 same size holding one line (the floor of any redraw), so the ratio says how much the
 explorer adds on top of "just drawing".
 
-Targets (DESIGN.md): median under 50 ms for the classic explorers, under 150 ms for MSTMM.
+Targets (CONTRIBUTING.md, "Performance"): median under 50 ms for the classic explorers, under 150 ms for MSTMM.
 Exit status 1 if a target is missed.  The last column counts the constrained-layout runs
 during the moves (a full draw reuses the axes positions found before for the same margin
 texts, so a drag mostly runs none; each run costs about as much as a full draw).

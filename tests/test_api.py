@@ -1,4 +1,4 @@
-"""The public API of DESIGN.md exists under its documented names, and imports stay light."""
+"""The public API (README.md, CONTRIBUTING.md) exists under its documented names, and imports stay light."""
 
 import subprocess
 import sys

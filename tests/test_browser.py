@@ -1,6 +1,6 @@
 """The explorers render and respond in a real JupyterLab driven by headless Chromium.
 
-Recipe (JUPYTER.md): Debian's /usr/bin/chromium through Python playwright (never
+Recipe (CONTRIBUTING.md, "Notebooks and widgets"): Debian's /usr/bin/chromium through Python playwright (never
 ``playwright install``), a throw-away JupyterLab on 127.0.0.1 without token, the fixture
 notebook ``tests/browser/explorers.ipynb`` (two explorers under ``%matplotlib widget``)
 copied to a temporary folder, outputs cleared, Run All.  Checks: every code cell ran (all

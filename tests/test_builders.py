@@ -1,7 +1,7 @@
 """Chain builders: spring layout (one per gap plus one per fixed end), validation.
 
 Reference: the lecture's stiffness matrix of a fixed-fixed chain,
-K_ii = k_i + k_{i+1}, K_{i,i+1} = -k_{i+1} (seed 001, Newton's second law derivation).
+K_ii = k_i + k_{i+1}, K_{i,i+1} = -k_{i+1} (Patel's MDOF lecture notes, Newton's second law derivation).
 """
 
 import numpy as np

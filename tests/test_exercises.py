@@ -60,9 +60,14 @@ def _status(fb: Feedback, status: str, pattern: str | None = None):
 
 
 def test_every_part_accepts_vibkits_own_answer_and_has_a_title():
-    """Self-consistency (all 29 parts): the expected value passes its own comparison."""
+    """Self-consistency (all 35 parts of the seven exercises): the expected value passes its
+    own comparison.  The registry is exactly the set of parts the notebooks check (7 exercises:
+    5 + 4 + 5 + 5 + 3 + 7 + 6 parts)."""
     ids = vx.exercise_ids()
-    assert len(ids) >= 25 and len(set(ids)) == len(ids)
+    used = {pid for path in NOTEBOOKS
+            for pid in re.findall(r'check\(\\?"(ex\d\d\.\w+)', path.read_text())}
+    assert len(ids) == len(set(ids)) == 35
+    assert set(ids) == used
     for pid in ids:
         part = vx._part(pid)
         e = part.expected()
@@ -202,7 +207,7 @@ def test_ex03_textbook_and_direct_integration():
     from scipy.integrate import solve_ivp
 
     g, omega, X, ref = _ex03_reference()
-    # textbook (seed 001): A = (0.1076, 0.5431, 0.3493) x10, phi = 0
+    # textbook (Patel's MDOF lecture notes): A = (0.1076, 0.5431, 0.3493) x10, phi = 0
     _status(vx.check("ex03.A", g["x10"] * np.array([0.1076, 0.5431, 0.3493])), "correct")
     _status(vx.check("ex03.phi", [0.0, 0.0, 0.0]), "correct")
     A_b, phi_b = ref["b"]
@@ -445,7 +450,7 @@ def test_every_detected_problem_is_reported():
 
 # ---------------------------------------------------------------- exercise 06
 def test_ex06_closed_forms_lagrange_and_mistakes():
-    sp = pytest.importorskip("sympy")
+    import sympy as sp
     from vibkit import symbolic as vs
 
     g = vx.given("ex06")
@@ -713,7 +718,7 @@ def test_solved_notebook_outputs_show_correct_checks(path):
 def test_student_versions_run_and_report_not_answered(tmp_path):
     """Execute every student version (nbclient, one kernel each): no cell fails, every check
     says 'not answered yet'."""
-    nbformat = pytest.importorskip("nbformat")
+    import nbformat
     from nbclient import NotebookClient
 
     for path in NOTEBOOKS:

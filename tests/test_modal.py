@@ -6,7 +6,7 @@ References
   3.24698 k/m; modes (first component 1) [1, 1.8019, 2.2470], [1, 0.4450, -0.8019],
   [1, -1.2470, 0.5550]; printed to 4-5 digits, so tolerance 5e-5 absolute.
   Closed form: omega_r^2 = 4 sin^2((2r-1) pi / 14) k/m (fixed-free uniform chain), to 1e-13.
-* Freight cars m, k: omega = 0, sqrt(k/m), sqrt(3k/m) (seed 001), to 1e-13.
+* Freight cars m, k: omega = 0, sqrt(k/m), sqrt(3k/m) (Patel's MDOF lecture notes), to 1e-13.
 * Seed's repeated-eigenvalue example: lambda = 0, 0, 4, built as M = I, K = 4 u u^T with
   u = [1, -1, 1]/sqrt(3) (exact eigenpairs by construction), to 1e-14.
 """
@@ -143,7 +143,7 @@ def test_orthogonality_detects_wrong_vectors():
 
 
 def test_expand_seed_and_reconstruction():
-    # seed 001 free vibration: x(0) = [x10, 0, 0] -> A = 0.1076, 0.5431, 0.3493 (x10)
+    # Patel's lecture, free vibration: x(0) = [x10, 0, 0] -> A = 0.1076, 0.5431, 0.3493 (x10)
     md = vk.modes(vk.chain([1.0] * 3, [1.0] * 3), normalize="first")
     c = vk.expand(md, [1.0, 0.0, 0.0])
     np.testing.assert_allclose(c, [0.1076, 0.5431, 0.3493], atol=5e-5)

@@ -52,7 +52,7 @@ def test_boundaries_are_checked_per_kind():
     ("free", "clamped", (0, 1), (0, 1)), ("sliding", "sliding", (0, 2), (1, 3)),
 ])
 def test_boundary_indices_transverse(left, right, A, B):
-    # Reference: clamped Y=Theta=0, pinned Y=M=0, free M=Q=0, sliding Theta=Q=0 (DESIGN.md).
+    # Reference: clamped Y=Theta=0, pinned Y=M=0, free M=Q=0, sliding Theta=Q=0 (vibkit/mstmm/elements.py, the sign convention).
     assert tm.Chain(cantilever().elements, left=left, right=right).boundary_indices() == (A, B)
 
 

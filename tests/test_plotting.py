@@ -8,8 +8,8 @@ name their closed form and tolerance where they appear.
 import numpy as np
 import pytest
 
-matplotlib = pytest.importorskip("matplotlib")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib
+import matplotlib.pyplot as plt
 
 import vibkit as vk  # noqa: E402
 from _references import contrast_ratio  # noqa: E402
@@ -150,7 +150,7 @@ def test_plot_frf_magnitude_log_scale():
 
 
 def test_plot_frf_of_vk_frf():
-    # vk.frf receptance; its peak near omega_1 of the seed 3-DOF chain (omega_1² = 0.19806)
+    # vk.frf receptance; its peak near omega_1 of the lecture's 3-DOF chain (omega_1² = 0.19806)
     s = vk.modal_damping(vk.chain([1.0] * 3, [1.0] * 3), 0.02)
     w = np.linspace(0.05, 2.0, 400)
     H = vk.frf(s, w)

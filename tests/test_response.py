@@ -22,7 +22,7 @@ def rel(a, b):
     return float(np.max(np.abs(np.asarray(a) - np.asarray(b))) / np.max(np.abs(b)))
 
 
-# -- seed 001: the 3-DOF chain ---------------------------------------------------------------
+# -- Patel's lecture: the 3-DOF chain -------------------------------------------------------
 def chain3(m=1.0, k=1.0):
     return vk.chain([m, m, m], [k, k, k])
 
@@ -38,7 +38,7 @@ def closed_form_chain3(m=1.0, k=1.0):
 
 @pytest.mark.parametrize("m,k,x10", [(1.0, 1.0, 1.0), (3.0, 7.0, 2.5)])
 def test_seed_modal_constants(m, k, x10):
-    # reference: seed 001, A = 0.1076, 0.5431, 0.3493 (x x10), phi = 0 (4 digits: abs 5e-5 x10)
+    # reference: Patel's MDOF lecture notes, A = 0.1076, 0.5431, 0.3493 (x x10), phi = 0 (4 digits: abs 5e-5 x10)
     modes = vk.modes(chain3(m, k), normalize="first")
     c = modal_constants(modes, [x10, 0.0, 0.0])
     assert isinstance(c, ModalConstants)

@@ -1,7 +1,7 @@
 """Tests of vibkit.symbolic: Lagrange linearisation, exact eigenproblems, chain matrices.
 
 References are hand derivations written out below (compared exactly with
-``simplify(A - B) == zeros``), the lecture's (seed 001) printed numbers, closed forms, and
+``simplify(A - B) == zeros``), the printed numbers of Patel's MDOF lecture notes, closed forms, and
 ``vibkit.chain`` / ``vk.modes`` as an independent numeric route.
 """
 

@@ -1,6 +1,6 @@
 """System validation, immutability, energies and coupling.
 
-References: hand-computed quadratic forms; the lecture's coupling definitions (seed 001).
+References: hand-computed quadratic forms; the coupling definitions of Patel's MDOF lecture notes.
 """
 
 import numpy as np

@@ -19,8 +19,8 @@ References and tolerances
 import numpy as np
 import pytest
 
-pytest.importorskip("ipywidgets")
-import matplotlib.pyplot as plt  # noqa: E402
+import ipywidgets  # noqa: F401  (a hard dependency: a broken install must fail, not skip)
+import matplotlib.pyplot as plt
 from scipy.optimize import brentq  # noqa: E402
 
 import vibkit as vk  # noqa: E402
@@ -128,7 +128,7 @@ def test_modes_explorer_bad_input():
 # ipympl 0.10 itself passes the canvas on to DOMWidget.__init__ and traitlets warns (not ours)
 @pytest.mark.filterwarnings(r"ignore:Passing unrecognized arguments to super\(Toolbar\):DeprecationWarning")
 def test_explorer_uses_ipympl_canvas_under_widget_backend():
-    pytest.importorskip("ipympl")
+    import ipympl  # noqa: F401
     plt.switch_backend("module://ipympl.backend_nbagg")
     try:
         ex = modes_explorer("chain", n=3)

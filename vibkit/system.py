@@ -4,7 +4,7 @@ Equations of motion (DOFs along axis 0)::
 
     M x'' + C x' + K x = f(t)
 
-Conventions (see DESIGN.md): SI units, angular frequency ``omega`` in rad/s.
+Conventions (CONTRIBUTING.md): SI units, angular frequency ``omega`` in rad/s.
 """
 
 from __future__ import annotations

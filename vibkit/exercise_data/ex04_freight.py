@@ -4,7 +4,7 @@
 
     [m1]--k1--[m2]--k2--[m3]          (no wall: free at both ends)
 
-Lecture (seed 001), m1 = m2 = m3 = m, k1 = k2 = k: omega = 0, sqrt(k/m), sqrt(3k/m); rigid-body
+Patel's MDOF lecture notes, m1 = m2 = m3 = m, k1 = k2 = k: omega = 0, sqrt(k/m), sqrt(3k/m); rigid-body
 mode (1, 1, 1).  Expected answers come from :func:`vibkit.models.freight_cars_example`,
 :func:`vibkit.modes` and :func:`vibkit.expand`.
 """
