@@ -1,12 +1,15 @@
 # vibkit: two commands on a fresh machine (Python 3.11 and make):
 #   make lab    create .venv, install, open the course in JupyterLab
 #   make test   create .venv if needed, install, run the whole suite
+# and two for developers (README, "For developers"):
+#   make notebooks    re-execute every notebook in notebooks/ and exercises/ in place
+#   make portability  the whole suite twice (one BLAS thread, default threads); report what changed
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: lab test install browser-deps bench clean
+.PHONY: lab test install browser-deps bench clean notebooks portability
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -37,11 +40,25 @@ lab: $(STAMP)
 	$(VENV)/bin/jupyter lab $$([ "$$(id -u)" = "0" ] && echo --allow-root) $(LAB_ARGS) \
 	  --ServerApp.root_dir="$(CURDIR)" --LabApp.default_url=/lab/tree/notebooks/01_equations_of_motion.ipynb
 
+# The whole suite: unit and property tests, doctests, strict nbval of every notebook.
+SUITE := -n 2 --dist loadfile tests vibkit $(wildcard notebooks exercises) \
+  --nbval --nbval-current-env --nbval-sanitize-with tests/nbval_sanitize.cfg
+# Without Chromium the real-browser test is deselected (and `make test` says so).
+NO_BROWSER = PYTEST_ADDOPTS="$$([ -x /usr/bin/chromium ] || echo "-m 'not browser'") $$PYTEST_ADDOPTS"
+
 test: $(STAMP) browser-deps
 	@if [ ! -x /usr/bin/chromium ]; then echo "NOTE: running without the browser test (-m 'not browser')"; fi
-	PYTEST_ADDOPTS="$$([ -x /usr/bin/chromium ] || echo "-m 'not browser'") $$PYTEST_ADDOPTS" \
-	$(PY) -m pytest -n 2 --dist loadfile tests vibkit $(wildcard notebooks exercises) \
-	  --nbval --nbval-current-env --nbval-sanitize-with tests/nbval_sanitize.cfg
+	$(NO_BROWSER) $(PY) -m pytest $(SUITE)
+
+# Stored outputs = what the code computes today: fresh kernel per notebook, no timestamps.
+notebooks: $(STAMP)
+	$(PY) tools/execute_notebooks.py
+
+# Run before each submission: `make test` with OPENBLAS/OMP/MKL_NUM_THREADS=1, then with the
+# default thread count; fails on any test failing in either run, any compared notebook output
+# that differs between the runs or from the stored one, and any stale stored output.
+portability: $(STAMP) browser-deps
+	$(NO_BROWSER) $(PY) tools/portability.py $(PORTABILITY_ARGS) -- $(SUITE)
 
 bench: $(STAMP)
 	$(PY) benchmarks/run_all.py
