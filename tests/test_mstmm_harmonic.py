@@ -15,7 +15,7 @@ from scipy.optimize import brentq
 import vibkit as vk
 from vibkit import fem
 from vibkit import mstmm as tm
-from vibkit.errors import ModelError, ParameterError, SingularStiffnessError
+from vibkit.errors import ModelError, ParameterError, ShapeError, SingularStiffnessError
 
 EI, RHOA, L = 2.0e6, 30.0, 3.0
 
@@ -258,9 +258,9 @@ def test_sweep_lumped_chain_equals_vk_frf():
 def test_sweep_rejects_bad_frequencies():
     c = tm.Chain([beam()])
     ld = [tm.PointLoad(at=1, F=1.0)]
-    with pytest.raises(ParameterError, match="non-empty 1-D array"):
+    with pytest.raises(ShapeError, match="non-empty 1-D array"):
         tm.steady_state(c, np.ones((2, 2)), loads=ld)
-    with pytest.raises(ParameterError, match="non-empty 1-D array"):
+    with pytest.raises(ShapeError, match="non-empty 1-D array"):
         tm.steady_state(c, [], loads=ld)
     with pytest.raises(ParameterError, match="Omega must be >= 0; got -1.0"):
         tm.steady_state(c, [1.0, -1.0], loads=ld)

@@ -5,11 +5,12 @@ The loaded chain obeys, element by element, the extended transfer equation
 point loads; see :mod:`vibkit.mstmm.loads`).  Instead of multiplying these matrices from one
 end to the other (which loses digits like ``e^{lambda}`` for long beams at high frequency),
 the states at all connection points are solved together: multiple shooting, one block of
-equations per element (:meth:`~vibkit.mstmm.Chain.point_system`), with every beam first cut
-into pieces of ``lambda <= 2`` so no block holds large hyperbolic terms.  The block system is
-equilibrated (rows, then columns) and band-LU-factorised with partial pivoting (O(N) for
-a chain of N points); its reciprocal condition number tells a resonance (or an unrestrained
-static problem) from a regular one.
+equations per element, band-LU-factorised in ``O(N)`` for a chain of ``N`` points
+(:mod:`vibkit.mstmm.shooting`).  A beam whose ``lambda = beta L`` exceeds 2 enters in an
+exponentially scaled wave form whose coefficients are at most 1, so the cost and the
+accuracy do not depend on ``lambda``: ``Omega = 1e12`` rad/s on a 1 m beam (``lambda = 1e6``)
+costs what ``Omega = 1`` costs.  Frequencies whose total member phase exceeds
+:data:`~vibkit.mstmm.shooting.MAX_PHASE` (``1e9`` rad) are refused with the reason.
 
 Statics is ``Omega = 0``; a damped spring ``k, c`` enters as ``k + i Omega c``, so the
 damped steady state is exact.  Periodic loads are expanded in a Fourier series and each
@@ -29,25 +30,21 @@ Examples
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from .._checks import finite_array, positive_int, readonly, scalar, time_grid
-from ..errors import ModelError, ParameterError, SingularStiffnessError
+from ..errors import ModelError, ParameterError, ShapeError
 from .chain import Chain
 from .elements import Beam, Rod, Shaft
-from .loads import PointLoad, UniformLoad, check_loads, is_time_dependent, point_jumps
+from .loads import (PointLoad, UniformLoad, amplitude_samples, check_loads, is_time_dependent,
+                    point_jumps, real_amplitudes)
+from .shooting import MAX_PHASE, RESONANCE_RCOND, check_frequencies, entries, member_ends, \
+    member_state, solve
 
 __all__ = ["StateResponse", "Reaction", "static_response", "steady_state", "periodic_steady_state",
-           "PIECE_LAMBDA", "RESONANCE_RCOND"]
-
-#: Beams are cut into pieces of frequency parameter lambda = beta l at most this large.
-PIECE_LAMBDA = 2.0
-#: Reciprocal condition number (1-norm, equilibrated system) below which the system counts as
-#: singular: Omega is a natural frequency of the undamped chain, or statics of a free chain.
-RESONANCE_RCOND = 1e-13
+           "MAX_PHASE", "RESONANCE_RCOND"]
 
 
 @dataclass(frozen=True)
@@ -65,99 +62,26 @@ class Reaction:
     moment: complex
 
 
-class _Expanded:
-    """The chain with beams cut into short pieces, and the maps between the two numberings."""
+def _harmonic(chain: Chain, Omega: float, loads, ent) -> tuple[np.ndarray, list]:
+    """States at every point (n_points, s) and the reactions at one frequency.
 
-    def __init__(self, chain: Chain, omega_max: float):
-        els, first, npieces = [], [], []
-        for e in chain.elements:
-            p = 1
-            if isinstance(e, Beam):
-                lam = float(e.lam(omega_max))
-                p = max(1, math.ceil(lam / PIECE_LAMBDA))
-            first.append(len(els))
-            npieces.append(p)
-            els += [Beam(EI=e.EI, rhoA=e.rhoA, L=e.L / p)] * p if p > 1 else [e]
-        self.chain = chain
-        self.sub = Chain(els, left=chain.left, right=chain.right, kind=chain.kind)
-        self.first = np.array(first + [len(els)])     # original point j -> expanded point
-        self.npieces = npieces
-
-    def loads(self, loads) -> tuple:
-        out = []
-        for ld in loads:
-            if isinstance(ld, PointLoad):
-                out.append(PointLoad(int(self.first[ld.at]), ld.F, ld.M))
-            else:
-                j0 = int(self.first[ld.element])
-                out += [UniformLoad(j, ld.q) for j in range(j0, j0 + self.npieces[ld.element])]
-        return tuple(out)
-
-
-def _solve(rows, cols, vals, b, Omega: float) -> np.ndarray:
-    """Equilibrated band-LU solve with a singularity test (raises a vibkit error, never NaN).
-
-    Rows, then columns, are scaled to unit largest entry; the band matrix is factorised with
-    partial pivoting (LAPACK ``gbtrf``) and its 1-norm reciprocal condition number estimated
-    (``gbcon``) before solving (``gbtrs``): ``O(N)`` work for a chain of ``N / s`` points.
+    ``ent``: this frequency's ``(rows, cols, vals, b)`` from :func:`shooting.entries` (a sweep
+    computes them for many frequencies in one vectorised call).
     """
-    from scipy.linalg import get_lapack_funcs
-
-    N = b.shape[-1]
-    mag = np.abs(vals)
-    r = np.zeros(N)
-    np.maximum.at(r, rows, mag)
-    v = vals / r[rows]
-    c = np.zeros(N)
-    np.maximum.at(c, cols, np.abs(v))
-    v = v / c[cols]
-    kl, ku = int(np.max(rows - cols)), int(np.max(cols - rows))
-    ab = np.zeros((2 * kl + ku + 1, N), dtype=np.result_type(v, b))
-    ab[kl + ku + rows - cols, cols] = v
-    anorm = float(np.max(np.bincount(cols, weights=np.abs(v), minlength=N)))
-    gbtrf, gbtrs, gbcon = get_lapack_funcs(("gbtrf", "gbtrs", "gbcon"), (ab,))
-    lu, piv, info = gbtrf(ab, kl, ku)
-    rcond = 0.0
-    if info == 0:
-        rcond, _ = gbcon(kl, ku, lu, piv, anorm)
-    if not rcond > RESONANCE_RCOND:
-        if Omega == 0.0:
-            raise SingularStiffnessError(
-                f"the static problem is singular (reciprocal condition {rcond:.1e}): the chain "
-                "is unrestrained and can move as a rigid body; add a support, a ground spring "
-                "or clamp/pin an end")
-        raise ParameterError(
-            f"Omega={Omega!r} rad/s is a natural frequency of the undamped chain (reciprocal "
-            f"condition {rcond:.1e}): the steady-state amplitude is unbounded; add damping "
-            "(Spring/GroundSpring c) or move Omega off the resonance")
-    y, _ = gbtrs(lu, kl, ku, (b / r).astype(ab.dtype)[:, None], piv)
-    return y[:, 0] / c
-
-
-def _harmonic(ex: _Expanded, Omega: float, loads, entries=None) -> tuple[np.ndarray, list]:
-    """States at every expanded point (n_sub_points, s) and the reactions at one frequency.
-
-    ``entries``: the ``point_entries`` of the expanded chain at ``Omega`` if already computed
-    (a sweep computes them for many frequencies in one vectorised call).
-    """
-    sub = ex.sub
-    sl = ex.loads(loads)
-    rows, cols, vals, b = sub.point_entries(Omega, sl) if entries is None else entries
-    s, n = sub.state_size, len(sub.elements)
-    z = _solve(rows, cols, vals, b, Omega).reshape(n + 1, s)
-    jumps = point_jumps(sub, sl)
+    rows, cols, vals, b = ent
+    s, n = chain.state_size, len(chain.elements)
+    z = solve(rows, cols, vals, b, Omega).reshape(n + 1, s)
+    jumps = point_jumps(chain, loads)
     reactions = []
-    if sub.left != "free":
+    if chain.left != "free":
         zw = z[0] - jumps[0]
         reactions.append((0, "left", zw[s - 1], -zw[2] if s == 4 else 0.0))
-    orig = ex.chain
-    for i in orig.supports:
-        j = int(ex.first[i])
-        jump = jumps[j + 1, s - 1] if j + 1 < n else 0.0
-        reactions.append((i, f"Support (element {i})", z[j + 1, s - 1] - z[j, s - 1] - jump, 0.0))
-    if sub.right != "free":
+    for i in chain.supports:
+        jump = jumps[i + 1, s - 1] if i + 1 < n else 0.0
+        reactions.append((i, f"Support (element {i})", z[i + 1, s - 1] - z[i, s - 1] - jump, 0.0))
+    if chain.right != "free":
         za = z[n] + jumps[n]
-        reactions.append((orig.n_points - 1, "right", -za[s - 1], za[2] if s == 4 else 0.0))
+        reactions.append((n, "right", -za[s - 1], za[2] if s == 4 else 0.0))
     return z, reactions
 
 
@@ -195,10 +119,11 @@ class StateResponse:
     Omega: float
     t: np.ndarray | None
     reactions: tuple
-    _ex: _Expanded
-    _z: np.ndarray          # (n_sub_points, s, H) amplitudes per harmonic
-    _q: np.ndarray          # (n_sub_elements, H) uniform load per harmonic
+    _zin: np.ndarray        # (n_elements, s, H) state at each element's input, per harmonic
+    _zout: np.ndarray       # (n_elements, s, H) state at each element's output
+    _q: np.ndarray          # (n_elements, H) uniform load per harmonic
     _omegas: np.ndarray     # (H,)
+    _lam: np.ndarray        # (n_elements, H) beta L / kappa L per harmonic
     _E: np.ndarray | None   # (H, nt) time combination (periodic)
 
     def __getattr__(self, name):
@@ -239,18 +164,8 @@ class StateResponse:
             raise ModelError(f"element {element} is a {type(e).__name__}; states inside are only "
                              "defined for Beam, Rod and Shaft (use the point states)")
         xa = e._x(x)
-        p = self._ex.npieces[element]
-        j0 = int(self._ex.first[element])
-        piece = self._ex.sub.elements[j0]
-        h = e.L / p
-        m = np.minimum((xa / h).astype(int), p - 1)
-        xi = np.clip(xa - m * h, 0.0, h)
-        w = self._omegas
-        U = piece.transfer_at(w, xi[..., None])                       # x.shape + (H, s, s)
-        z0 = np.moveaxis(self._z[j0 + m], -1, -2)                      # x.shape + (H, s)
-        zx = np.einsum("...hij,...hj->...hi", U, z0)
-        q = self._q[j0 + m]                                           # x.shape + (H,)
-        zx = zx + q[..., None] * piece.uniform_load_state(w, xi[..., None])
+        zx = member_state(e, self._omegas, self._lam[element], self._zin[element].T,
+                          self._zout[element].T, self._q[element], xa)     # x.shape + (H, s)
         out = self._combine(np.moveaxis(zx, -2, -1))                  # x.shape + (s,) [+ (nt,)]
         return np.moveaxis(out, xa.ndim, 0)
 
@@ -303,33 +218,42 @@ def _check_chain(chain):
 
 def _build(chain, kind, omegas, per_harmonic_loads, E, t, Omega):
     """Solve each harmonic and assemble the StateResponse."""
-    ex = _Expanded(chain, float(np.max(omegas)))
-    zs, rs, qs = [], [], []
+    omegas = np.asarray(omegas, float)
+    lam = check_frequencies(chain, omegas, "the harmonic h Omega_0" if kind == "periodic" else "Omega")
+    n = len(chain.elements)
+    zs, ins, outs, rs, qs = [], [], [], [], []
     pre = {}
     if kind == "sweep":             # same loads at every frequency: entries in blocks of 256
-        sl = ex.loads(per_harmonic_loads[0])
         for k0 in range(0, len(omegas), 256):
-            rows, cols, vals, b = ex.sub.point_entries(np.asarray(omegas[k0:k0 + 256]), sl)
+            sl = slice(k0, k0 + 256)
+            rows, cols, vals, b = entries(chain, omegas[sl], per_harmonic_loads[0], lam[:, sl])
             for k in range(vals.shape[0]):
                 pre[k0 + k] = (rows, cols, vals[k], b[k])
     for i, (w, lds) in enumerate(zip(omegas, per_harmonic_loads)):
-        z, r = _harmonic(ex, float(w), lds, pre.pop(i, None))
+        ent = pre.pop(i, None)
+        if ent is None:
+            rows, cols, vals, b = entries(chain, omegas[i:i + 1], lds, lam[:, i:i + 1])
+            ent = (rows, cols, vals[0], b[0])
+        z, r = _harmonic(chain, float(w), lds, ent)
+        zin, zout = member_ends(chain, z, lds)
         zs.append(z)
+        ins.append(zin)
+        outs.append(zout)
         rs.append(r)
-        q = np.zeros(len(ex.sub.elements), dtype=complex)
-        for ld in ex.loads(lds):
+        q = np.zeros(n, dtype=complex)
+        for ld in lds:
             if isinstance(ld, UniformLoad):
                 q[ld.element] += ld.q
         qs.append(q)
-    zall = np.stack(zs, -1)                                            # (n_sub, s, H)
-    qall = np.stack(qs, -1)
+    zall = np.stack(zs, -1)                                            # (n_points, s, H)
     resp = StateResponse.__new__(StateResponse)
     fields = dict(chain=chain, kind=kind, x=readonly(chain.point_positions()), Omega=Omega,
-                  t=None if t is None else readonly(t.copy()), _ex=ex, _z=zall, _q=qall,
-                  _omegas=np.asarray(omegas, float), _E=E, states=None, reactions=())
+                  t=None if t is None else readonly(t.copy()), _zin=np.stack(ins, -1),
+                  _zout=np.stack(outs, -1), _q=np.stack(qs, -1), _omegas=omegas, _lam=lam,
+                  _E=E, states=None, reactions=())
     for k, v in fields.items():
         object.__setattr__(resp, k, v)
-    states = resp._combine(zall[ex.first])
+    states = resp._combine(zall)
     reactions = []
     for idx in range(len(rs[0])):
         point, where = rs[0][idx][:2]
@@ -381,14 +305,38 @@ def static_response(chain, *, loads=()) -> StateResponse:
     if is_time_dependent(loads):
         raise ParameterError("static_response needs load amplitudes that are numbers; got a "
                              "callable of t (use periodic_steady_state or transient_response)")
-    if any(np.iscomplexobj(np.asarray(v)) for ld in loads for v in _values(ld)):
-        raise ParameterError("static_response needs real load amplitudes; got a complex one "
-                             "(complex amplitudes are phases of harmonic loads: use steady_state)")
+    real_amplitudes(loads, "static_response")
     return _build(chain, "static", np.array([0.0]), [loads], None, None, 0.0)
 
 
 def _values(ld):
     return (ld.F, ld.M) if isinstance(ld, PointLoad) else (ld.q,)
+
+
+def _frequency_argument(Omega):
+    """``(Omega, sweep)``: a float >= 0, or a non-empty 1-D float array (a sweep).
+
+    Refuses complex values by name (never cut to the real part), booleans, text, NaN, inf,
+    negative frequencies and empty or multi-dimensional arrays.
+    """
+    try:
+        raw = np.asarray(Omega)
+    except (TypeError, ValueError):
+        raw = None
+    if raw is not None and (raw.dtype.kind == "c" or (raw.dtype.kind == "O" and any(
+            isinstance(v, complex) for v in raw.ravel()))):
+        raise ParameterError(f"Omega must be a real frequency [rad/s] >= 0; got the complex value(s) "
+                             f"{Omega!r} (a steady state oscillates at a real Omega; damping enters "
+                             "through the c of Spring, RotationalSpring and GroundSpring)")
+    if raw is None or raw.ndim != 0:
+        W = finite_array("Omega", Omega)
+        if W.ndim != 1 or W.size == 0:
+            raise ShapeError(f"Omega must be a number or a non-empty 1-D array of frequencies "
+                             f"[rad/s]; got shape {W.shape}")
+        if np.any(W < 0):
+            raise ParameterError(f"Omega must be >= 0; got {float(W[W < 0][0])!r} in the sweep")
+        return W, True
+    return scalar("Omega", Omega, nonnegative=True), False
 
 
 def steady_state(chain, Omega, *, loads=()) -> StateResponse:
@@ -439,22 +387,13 @@ def steady_state(chain, Omega, *, loads=()) -> StateResponse:
     (3,) [ 0.25      0.324324 -0.183486]
     """
     chain = _check_chain(chain)
-    sweep = np.ndim(Omega) != 0
-    if sweep:
-        W = finite_array("Omega", Omega)
-        if W.ndim != 1 or W.size == 0:
-            raise ParameterError(f"Omega must be a number or a non-empty 1-D array of frequencies "
-                                 f"[rad/s]; got shape {W.shape}")
-        if np.any(W < 0):
-            raise ParameterError(f"Omega must be >= 0; got {float(W[W < 0][0])!r} in the sweep")
-    else:
-        Omega = scalar("Omega", Omega, nonnegative=True)
+    Omega, sweep = _frequency_argument(Omega)
     loads = check_loads(chain, loads)
     if is_time_dependent(loads):
         raise ParameterError("steady_state needs load amplitudes that are numbers (complex for a "
                              "phase); got a callable of t (use periodic_steady_state)")
     if sweep:
-        return _build(chain, "sweep", W, [loads] * W.size, None, None, readonly(W.copy()))
+        return _build(chain, "sweep", Omega, [loads] * Omega.size, None, None, readonly(Omega.copy()))
     return _build(chain, "steady_state", np.array([Omega]), [loads], None, None, Omega)
 
 
@@ -516,19 +455,18 @@ def periodic_steady_state(chain, t, *, loads, period, n_harmonics: int = 16,
     loads = check_loads(chain, loads)
     W0 = 2 * np.pi / T
     ts = np.arange(N) * (T / N)
+    real_amplitudes(loads, "periodic_steady_state")
     samples = []                      # per load, per amplitude: coefficients c_0 .. c_H
-    for ld in loads:
+    for i, ld in enumerate(loads):
         coef = []
-        for v in _values(ld):
+        names = ("F", "M") if isinstance(ld, PointLoad) else ("q",)
+        for name, v in zip(names, _values(ld)):
             if callable(v):
-                vals = finite_array("load samples", [v(tk) for tk in ts])
-                if vals.shape != (N,):
-                    raise ParameterError(f"a load callable must return a number per time; got shape "
-                                         f"{vals.shape[1:]} values")
+                vals = amplitude_samples(v, ts, f"loads[{i}].{name}")
                 coef.append(np.fft.fft(vals)[:H + 1] / N)
             else:
                 c = np.zeros(H + 1, complex)
-                c[0] = v
+                c[0] = complex(v).real
                 coef.append(c)
         samples.append(coef)
     per_h = []

@@ -28,11 +28,11 @@ from numbers import Number
 
 import numpy as np
 
-from ..errors import ModelError, NotFiniteError, ParameterError
+from ..errors import ModelError, NotFiniteError, ParameterError, ShapeError
 from .elements import Beam, Rod, Shaft
 
 __all__ = ["PointLoad", "UniformLoad", "element_forcing", "point_jumps", "check_loads",
-           "is_time_dependent", "evaluate_loads"]
+           "is_time_dependent", "evaluate_loads", "amplitude_samples", "real_amplitudes"]
 
 
 def _amplitude(name: str, value):
@@ -121,6 +121,57 @@ def check_loads(chain, loads) -> tuple:
         else:
             raise ModelError(f"loads[{i}] must be a PointLoad or UniformLoad; got {type(ld).__name__}")
     return loads
+
+
+def amplitude_samples(value, times, label: str) -> np.ndarray:
+    """Real values of one load amplitude at ``times``: shape ``(len(times),)``.
+
+    A number is constant (its imaginary part must be zero); a callable is called once per time
+    with a float and must return one real, finite number.  Every failure is a vibkit error
+    naming ``label`` (e.g. ``"loads[0].F"``) and the time: an exception raised by the callable
+    (re-raised as ParameterError), an array instead of a number (ShapeError), a complex value
+    (ParameterError: a time history is real) or NaN/inf (NotFiniteError).
+    """
+    times = np.asarray(times, float)
+    if not callable(value):
+        v = complex(value)
+        if v.imag != 0:
+            raise ParameterError(f"{label} must be real for a response in time; got {value!r} "
+                                 "(complex amplitudes are phases of harmonic loads: use "
+                                 "steady_state)")
+        return np.full(times.shape, v.real)
+    out = np.empty(times.shape)
+    for k, tk in enumerate(times.ravel()):
+        tk = float(tk)
+        try:
+            raw = value(tk)
+        except Exception as exc:  # noqa: BLE001 - re-raised with the load and the time named
+            raise ParameterError(f"{label}(t) raised {type(exc).__name__} at t={tk!r}: {exc}") from exc
+        arr = np.asarray(raw)
+        if arr.ndim != 0:
+            raise ShapeError(f"{label}(t) must return one number per time; {label}({tk!r}) "
+                             f"returned an array of shape {arr.shape}")
+        if arr.dtype.kind == "c":
+            raise ParameterError(f"{label}(t) must return real numbers; {label}({tk!r}) returned "
+                                 f"{raw!r}")
+        if arr.dtype.kind not in "iuf":
+            raise ShapeError(f"{label}(t) must return a real number; {label}({tk!r}) returned "
+                             f"{raw!r}")
+        x = float(arr)
+        if not np.isfinite(x):
+            raise NotFiniteError(f"{label}(t) must be finite; {label}({tk!r}) returned {x!r}")
+        out.flat[k] = x
+    return out
+
+
+def real_amplitudes(loads, where: str) -> None:
+    """Refuse a complex number amplitude in ``loads`` (``where`` names the function)."""
+    for i, ld in enumerate(loads):
+        for name, v in zip(("F", "M") if isinstance(ld, PointLoad) else ("q",), _values(ld)):
+            if not callable(v) and complex(v).imag != 0:
+                raise ParameterError(
+                    f"{where} needs real load amplitudes; loads[{i}].{name} = {v!r} is complex "
+                    "(complex amplitudes are phases of harmonic loads: use steady_state)")
 
 
 def is_time_dependent(loads) -> bool:

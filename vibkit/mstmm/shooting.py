@@ -1,0 +1,283 @@
+r"""The multiple-shooting equations of a loaded chain at real frequencies, and their band solve.
+
+The states at all connection points are unknowns, one block of ``s`` equations per element
+(:meth:`~vibkit.mstmm.Chain.point_entries`): ``z_{j+1} - U_j z_j = f_j + jump_{j+1}``.  A
+beam's block is written in one of two exact forms, chosen per frequency by its
+``lambda = beta L``:
+
+``lambda <= WAVE_LAMBDA`` (transfer form)
+    ``[-U, I]`` with the transfer matrix ``U`` (entries at most ``cosh 2``).
+``lambda > WAVE_LAMBDA`` (wave form, exponentially scaled)
+    In the scaled state ``zh = [Y, Theta/b, M/(EI b^2), Q/(EI b^3)]`` the four waves
+    ``e^{b x}, e^{-b x}, e^{+-i b x}`` are the eigenvectors ``[1, r, r^2, r^3]``,
+    ``r = 1, -1, +-i``, and their amplitudes ``e = [1,1,1,1].zh``, ``d = [1,-1,1,-1].zh``,
+    ``p = [1,0,-1,0].zh``, ``r = [0,-1,0,1].zh`` obey, over the beam (``E = e^{-lambda}``)::
+
+        e_0 = E e_L,   d_L = E d_0,   p_L = cos(l) p_0 - sin(l) r_0,   r_L = sin(l) p_0 + cos(l) r_0
+
+    Every coefficient is at most 1 whatever ``lambda``: the growing wave is referred to the
+    beam's output, the decaying one to its input, so nothing of size ``e^lambda`` is formed.
+    The cost per beam does not depend on ``lambda`` and no beam is cut into pieces.  A
+    uniform load adds the particular solution ``Y = -q / (rhoA Omega^2)``.
+
+The assembled band matrix is equilibrated (rows, then columns) and factorised with partial
+pivoting (LAPACK ``gbtrf``); its reciprocal condition number tells a resonance (or an
+unrestrained static problem) from a regular one.
+
+Limits (checked before any work, :func:`check_frequencies`): the total phase
+``sum(beta L) + sum(kappa L)`` of the members may not exceed ``MAX_PHASE = 1e9`` rad.  The
+phase carries the rounding of ``Omega`` and of the element data (relative ``1.1e-16`` each),
+so its absolute error is about ``1e-16 * phase``: at the limit ``1e-7`` rad, beyond it the
+response stops being determined by the input.  (Euler-Bernoulli theory itself only holds
+while the wavelength ``2 pi / beta`` is much longer than the depth of the cross-section;
+vibkit does not know the cross-section, so that physical limit is the user's to respect.)
+Terms such as ``m Omega^2`` that overflow double precision are refused too.
+
+Examples
+--------
+>>> import numpy as np
+>>> from vibkit import mstmm as tm
+>>> b = tm.Beam(EI=1.0, rhoA=1.0, L=1.0)
+>>> R0, RL, _ = beam_blocks(b, np.array([1e6]))           # lambda = 1000: wave form
+>>> print(float(np.abs(R0).max()), float(np.abs(RL).max()))
+1.0 1.0
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ParameterError, SingularStiffnessError
+from .elements import Beam, Rod, Shaft, Support
+from .loads import UniformLoad, point_jumps
+
+__all__ = ["WAVE_LAMBDA", "MAX_PHASE", "RESONANCE_RCOND", "REFINEMENT_STEPS", "phases", "check_frequencies",
+           "beam_blocks", "entries", "solve", "member_state"]
+
+#: Beams with lambda = beta L above this are written in the exponentially scaled wave form.
+WAVE_LAMBDA = 2.0
+#: Largest total phase sum(beta L, kappa L) [rad] of the members at one frequency.
+MAX_PHASE = 1e9
+#: Reciprocal condition number (1-norm, equilibrated system) below which the system counts as
+#: singular: Omega is a natural frequency of the undamped chain, or statics of a free chain.
+RESONANCE_RCOND = 1e-13
+#: Steps of iterative refinement after the band solve.  Plain LU with partial pivoting is
+#: only normwise accurate: a displacement ``X ~ F / (m Omega^2)`` next to forces ``~ F`` lost
+#: ``log10(m Omega^2 / k)`` digits (relative 3e-5 at ``Omega = 1e3 sqrt(k/m)``).  One step of
+#: refinement in working precision makes the solve componentwise backward stable (Skeel 1980;
+#: Higham, *Accuracy and Stability of Numerical Algorithms*, sec. 12.2); the second one costs
+#: ``O(N)`` and covers an ill-conditioned system near a resonance.
+REFINEMENT_STEPS = 2
+
+_ONE = np.array([1.0, 1.0, 1.0, 1.0])
+_ALT = np.array([1.0, -1.0, 1.0, -1.0])
+_U = np.array([1.0, 0.0, -1.0, 0.0])
+_V = np.array([0.0, -1.0, 0.0, 1.0])
+_W = np.stack([_ONE, _ALT, _U, _V])                 # wave amplitudes = _W @ zh
+_W_INV = _W.T / np.array([4.0, 4.0, 2.0, 2.0])       # rows of _W are orthogonal
+
+
+def phases(chain, omegas: np.ndarray) -> np.ndarray:
+    """``beta L`` (beams) or ``kappa L`` (rods, shafts) of every element, ``(n_el, nW)``; 0 else.
+
+    Written without ``omega^2`` so that it cannot overflow.
+    """
+    out = np.zeros((len(chain.elements), omegas.size))
+    for i, e in enumerate(chain.elements):
+        if isinstance(e, Beam):
+            out[i] = e.L * (e.rhoA ** 0.25 / e.EI ** 0.25) * np.sqrt(omegas)
+        elif isinstance(e, (Rod, Shaft)):
+            S, rho = e._params()
+            out[i] = e.L * (np.sqrt(rho) / np.sqrt(S)) * omegas
+    return out
+
+
+def check_frequencies(chain, omegas: np.ndarray, name: str = "Omega") -> np.ndarray:
+    """Refuse frequencies whose total member phase exceeds :data:`MAX_PHASE`; return the phases."""
+    lam = phases(chain, omegas)
+    total = lam.sum(axis=0)
+    if total.size and total.max() > MAX_PHASE:
+        k = int(np.argmax(total > MAX_PHASE))
+        raise ParameterError(
+            f"{name}={float(omegas[k]):g} rad/s is too high for this chain: its members hold a "
+            f"wave phase sum(beta L, kappa L) = {float(total[k]):.3g} rad, above the limit "
+            f"{MAX_PHASE:g} rad. The phase inherits the rounding of Omega and of the element data "
+            "(relative 1.1e-16 each), so beyond the limit the response is no longer determined "
+            "by the input; Euler-Bernoulli beams (and plain rods) stop being physical much "
+            "earlier, once the wavelength nears the cross-section size. Lower Omega, or model "
+            "the high-frequency behaviour with a theory that holds there")
+    return lam
+
+
+def beam_blocks(beam: Beam, omegas: np.ndarray, lam: np.ndarray | None = None):
+    """The beam's block ``R0 z_in + RL z_out = q * rq`` at every frequency.
+
+    Returns ``R0, RL`` of shape ``(nW, 4, 4)`` and ``rq`` of shape ``(nW, 4)`` (the right-hand
+    side of a unit uniform load): the transfer form ``[-U, I]`` for ``lambda <= WAVE_LAMBDA``,
+    the wave form (module docstring) above.
+    """
+    w = np.asarray(omegas, float)
+    if lam is None:
+        lam = beam.L * (beam.rhoA ** 0.25 / beam.EI ** 0.25) * np.sqrt(w)
+    wave = lam > WAVE_LAMBDA
+    ws = np.where(wave, 0.0, w)                       # the transfer form only where it is used
+    R0 = -beam.transfer(ws, "transverse")
+    RL = np.broadcast_to(np.eye(4), w.shape + (4, 4)).copy()
+    rq = beam.uniform_load_state(ws)
+    if np.any(wave):
+        lw, ww = lam[wave], w[wave]
+        EI, b = beam.EI, lam[wave] / beam.L
+        E, c, s = np.exp(-lw)[:, None], np.cos(lw)[:, None], np.sin(lw)[:, None]
+        A0 = np.stack([np.broadcast_to(_ONE, (lw.size, 4)), E * _ALT, -c * _U + s * _V,
+                       -s * _U - c * _V], 1)
+        AL = np.stack([-E * _ONE, np.broadcast_to(-_ALT, (lw.size, 4)),
+                       np.broadcast_to(_U, (lw.size, 4)), np.broadcast_to(_V, (lw.size, 4))], 1)
+        D = np.stack([np.ones_like(b), 1 / b, 1 / (EI * b**2), 1 / (EI * b**3)], -1)[:, None, :]
+        R0[wave], RL[wave] = A0 * D, AL * D
+        zp = np.zeros((lw.size, 4))
+        zp[:, 0] = -1.0 / (beam.rhoA * ww**2)
+        rq[wave] = np.einsum("kij,kj->ki", R0[wave] + RL[wave], zp)
+    return R0, RL, rq
+
+
+def entries(chain, omegas: np.ndarray, loads, lam: np.ndarray):
+    """:meth:`Chain.point_entries` at ``omegas`` (nW,) with every Beam block in the form of
+    :func:`beam_blocks`.  Returns ``(rows, cols, vals (nW, nnz), b (nW, N))``.
+
+    Raises ParameterError if a term (such as ``m Omega^2``) overflows double precision.
+    """
+    w = np.asarray(omegas, float)
+    els, kind, s = chain.elements, chain.kind, chain.state_size
+    n, half = len(els), s // 2
+    beams = [i for i, e in enumerate(els) if isinstance(e, Beam)]
+    on_beam = {i for i in beams}
+    plain = tuple(ld for ld in loads if not (isinstance(ld, UniformLoad) and ld.element in on_beam))
+    q = {i: 0.0 for i in beams}
+    for ld in loads:
+        if isinstance(ld, UniformLoad) and ld.element in on_beam:
+            q[ld.element] = q[ld.element] + ld.q
+    with np.errstate(over="ignore", invalid="ignore"):
+        mats = [None if isinstance(e, Support) else
+                (np.zeros(w.shape + (s, s)) if isinstance(e, Beam) else e.transfer(w, kind))
+                for e in els]
+        rows, cols, vals, b = chain.point_entries(w, plain, matrices=mats)
+        if beams:
+            N = b.shape[-1]
+            in_beam = np.zeros(N, bool)
+            extra_r, extra_c, extra_v = [], [], []
+            a = np.arange(s)
+            dtype = np.result_type(vals, b, *q.values())
+            b = b.astype(dtype)
+            for i in beams:
+                r0, c0 = half + s * i, s * i
+                in_beam[r0:r0 + s] = True
+                R0, RL, rq = beam_blocks(els[i], w, lam[i])
+                jump = b[:, r0:r0 + s].copy()          # jump_{i+1} (the loads at point i+1)
+                b[:, r0:r0 + s] = np.einsum("kij,kj->ki", RL, jump) + q[i] * rq
+                extra_r.append(np.repeat(r0 + a, 2 * s))
+                extra_c.append(np.tile(np.concatenate([c0 + a, c0 + s + a]), s))
+                extra_v.append(np.concatenate([R0, RL], -1).reshape(w.shape + (2 * s * s,)))
+            keep = ~in_beam[rows]
+            rows = np.concatenate([rows[keep]] + extra_r)
+            cols = np.concatenate([cols[keep]] + extra_c)
+            vals = np.concatenate([vals[..., keep]] + extra_v, -1).astype(dtype)
+    if not (np.all(np.isfinite(vals)) and np.all(np.isfinite(b))):
+        k = int(np.flatnonzero(~(np.isfinite(vals).all(-1) & np.isfinite(b).all(-1)))[0])
+        raise ParameterError(
+            f"Omega={float(w[k]):g} rad/s overflows double precision in this chain (a term such "
+            "as m Omega^2 or k + i Omega c exceeds 1.8e308); lower Omega or rescale the units")
+    return rows, cols, vals, b
+
+
+def solve(rows, cols, vals, b, Omega: float) -> np.ndarray:
+    """Equilibrated band-LU solve with a singularity test (raises a vibkit error, never NaN).
+
+    Rows, then columns, are scaled to unit largest entry; the band matrix is factorised with
+    partial pivoting (LAPACK ``gbtrf``) and its 1-norm reciprocal condition number estimated
+    (``gbcon``) before solving (``gbtrs``), then :data:`REFINEMENT_STEPS` steps of iterative
+    refinement: ``O(N)`` work for a chain of ``N / s`` points.
+    """
+    from scipy.linalg import get_lapack_funcs
+
+    N = b.shape[-1]
+    mag = np.abs(vals)
+    r = np.zeros(N)
+    np.maximum.at(r, rows, mag)
+    v = vals / r[rows]
+    c = np.zeros(N)
+    np.maximum.at(c, cols, np.abs(v))
+    v = v / c[cols]
+    kl, ku = int(np.max(rows - cols)), int(np.max(cols - rows))
+    ab = np.zeros((2 * kl + ku + 1, N), dtype=np.result_type(v, b))
+    np.add.at(ab, (kl + ku + rows - cols, cols), v)
+    anorm = float(np.max(np.bincount(cols, weights=np.abs(v), minlength=N)))
+    gbtrf, gbtrs, gbcon = get_lapack_funcs(("gbtrf", "gbtrs", "gbcon"), (ab,))
+    lu, piv, info = gbtrf(ab, kl, ku)
+    rcond = 0.0
+    if info == 0:
+        rcond, _ = gbcon(kl, ku, lu, piv, anorm)
+    if not rcond > RESONANCE_RCOND:
+        if Omega == 0.0:
+            raise SingularStiffnessError(
+                f"the static problem is singular (reciprocal condition {rcond:.1e}): the chain "
+                "is unrestrained and can move as a rigid body; add a support, a ground spring "
+                "or clamp/pin an end")
+        raise ParameterError(
+            f"Omega={Omega!r} rad/s is a natural frequency of the undamped chain (reciprocal "
+            f"condition {rcond:.1e}): the steady-state amplitude is unbounded; add damping "
+            "(Spring/GroundSpring c) or move Omega off the resonance")
+    bs = (b / r).astype(ab.dtype)
+    y = gbtrs(lu, kl, ku, bs[:, None], piv)[0][:, 0]
+    for _ in range(REFINEMENT_STEPS):   # componentwise accuracy (small X next to large Q)
+        res = bs - np.bincount(rows, weights=(v * y[cols]).real, minlength=N)
+        if np.iscomplexobj(ab):
+            res = res - 1j * np.bincount(rows, weights=(v * y[cols]).imag, minlength=N)
+        y = y + gbtrs(lu, kl, ku, res[:, None], piv)[0][:, 0]
+    return y / c
+
+
+def member_ends(chain, z: np.ndarray, loads) -> tuple[np.ndarray, np.ndarray]:
+    """States at the input and output of every element, ``(n_el, s)`` each, from the point
+    states ``z`` (state just right of each point; the last point just left of the right end)."""
+    n = len(chain.elements)
+    jumps = point_jumps(chain, loads)
+    zout = z[1:].copy()
+    zout[:-1] -= jumps[1:n]
+    return z[:-1], zout
+
+
+def member_state(e, omegas: np.ndarray, lam: np.ndarray, zin: np.ndarray, zout: np.ndarray,
+                 q: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """State inside member ``e`` at ``x`` for every frequency: ``x.shape + (H, s)``.
+
+    ``zin``, ``zout``: ``(H, s)`` states at the member's input and output; ``q``: ``(H,)``
+    uniform load.  Rods, shafts, and beams up to ``beta x = WAVE_LAMBDA`` from the input,
+    propagate the input state (entries at most ``cosh 2``); farther into a beam in wave form
+    the two ends are combined (every factor at most 1).
+    """
+    w = np.asarray(omegas, float)
+    xs = x[..., None]                                            # x.shape + (1,)
+    if isinstance(e, Beam):
+        b = lam / e.L                                            # (H,)
+        far = (lam > WAVE_LAMBDA) & (b * xs > WAVE_LAMBDA)       # x.shape + (H,)
+    else:
+        far = np.zeros(np.broadcast_shapes(xs.shape, w.shape), bool)
+    ws = np.where(far, 0.0, w)
+    U = e.transfer_at(ws, xs)                                    # x.shape + (H, s, s)
+    out = np.einsum("...hij,hj->...hi", U, zin) + q[:, None] * e.uniform_load_state(ws, xs)
+    if np.any(far):
+        k = np.flatnonzero(np.any(far.reshape(-1, w.size), axis=0))   # harmonics in wave form
+        bk, EI = b[k], e.EI
+        D = np.stack([np.ones_like(bk), 1 / bk, 1 / (EI * bk**2), 1 / (EI * bk**3)], -1)  # (K, 4)
+        zp = np.zeros((k.size, 4), dtype=np.result_type(q, float))
+        zp[:, 0] = -q[k] / (e.rhoA * w[k] ** 2)
+        a0 = (D * (zin[k] - zp)) @ _W.T                          # amplitudes at the input
+        aL = (D * (zout[k] - zp)) @ _W.T                         # and at the output
+        bx = np.minimum(bk * xs, lam[k])                         # x.shape + (K,)
+        c, s = np.cos(bx), np.sin(bx)
+        amp = np.stack([np.exp(bx - lam[k]) * aL[:, 0], np.exp(-bx) * a0[:, 1],
+                        c * a0[:, 2] - s * a0[:, 3], s * a0[:, 2] + c * a0[:, 3]], -1)
+        wave = (amp @ _W_INV.T) / D + zp                         # x.shape + (K, 4)
+        out = out.astype(np.result_type(out, wave))
+        out[..., k, :] = np.where(far[..., k, None], wave, out[..., k, :])
+    return out
