@@ -473,7 +473,7 @@ def test_bad_inputs_raise_named_errors_and_change_nothing():
         forced_response(s, t, lambda tau: np.array([0.0, np.inf if tau == 0.5 else 0.0, 0.0]))
     for method in ("modal", "direct"):
         # NaN between the samples (at the integrator's own times) is caught too: never NaN out
-        with pytest.raises(NotFiniteError, match=r"force\(t\) must return 3 finite values; force\(0\.0"):
+        with pytest.raises(NotFiniteError, match=r"force\(t\) must be finite; force\(0\.0[1-8]"):
             forced_response(s, t, lambda tau: np.array([np.nan if 0.01 < tau < 0.09 else 0.0, 0.0, 1.0]),
                             method=method)
     with pytest.raises(ParameterError, match=r"force\(t\) raised ZeroDivisionError at t=0.0"):

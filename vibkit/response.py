@@ -20,15 +20,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import finite_array, option, positive_int, readonly, time_grid
+from ._time_integration import breakpoint_times, integrate, interpolant, load_function
 from .damping import _modal_basis
-from .errors import NotFiniteError, ParameterError, ShapeError
+from .errors import ParameterError, ShapeError
 from .modal import Modes
 from .system import System
 
 __all__ = ["Response", "ModalConstants", "modal_constants", "free_response", "forced_response"]
-
-_RTOL_ODE = 1e-11      # DOP853 relative tolerance of the final pass
-
 
 def _check_system(system) -> System:
     if not isinstance(system, System):
@@ -380,114 +378,25 @@ def free_response(system: System, t, x0, v0=None, *, n_modes: int | None = None)
 
 
 # -- forced response ---------------------------------------------------------------------------
-def _force_samples(force, t: np.ndarray, n: int):
-    """Validate ``force``; return (samples (n, nt), callable or None)."""
+def _load(force, t: np.ndarray, n: int, breakpoints):
+    """Validate ``force``: (samples (n, nt), checked callable or None, breakpoints)."""
     if callable(force):
-        rows = []
-        for k, tk in enumerate(t):
-            try:
-                fk = np.asarray(force(float(tk)))
-            except Exception as exc:  # noqa: BLE001 - re-raised with context below
-                raise ParameterError(f"force(t) raised {type(exc).__name__} at t={float(tk)!r}: {exc}") from exc
-            if fk.shape != (n,):
-                raise ShapeError(f"force(t) must return shape ({n},); force({float(tk)!r}) returned "
-                                 f"shape {fk.shape}")
-            if not np.issubdtype(fk.dtype, np.number) or np.iscomplexobj(fk):
-                raise ShapeError(f"force(t) must return real numbers; force({float(tk)!r}) returned {fk!r}")
-            if not np.all(np.isfinite(fk)):
-                raise NotFiniteError(f"force(t) must be finite; force({float(tk)!r}) returned {fk}")
-            rows.append(fk.astype(float))
-
-        def checked(tau):   # the integrators also call it between samples: keep checking
-            fk = np.asarray(force(tau), float)
-            if fk.shape != (n,) or not np.all(np.isfinite(fk)):
-                raise NotFiniteError(f"force(t) must return {n} finite values; force({float(tau)!r}) "
-                                     f"returned {fk}")
-            return fk
-        return np.array(rows).T.reshape(n, t.size), checked
+        f = load_function("force", force, n)
+        F = np.stack([f(tk) for tk in t], axis=1)   # checked at the outputs too (and a scale)
+        bp = () if breakpoints is None else breakpoint_times("breakpoints", breakpoints, t[0], t[-1])
+        return F, f, bp
+    if breakpoints is not None:
+        raise ParameterError("breakpoints apply to a force given as a callable f(t); an array force "
+                             "is piecewise linear between its samples, whose times are its breakpoints")
     F = finite_array("force", force)
     if F.shape != (n, t.size):
         raise ShapeError(f"force must be a callable f(t) -> ({n},) or an array of shape ({n}, {t.size}) "
                          f"(DOFs x times); got shape {F.shape}")
-    return F, None
-
-
-def _interp(F: np.ndarray, t: np.ndarray):
-    """Piecewise-linear interpolant of the columns of F on t (the array-force convention)."""
-    if t.size == 1:
-        return lambda tau: F[:, 0]
-    dt = np.diff(t)
-
-    def f(tau):
-        k = min(max(int(np.searchsorted(t, tau, side="right")) - 1, 0), t.size - 2)
-        s = (tau - t[k]) / dt[k]
-        return F[:, k] + s * (F[:, k + 1] - F[:, k])
-    return f
-
-
-def _ivp(accel, t, y0, scale, piecewise=False):
-    """Integrate y = [x, x'] with y'' = accel(tau, x, x') by DOP853 on ``t`` (two passes).
-
-    ``piecewise``: restart the integration at every sample (kinks of a sampled force).
-    Pass 1 (rtol 1e-7, atol from the a-priori ``scale``) measures the peak of positions and
-    velocities; pass 2 uses rtol 1e-11 and atol 1e-12 x those peaks, which makes the result
-    accurate to ~1e-9 of its own size independent of units.
-    """
-    from scipy.integrate import solve_ivp
-
-    p = y0.size // 2
-    if t.size == 1:
-        return y0[:, None].copy()
-
-    def rhs(tau, y):
-        return np.concatenate([y[p:], accel(tau, y[:p], y[p:])])
-
-    def run(rtol, atol, piecewise):
-        if not piecewise:
-            sol = solve_ivp(rhs, (t[0], t[-1]), y0, method="DOP853", t_eval=t, rtol=rtol, atol=atol)
-            if not sol.success:  # pragma: no cover - DOP853 fails only for absurd inputs
-                raise ParameterError(f"direct integration failed: {sol.message}")
-            return sol.y
-        # sampled force: the interpolant has a kink at every sample, so restart there
-        y = np.empty((y0.size, t.size))
-        y[:, 0] = y0
-        h = None   # carry the step size over, so each restart does not search for it again
-        for k in range(t.size - 1):
-            span = t[k + 1] - t[k]
-            sol = solve_ivp(rhs, (t[k], t[k + 1]), y[:, k], method="DOP853", rtol=rtol, atol=atol,
-                            first_step=None if h is None else min(h, span))
-            if not sol.success:  # pragma: no cover
-                raise ParameterError(f"direct integration failed: {sol.message}")
-            y[:, k + 1] = sol.y[:, -1]
-            h = float(np.max(np.diff(sol.t)))
-        return y
-
-    sx, sv, T = scale
-    if sx == 0 and sv == 0:
-        return np.zeros((y0.size, t.size))
-    sx, sv = (sx or sv * T), (sv or sx / T)
-    y = run(1e-7, np.r_[np.full(p, 1e-8 * sx), np.full(p, 1e-8 * sv)], False)
-    px, pv = float(np.max(np.abs(y[:p]))), float(np.max(np.abs(y[p:])))
-    px, pv = (px or pv * T or sx), (pv or px / T or sv)
-    return run(_RTOL_ODE, np.r_[np.full(p, 1e-12 * px), np.full(p, 1e-12 * pv)], piecewise)
-
-
-def _scales(x0, v0, A, T, w2max):
-    """A-priori position/velocity scales (only to set pass-1 tolerances of :func:`_ivp`).
-
-    ``A`` are accelerations from the force (M⁻¹ f sampled); a rigid body bounds the forced
-    motion by |A| T²/2; ``w2max`` >= the largest omega² turns x0 into a velocity scale.
-    """
-    amax = float(np.max(np.abs(A))) if A.size else 0.0
-    T = max(T, np.finfo(float).tiny)
-    xm, vm = float(np.max(np.abs(x0))), float(np.max(np.abs(v0)))
-    sx = xm + vm * T + amax * T * T / 2
-    sv = vm + amax * T + xm * np.sqrt(max(w2max, 0.0))
-    return sx, sv, T
+    return F, None, ()
 
 
 def forced_response(system: System, t, force, x0=None, v0=None, *, method: str = "modal",
-                    n_modes: int | None = None) -> Response:
+                    n_modes: int | None = None, breakpoints=None) -> Response:
     """Response to a force history f(t) from the initial state (x0, v0) at ``t[0]``.
 
     Parameters
@@ -496,8 +405,9 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
     t : array_like, shape (nt,)
         Strictly increasing output times [s].
     force : callable or array_like
-        ``f(t) -> (n,)`` [N], or samples of shape (n, nt) on ``t``, taken as piecewise linear
-        between samples (both methods use this same interpolant).
+        ``f(t) -> (n,)`` [N], a function of continuous time (evaluated wherever the
+        integrator needs it, not only at ``t``); or real samples of shape (n, nt) on ``t``,
+        taken as piecewise linear between samples (both methods use this same interpolant).
     x0, v0 : array_like, shape (n,), optional
         Initial displacements and velocities (default rest).
     method : {"modal", "direct"}
@@ -507,11 +417,17 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
         the state-space equations over a piecewise-linear force (first-order hold), which is
         the complex-mode solution computed without diagonalising.  For a callable force the
         modal equations (coupled through XᵀCX only where the damping is non-proportional) are
-        integrated by DOP853 to ~1e-9 relative.
+        integrated in continuous time by DOP853 (see Notes), to ~1e-9 of the response's size.
         ``"direct"``: the physical equations M x'' + C x' + K x = f integrated by DOP853
         (rtol 1e-11, atol scaled to the solution), the independent reference (~1e-9).
     n_modes : int, optional
         Number of lowest modes kept by the modal method (undamped or proportional only).
+    breakpoints : array_like, optional
+        Times where a callable force jumps or switches on or off (for example the start and
+        end of a pulse).  The integration restarts there and integrates each piece between
+        breakpoints on its own open interval: needed for a pulse shorter than a third of the
+        step bound (see Notes), and it makes jumps cheaper and more accurate.  Times outside
+        (t[0], t[-1]) cannot change the result and are ignored.  Not for array forces.
 
     Returns
     -------
@@ -520,12 +436,13 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
     Raises
     ------
     TimeGridError, ShapeError, NotFiniteError
-        Bad ``t``, force array of the wrong shape, callable returning the wrong shape or a
-        non-finite value.
+        Bad ``t``, ``x0``, ``v0`` or ``breakpoints``; a force array of the wrong shape; a
+        callable that returns the wrong shape, non-real or non-finite values (at any time).
     OptionError
         Unknown ``method``.
     ParameterError
-        Bad ``n_modes`` or ``n_modes`` with ``method="direct"``.
+        Bad ``n_modes``, ``n_modes`` with ``method="direct"``, ``breakpoints`` with an array
+        force, or a callable force that raises (chained to its exception, time named).
 
     Notes
     -----
@@ -533,6 +450,14 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
     q(t[0]) = Xᵀ M x0, q'(t[0]) = Xᵀ M v0; x = X q.  Exact first-order-hold step
     (Van Loan): expm([[A h, B h, 0], [0, 0, I], [0, 0, 0]]) = [[Phi, G0, G1], ...] and
     z_{k+1} = Phi z_k + G0 f_k + G1 (f_{k+1} - f_k).
+
+    A callable force is integrated in continuous time, never judged by its values at the
+    output times: every DOP853 step is at most 1/8 of the shortest period (of the kept modes,
+    or 2 pi / sqrt(||M⁻¹K||) for ``"direct"``) and at most half of every output interval it
+    touches.  The 12 stage times of a step are at most 0.267 of the step apart, so a load
+    that is non-zero for longer than a third of that bound is always seen, wherever it lies
+    between the output times.  A shorter pulse can be missed: give its start and end as
+    ``breakpoints``.
 
     Examples
     --------
@@ -542,6 +467,12 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
     >>> r = vk.forced_response(s, t, lambda tau: np.array([1.0]))   # step: x = 1 - cos t
     >>> print(r.x.round(8))
     [[0. 1. 2.]]
+
+    A pulse between two output times (x = cos(t - 0.8) - cos(t - 0.2) after it):
+
+    >>> r = vk.forced_response(s, [0.0, 1.0], lambda tau: np.array([1.0 * (0.2 < tau < 0.8)]))
+    >>> print(round(float(r.x[0, -1]), 8), round(np.cos(0.2) - np.cos(0.8), 8))
+    0.28335987 0.28335987
     """
     system = _check_system(system)
     t = time_grid("t", t)
@@ -552,13 +483,12 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
     x0 = _initial("x0", x0, n)
     v0 = _initial("v0", v0, n)
     m = _n_modes(n_modes, n)
-    F, fun = _force_samples(force, t, n)
-    T = float(t[-1] - t[0])
+    F, fun, bp = _load(force, t, n, breakpoints)
     if method == "direct":
         from scipy.linalg import cho_factor, cho_solve
 
         cf = cho_factor(system.M)
-        f = fun if fun is not None else _interp(F, t)
+        f = fun if fun is not None else interpolant(F, t)
         Minv = cho_solve(cf, np.eye(n))
         MK, MC = cho_solve(cf, system.K), cho_solve(cf, system.C)
 
@@ -566,7 +496,10 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
             return Minv @ f(tau) - MC @ v - MK @ x
 
         w2max = float(np.linalg.norm(MK, np.inf))   # >= largest omega^2
-        y = _ivp(accel, t, np.r_[x0, v0], _scales(x0, v0, cho_solve(cf, F), T, w2max), fun is None)
+        sampled = fun is None   # piecewise linear: restart at every sample, nothing hidden between
+        y = integrate(accel, t, np.r_[x0, v0], omega_max=np.sqrt(w2max),
+                      breakpoints=t[1:-1] if sampled else bp,
+                      follow_spacing=not sampled)
         return _response(t, y[:n], y[n:], system, "direct (DOP853)")
     b = _modal(system, m)
     X = b.X[:, :m]
@@ -582,5 +515,5 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
         damp = c * qd if diagonal else Cm @ qd
         return X.T @ fun(tau) - damp - W2 * q
 
-    y = _ivp(accel, t, np.r_[q0, qd0], _scales(q0, qd0, X.T @ F, T, float(W2.max())))
+    y = integrate(accel, t, np.r_[q0, qd0], omega_max=float(np.sqrt(W2.max())), breakpoints=bp)
     return _response(t, X @ y[:m], X @ y[m:], system, _method_name(b, m, "modal (DOP853 on modal equations)"))

@@ -13,14 +13,18 @@ import numpy as np
 
 from ._checks import finite_array, option, positive_int, positive_vector, scalar, time_grid
 from .damping import _modal_basis
-from .errors import NotFiniteError, ParameterError, ShapeError
+from .errors import ParameterError, ShapeError
 from .response import Response, _check_system, _response
 from .system import System
 
-__all__ = ["harmonic_response", "frf", "periodic_response", "RESONANCE_RTOL"]
+__all__ = ["harmonic_response", "frf", "periodic_response", "RESONANCE_RTOL", "MAX_HARMONICS"]
 
 #: Relative singular-value level at which K - Omega² M + i Omega C counts as singular.
 RESONANCE_RTOL = 1e3 * np.finfo(float).eps
+#: The modal FRF sums complex modes up to this multiple of the block's largest |s|.
+_SUM_RANGE = 1e3
+#: Largest n_harmonics of :func:`periodic_response` (the work grows as its square).
+MAX_HARMONICS = 2000
 
 
 # -- harmonic steady state ---------------------------------------------------------------------
@@ -28,43 +32,105 @@ def _omega_grid(name: str, Omega) -> tuple[np.ndarray, bool]:
     arr = finite_array(name, Omega)
     if arr.ndim > 1:
         raise ShapeError(f"{name} must be a scalar or a 1-D array [rad/s]; got shape {arr.shape}")
+    if arr.ndim == 1 and arr.size == 0:
+        raise ShapeError(f"{name} must hold at least one frequency [rad/s]; got an empty array")
     return positive_vector(name, arr, allow_zero=True), arr.ndim == 0
 
 
-def _dynamic_stiffness(system: System, W: np.ndarray) -> np.ndarray:
-    """Z(W) = K - W² M + i W C for each W, shape (nW, n, n); refuses singular Z (resonance).
+def _omega_label(name: str):
+    return lambda k, W: f"{name}[{k}]={W!r} rad/s"
+
+
+def _check_resonance(system: System, W: np.ndarray, label) -> None:
+    """Refuse frequencies where Z(W) = K - W² M + i W C is singular (resonance).
 
     For real W and PSD C, Z u = 0 needs uᴴ Z u = 0, i.e. (K - W² M) u = 0 and W C u = 0: W is
     a natural frequency whose mode the damping does not reach (C X_r = 0, a zero column of
     XᵀCX), or W = 0 with a rigid-body mode.  This modal test replaces an SVD per frequency.
+    ``label(k, W)`` names frequency k in the message.
     """
     b = _modal_basis(system)
-    lam = b.omega**2
     free = ~np.any(b.Cm != 0, axis=0) | b.rigid        # rigid: singular at W = 0 whatever C is
-    scale = max(float(lam.max()), float(np.max(W)) ** 2, np.finfo(float).tiny)
-    gap = np.abs(lam[free][:, None] - (W**2)[None])
-    # relative to the mode's own eigenvalue, plus the rounding floor of computed eigenvalues
-    # (a few eps times the largest), so that stiff systems (fine FEM meshes, where
-    # lambda_max / lambda_1 ~ 1e12) keep sharp resonances
-    floor = 8 * np.finfo(float).eps * scale
-    hit = gap <= RESONANCE_RTOL * np.maximum(lam[free][:, None], (W**2)[None]) + floor
-    hit &= (~b.rigid[free])[:, None] | (W[None] ** 2 <= floor)
-    if np.any(hit):
-        r_idx, k = (int(i[0]) for i in np.nonzero(hit.T)[::-1])
-        r = int(np.flatnonzero(free)[r_idx])
-        if b.rigid[r]:
-            why = ("Omega = 0 and the system has a rigid-body mode: an unrestrained system has no "
-                   "static equilibrium under a force with a component along that mode (damping "
-                   "cannot change this); use Omega > 0 or restrain the system")
-        else:
-            why = (f"Omega equals (to rounding) the natural frequency omega[{r}]="
-                   f"{float(b.omega[r]):.12g} rad/s of a mode the damping does not reach (resonance "
-                   "of an undamped mode); add damping or change Omega")
-        raise ParameterError(
-            f"no steady state: the dynamic stiffness K - Omega^2 M + i Omega C is singular at "
-            f"Omega[{k}]={float(W[k])!r} rad/s: {why}")
-    return (system.K[None] - (W**2)[:, None, None] * system.M[None]
-            + 1j * W[:, None, None] * system.C[None])
+    w, rig = b.omega[free][:, None], b.rigid[free][:, None]
+    wmax = float(b.omega.max())
+    Wr = W[None]
+    top = np.maximum(w, Wr)
+    safe = np.where(top > 0, top, 1.0)
+    # |omega² - W²| relative to max(omega², W²), written without squaring (no overflow) ...
+    gap = (np.abs(w - Wr) / safe) * ((w + Wr) / safe)
+    # ... against the relative resonance window plus the rounding floor of the computed
+    # eigenvalues and of Z (a few eps times max(omega_max², W²)), so that stiff systems (fine
+    # FEM meshes, lambda_max / lambda_1 ~ 1e12) keep sharp resonances
+    floor = 8 * np.finfo(float).eps * (np.maximum(wmax, Wr) / safe) ** 2
+    hit = ~rig & (gap <= RESONANCE_RTOL + floor)
+    # a rigid-body mode: W = 0, or W² below the rounding floor 8 eps omega_max² of K
+    small = np.sqrt(8 * np.finfo(float).eps) * wmax
+    hit |= rig & (Wr <= small)
+    if not np.any(hit):
+        return
+    r_idx, k = (int(i[0]) for i in np.nonzero(hit.T)[::-1])
+    r = int(np.flatnonzero(free)[r_idx])
+    if b.rigid[r]:
+        why = ("the frequency is 0 (or too small to be told from 0 next to the stiffness, <= "
+               f"sqrt(8 eps) omega_max = {small:.3g} rad/s) and the system has a rigid-body mode: an "
+               "unrestrained system has no static equilibrium under a force with a component along "
+               "that mode (damping cannot change this); use a frequency > 0 or restrain the system")
+    else:
+        why = (f"it equals (to rounding) the natural frequency omega[{r}]={float(b.omega[r]):.12g} "
+               "rad/s of a mode the damping does not reach (resonance of an undamped mode); add "
+               "damping or change the frequency")
+    raise ParameterError(f"no steady state: the dynamic stiffness K - Omega^2 M + i Omega C is "
+                         f"singular at {label(k, float(W[k]))}: {why}")
+
+
+def _scale(W: np.ndarray) -> np.ndarray:
+    """sig = 1 for W <= 1, else the power of two just above W (exact scaling, see _solve)."""
+    _, e = np.frexp(W)
+    return np.where(W > 1, np.ldexp(1.0, e), 1.0)
+
+
+def _solve(system: System, W: np.ndarray, rhs, label) -> np.ndarray:
+    """sig² Z(W_k)⁻¹ rhs(k) for every W_k, shape (nW, n, m); resonance already refused.
+
+    Solved as Zs = Z / sig² = K / sig² - (W / sig)² M + i (W / sig) C / sig, which never
+    overflows (any finite W) and, sig being a power of two, equals Z / sig² exactly wherever
+    Z itself is representable.  Frequencies are taken in chunks (bounded memory).
+    """
+    n = system.n
+    sig = _scale(W)
+    out = []
+    chunk = max(1, 2**20 // (n * n))
+    for lo in range(0, W.size, chunk):
+        s1 = sig[lo:lo + chunk, None, None]
+        ws = W[lo:lo + chunk, None, None] / s1
+        with np.errstate(under="ignore"):
+            Zs = system.K[None] / s1 / s1 - ws**2 * system.M[None] + 1j * ws * (system.C[None] / s1)
+        B = rhs(slice(lo, lo + chunk))
+        try:
+            X = np.linalg.solve(Zs, B)
+        except np.linalg.LinAlgError:
+            X = None
+        if X is None or not np.all(np.isfinite(X)):
+            k = lo if X is None else lo + int(np.flatnonzero(~np.isfinite(X).reshape(len(ws), -1).all(axis=1))[0])
+            raise ParameterError(f"no steady state: the dynamic stiffness K - Omega^2 M + i Omega C is "
+                                 f"singular to working precision at {label(k, float(W[k]))}")
+        out.append(X)
+    return np.concatenate(out)
+
+
+def _harmonic(system: System, F: np.ndarray, W: np.ndarray, label) -> np.ndarray:
+    """X (n, nW) with Z(W_k) X[:, k] = F[:, k]; F (n, nW) complex."""
+    _check_resonance(system, W, label)
+    sig = _scale(W)
+    X = _solve(system, W, lambda sl: F.T[sl, :, None], label)[..., 0].T
+    with np.errstate(over="ignore", under="ignore"):
+        X = X / sig / sig
+    if not np.all(np.isfinite(X)):
+        k = int(np.flatnonzero(~np.isfinite(X).all(axis=0))[0])
+        raise ParameterError(f"the steady-state amplitude at {label(k, float(W[k]))} overflows double "
+                             "precision (|X| > 1.8e308): the frequency is too close to 0 for a "
+                             "rigid-body mode, or to an undamped resonance")
+    return X
 
 
 def harmonic_response(system: System, F, Omega):
@@ -107,8 +173,7 @@ def harmonic_response(system: System, F, Omega):
 
     Fv = vector_of_length("F", F, n, dtype=complex)
     W, is_scalar = _omega_grid("Omega", Omega)
-    Z = _dynamic_stiffness(system, W)
-    X = np.linalg.solve(Z, np.broadcast_to(Fv, (W.size, n))[..., None])[..., 0].T
+    X = _harmonic(system, np.broadcast_to(Fv[:, None], (n, W.size)), W, _omega_label("Omega"))
     return X[:, 0] if is_scalar else X
 
 
@@ -162,60 +227,132 @@ def frf(system: System, omega, *, kind: str = "receptance", method: str = "direc
     option("method", method, ("direct", "modal"))
     W, is_scalar = _omega_grid("omega", omega)
     n = system.n
-    Z = _dynamic_stiffness(system, W)   # also the resonance check for the modal sum
+    label = _omega_label("omega")
+    _check_resonance(system, W, label)   # also for the modal sum
+    sig = _scale(W)
     if method == "direct":
-        H = np.linalg.solve(Z, np.broadcast_to(np.eye(n), Z.shape)).transpose(1, 2, 0)
+        Hs = _solve(system, W, lambda sl: np.eye(n)[None], label).transpose(1, 2, 0)
     else:
-        H = _modal_frf(system, W)
-    H = H * {"receptance": 1.0, "mobility": 1j * W, "accelerance": -W**2}[kind]
+        Hs = _modal_frf(system, W, sig)
+    # H = Hs / sig², formed per kind so that nothing overflows for huge omega
+    ws = W / sig
+    with np.errstate(under="ignore"):
+        H = Hs * {"receptance": 1 / sig / sig, "mobility": 1j * ws / sig, "accelerance": -ws**2}[kind]
     return H[:, :, 0] if is_scalar else H
 
 
-def _modal_frf(system: System, W: np.ndarray) -> np.ndarray:
+def _modal_frf(system: System, W: np.ndarray, sig: np.ndarray) -> np.ndarray:
+    """sig² H(W) by modal superposition (see :func:`frf`), shape (n, n, nW)."""
     from .damping import _block_eig
 
     b = _modal_basis(system)
-    X, c, w2 = b.X, np.diag(b.Cm), b.omega**2
+    X, c, w = b.X, np.diag(b.Cm), b.omega
+    ws = W / sig
     dec, cpl = np.flatnonzero(~b.coupled), np.flatnonzero(b.coupled)
-    den = w2[dec, None] - W[None] ** 2 + 1j * W[None] * c[dec, None]
+    den = (w[dec, None] / sig) ** 2 - ws[None] ** 2 + 1j * ws[None] * (c[dec, None] / sig)
     H = np.einsum("ir,jr,rk->ijk", X[:, dec], X[:, dec], 1.0 / den)
     if cpl.size:
         Cb = b.Cm[np.ix_(cpl, cpl)]
-        s, P = _block_eig(np.diag(w2[cpl]), Cb)
+        s, P = _block_eig(np.diag(w[cpl] ** 2), Cb)
         V = np.vstack([P, P * s])
-        if np.linalg.cond(V) < 1e5:
+        # the complex-mode sum cancels to eps W / |s| far above the block's roots: there,
+        # and for a (nearly) defective block, invert the block's modal dynamic stiffness
+        summed = (W <= _SUM_RANGE * np.abs(s).max()) if np.linalg.cond(V) < 1e5 else np.zeros(W.size, bool)
+        if summed.any():
             a = np.einsum("ij,ij->j", P, 2 * s * P + Cb @ P)
             psi = X[:, cpl] @ P
-            H = H + np.einsum("ij,lj,jk->ilk", psi, psi, 1.0 / (a[:, None] * (1j * W[None] - s[:, None])))
-        else:   # (nearly) defective block: the complex-mode sum is ill-conditioned, invert it
-            Zb = (np.diag(w2[cpl])[None] - (W**2)[:, None, None] * np.eye(cpl.size)
-                  + 1j * W[:, None, None] * Cb[None])
+            Ws, sg = W[summed], sig[summed]
+            g = (sg[None] / (1j * Ws[None] - s[:, None])) * (sg[None] / a[:, None])
+            H[:, :, summed] += np.einsum("ij,lj,jk->ilk", psi, psi, g)
+        if not summed.all():
+            Wi, sgi = ws[~summed], sig[~summed]
+            Zb = ((((w[cpl][None] / sgi[:, None]) ** 2 - (Wi**2)[:, None])[:, :, None]
+                   * np.eye(cpl.size))
+                  + 1j * Wi[:, None, None] * (Cb[None] / sgi[:, None, None]))
             Hb = np.linalg.inv(Zb)
-            H = H + np.einsum("ia,kab,jb->ijk", X[:, cpl], Hb, X[:, cpl])
+            H[:, :, ~summed] += np.einsum("ia,kab,jb->ijk", X[:, cpl], Hb, X[:, cpl])
     return H
 
 
 # -- periodic steady state ---------------------------------------------------------------------
-def _fourier(force, n: int, period: float, nh: int) -> np.ndarray:
+#: A callable periodic force is integrated on at least this many equal panels per period, and
+#: on at least one half-panel per period of the highest harmonic kept (the 20-point Gauss
+#: rule integrates e^{-i k w0 t} over one period to ~1e-28).
+_MIN_PANELS = 32
+
+
+def _panels(nh: int) -> int:
+    return max(_MIN_PANELS, -(-(nh + 1) // 2))
+
+
+_XG, _WG = np.polynomial.legendre.leggauss(20)
+
+
+def _gauss(f, n: int, a: np.ndarray, b: np.ndarray):
+    """20-point Gauss-Legendre rule on panels [a, b]: nodes, weights (p, 20), values (p, 20, n)."""
+    mid, half = 0.5 * (a + b), 0.5 * (b - a)
+    tau = mid[:, None] + half[:, None] * _XG[None]
+    return tau, half[:, None] * _WG[None], np.array([f(x) for x in tau.ravel()]).reshape(a.size, _XG.size, n)
+
+
+def _panel_quadrature(f, n: int, edges: np.ndarray, period: float):
+    """Nodes, weights and values (nodes, n) that integrate f on [0, period] to ~1e-12.
+
+    A panel's 20-point Gauss estimate of int f is compared with the sum of the estimates on
+    its two halves (other nodes: the comparison cannot be fooled by the symmetry of one
+    rule); a panel where they differ by more than 1e-12 x (int |f|) x width / period is
+    replaced by its halves, down to the rounding limit of the times.  The rules on the
+    halves of the accepted panels are returned.
+    """
+    a, b = edges[:-1], edges[1:]
+    parent = _gauss(f, n, a, b)
+    out = []
+    total = np.einsum("pj,pjd->d", parent[1], np.abs(parent[2]))    # int |f|, per DOF
+    count = 0
+    while a.size:
+        mid = 0.5 * (a + b)
+        left, right = _gauss(f, n, a, mid), _gauss(f, n, mid, b)
+        whole = np.einsum("pj,pjd->pd", parent[1], parent[2])
+        halves = np.einsum("pj,pjd->pd", left[1], left[2]) + np.einsum("pj,pjd->pd", right[1], right[2])
+        err = np.max(np.abs(whole - halves), axis=1)
+        ok = (err <= 1e-12 * float(np.max(total)) * (b - a) / period) | (b - a <= 64 * np.spacing(period))
+        out += [tuple(x[ok] for x in left), tuple(x[ok] for x in right)]
+        count += 2 * int(np.count_nonzero(ok))
+        if count + 2 * np.count_nonzero(~ok) > 200 * edges.size:
+            raise ParameterError("the Fourier coefficients of force(t) did not converge (it is not "
+                                 "piecewise smooth); if it jumps, give the jump times as breakpoints=")
+        bad = ~ok
+        a, b = np.r_[a[bad], mid[bad]], np.r_[mid[bad], b[bad]]
+        parent = tuple(np.concatenate([x[bad], y[bad]]) for x, y in zip(left, right))
+    tau = np.concatenate([o[0].ravel() for o in out])
+    wt = np.concatenate([o[1].ravel() for o in out])
+    return tau, wt, np.concatenate([o[2].reshape(-1, n) for o in out])
+
+
+def _fourier(force, n: int, period: float, nh: int, breakpoints) -> np.ndarray:
     """Complex coefficients F_k (n, nh + 1): f = F_0 + Re sum_k F_k e^{i k w0 t}."""
     w0 = 2 * np.pi / period
-    k = np.arange(nh + 1)
     if callable(force):
-        from scipy.integrate import quad_vec
+        from ._time_integration import breakpoint_times, load_function
 
-        probe = np.asarray(force(0.0))
-        if probe.shape != (n,):
-            raise ShapeError(f"force(t) must return shape ({n},); force(0.0) returned shape {probe.shape}")
-
-        def g(tau):
-            f = np.asarray(force(tau), float)
-            if f.shape != (n,) or not np.all(np.isfinite(f)):
-                raise NotFiniteError(f"force(t) must return {n} finite values; force({tau!r}) returned {f}")
-            return f[:, None] * np.exp(-1j * k * w0 * tau)[None, :]
-
-        val, _ = quad_vec(g, 0.0, period, epsrel=1e-12, epsabs=0.0, norm="max", limit=20000)
+        f = load_function("force", force, n)
+        bp = () if breakpoints is None else breakpoint_times("breakpoints", breakpoints, 0.0, period)
+        edges = np.union1d(np.linspace(0.0, period, _panels(nh) + 1), bp)
+        tau, wt, fv = _panel_quadrature(f, n, edges, period)
+        # e^{-i (q B + r) w0 tau} = e^{-i q B w0 tau} e^{-i r w0 tau}: 2 sqrt(N) exponentials per
+        # node instead of N, then one matrix product per q
+        B = int(np.ceil(np.sqrt(nh + 1)))
+        G = (fv * wt[:, None]).T.astype(complex)
+        Er = np.exp(-1j * w0 * np.outer(tau, np.arange(B)))
+        val = np.zeros((n, nh + 1), complex)
+        for q in range(-(-(nh + 1) // B)):
+            cols = min(B, nh + 1 - q * B)
+            val[:, q * B:q * B + cols] = (G * np.exp(-1j * w0 * q * B * tau)[None]) @ Er[:, :cols]
         val = val / period
     else:
+        if breakpoints is not None:
+            raise ParameterError("breakpoints apply to a force given as a callable f(t); samples "
+                                 "have no breakpoints")
         S = finite_array("force", force)
         if S.ndim != 2 or S.shape[0] != n:
             raise ShapeError(f"force samples must have shape ({n}, ns) (one period, endpoint "
@@ -228,7 +365,8 @@ def _fourier(force, n: int, period: float, nh: int) -> np.ndarray:
     return val
 
 
-def periodic_response(system: System, t, force, *, period: float, n_harmonics: int) -> Response:
+def periodic_response(system: System, t, force, *, period: float, n_harmonics: int,
+                      breakpoints=None) -> Response:
     """Steady-state response to a periodic force by its truncated Fourier series.
 
     Parameters
@@ -237,12 +375,16 @@ def periodic_response(system: System, t, force, *, period: float, n_harmonics: i
     t : array_like, shape (nt,)
         Output times [s] (any range; the force's period starts at t = 0).
     force : callable or array_like
-        ``f(tau) -> (n,)`` on one period 0 <= tau < period (integrated adaptively, so jumps are
-        fine), or samples of shape (n, ns) at tau_j = j period / ns (endpoint excluded).
+        ``f(tau) -> (n,)`` [N], real, on one period 0 <= tau < period (a function of
+        continuous time: integrated adaptively, see Notes), or real samples of shape (n, ns)
+        at tau_j = j period / ns (endpoint excluded).
     period : float
         Period T [s].
     n_harmonics : int
-        Harmonics 1 .. N kept (plus the mean).
+        Harmonics 1 .. N kept (plus the mean); at most ``MAX_HARMONICS``.
+    breakpoints : array_like, optional
+        Times in (0, period) where a callable force jumps or switches (needed for a pulse
+        shorter than the resolution given in Notes; makes jumps cheaper).  Others ignored.
 
     Returns
     -------
@@ -253,15 +395,27 @@ def periodic_response(system: System, t, force, *, period: float, n_harmonics: i
     ------
     ParameterError
         Resonance of an undamped mode with a harmonic; a mean force on a rigid-body mode
-        (the system drifts: there is no periodic steady state); too many harmonics for the
-        samples.
+        (the system drifts: there is no periodic steady state); too many harmonics; a
+        callable force that raises (chained to its exception, time named).
     ShapeError, NotFiniteError, TimeGridError
+        Bad ``t``, samples or ``breakpoints``; a callable returning the wrong shape,
+        non-real or non-finite values.
 
     Notes
     -----
     f(t) = F_0 + Re sum_{k=1}^{N} F_k e^{i k w0 t}, w0 = 2 pi / T, F_k = (2/T) int_0^T f
-    e^{-i k w0 t} dt; each harmonic X_k = harmonic_response(system, F_k, k w0); the mean by
-    the static solution K X_0 = F_0 (rigid-body part set to zero: its position is arbitrary).
+    e^{-i k w0 t} dt; each harmonic X_k solves (K - (k w0)² M + i k w0 C) X_k = F_k; the mean
+    by the static solution K X_0 = F_0 (rigid-body part set to zero: its position is
+    arbitrary).
+
+    A callable force's integrals F_k are computed by adaptive Gauss-Legendre quadrature:
+    P = max(32, ceil((N + 1) / 2)) equal panels per period, each integrated by a 20-point
+    rule on its two halves (at most one period of the highest harmonic per half); a panel
+    whose whole-panel and two-halves estimates of int f differ by more than 1e-12 of int |f|
+    (per unit time) is split, so jumps are refined until resolved and F_k is accurate to
+    ~1e-12 of the mean |f|.  The nodes are at most 0.077 of a half-panel apart: any part of
+    the force that lasts longer than T / (26 P) is seen; a shorter pulse can fall between
+    nodes: give its start and end as ``breakpoints``.
 
     Examples
     --------
@@ -275,13 +429,13 @@ def periodic_response(system: System, t, force, *, period: float, n_harmonics: i
     system = _check_system(system)
     t = time_grid("t", t)
     T = scalar("period", period, positive=True)
-    nh = positive_int("n_harmonics", n_harmonics)
+    nh = positive_int("n_harmonics", n_harmonics, maximum=MAX_HARMONICS)
     n = system.n
-    Fk = _fourier(force, n, T, nh)
+    Fk = _fourier(force, n, T, nh, breakpoints)
     w0 = 2 * np.pi / T
-    Xk = np.empty((n, nh), complex)
-    for k in range(nh):   # harmonic_response takes one F per call: solve each harmonic
-        Xk[:, k] = harmonic_response(system, Fk[:, k + 1], w0 * (k + 1))
+    h = np.arange(1, nh + 1)
+    Xk = _harmonic(system, Fk[:, 1:], w0 * h,
+                   lambda k, W: f"harmonic {k + 1} (frequency {k + 1} x 2 pi / period = {W!r} rad/s)")
     b = _modal_basis(system)
     q0 = b.X.T @ Fk[:, 0].real
     scale = max(float(np.max(np.abs(Fk))), np.finfo(float).tiny) * float(np.max(np.abs(b.X)))
@@ -291,7 +445,7 @@ def periodic_response(system: System, t, force, *, period: float, n_harmonics: i
                              f"(rigid-mode force {q0[b.rigid]})")
     el = ~b.rigid
     X0 = b.X[:, el] @ (q0[el] / b.omega[el] ** 2)
-    ph = np.exp(1j * w0 * np.outer(np.arange(1, nh + 1), t))
+    ph = np.exp(1j * w0 * np.outer(h, t))
     x = X0[:, None] + (Xk @ ph).real
-    v = ((Xk * (1j * w0 * np.arange(1, nh + 1))) @ ph).real
+    v = ((Xk * (1j * w0 * h)) @ ph).real
     return _response(t, x, v, system, f"fourier ({nh} harmonics)")
