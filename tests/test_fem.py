@@ -8,7 +8,7 @@ import pytest
 import vibkit as vk
 from vibkit import fem
 from vibkit import mstmm as tm
-from vibkit.errors import DefinitenessError, ModelError, OptionError, ParameterError
+from vibkit.errors import ModelError, OptionError, ParameterError
 
 #: Cantilever beta_n L (roots of 1 + cos x cosh x = 0), textbook values to 7 digits.
 BL = np.array([1.875104, 4.694091, 7.854757, 10.995541])
@@ -168,7 +168,101 @@ def test_bad_input():
         fem.from_chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0)])
     with pytest.raises(ParameterError, match="tip_inertia needs tip_mass > 0"):
         fem.beam(1.0, 1.0, 1.0, 4, tip_inertia=1.0)
-    # a massless point between two springs: the FE model has no System (M singular)
-    model = fem.from_chain(tm.Chain([tm.Spring(k=1.0), tm.Spring(k=2.0), tm.LumpedMass(m=1.0)]))
-    with pytest.raises(DefinitenessError, match="M must be positive definite"):
-        model.system
+    # a damper on a massless point: first order, no M x'' + C x' + K x model
+    with pytest.raises(ModelError, match="a damper acts on the massless DOF.*X@p1"):
+        fem.from_chain(tm.Chain([tm.Spring(k=1.0, c=0.5), tm.Spring(k=2.0), tm.LumpedMass(m=1.0)]))
+    # a massless rotation that can turn without strain (between two rotational springs at a
+    # free end, no rotary inertia anywhere on it): a massless mechanism
+    with pytest.raises(ModelError, match="can move without strain"):
+        fem.from_chain(tm.Chain([tm.RotationalSpring(k=1.0), tm.RotationalSpring(k=2.0),
+                                 tm.LumpedMass(m=1.0)], left="free", right="free"))
+
+
+def test_massless_point_between_springs_is_condensed():
+    # Reference: springs in series, k_eff = k1 k2 / (k1 + k2) = 2/3 (exact); the massless
+    # middle point moves as X1 = X2 k2 / (k1 + k2) (static condensation is exact there), and a
+    # force on it is shared: X2 = F / k... checked against the MSTMM static response; rel 1e-15.
+    c = tm.Chain([tm.Spring(k=1.0), tm.Spring(k=2.0), tm.LumpedMass(m=1.0)])
+    model = fem.from_chain(c)
+    assert model.dofs == ("X@p2",) and model.condensed == ("X@p1",)
+    np.testing.assert_allclose(model.K, [[2.0 / 3.0]], rtol=1e-15)
+    np.testing.assert_array_equal(model.M, [[1.0]])
+    np.testing.assert_allclose(model.T[model.point_rows[1, 0]], [2.0 / 3.0], rtol=1e-15)
+    assert vk.modes(model.system).omega[0] == pytest.approx(np.sqrt(2.0 / 3.0), rel=1e-15)
+    for loads in ([tm.PointLoad(at=1, F=3.0)], [tm.PointLoad(at=3, F=3.0)],
+                  [tm.PointLoad(at=1, F=3.0), tm.PointLoad(at=2, F=-1.0)]):
+        ref = tm.static_response(c, loads=loads).X
+        got = model.point_displacements(model.static(loads), loads)[:, 0]
+        np.testing.assert_allclose(got, ref, rtol=1e-14, atol=1e-15 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("p", [-30, -8, 0, 8, 30])
+def test_condensation_is_scale_free_and_keeps_soft_springs_in_series(p):
+    # Reference: springs in series k_eff = k1 k2 / (k1 + k2) (exact), with stiffness ratios
+    # up to 1e40 and every stiffness times 10^p: the star-mesh elimination forms k1 k2 /
+    # (k1 + k2) without cancellation (the plain Schur complement k2 - k2^2 / (k1 + k2) gave 0
+    # for k1 = 1e-20, k2 = 1e20); rel 4 eps.  The mechanism test (a massless rotation between
+    # rotational springs at free ends) and the condensed DOFs do not depend on p.
+    f = 10.0**p
+    for k1, k2 in ((1.0, 2.0), (1e-20, 1e20), (1e20, 1e-20), (3.0, 1e12)):
+        model = fem.from_chain(tm.Chain([tm.Spring(k=k1 * f), tm.Spring(k=k2 * f), tm.LumpedMass(m=1.0)]))
+        assert model.condensed == ("X@p1",)
+        assert model.K[0, 0] == pytest.approx(k1 * k2 / (k1 + k2) * f, rel=4 * np.finfo(float).eps)
+    with pytest.raises(ModelError, match="can move without strain"):
+        fem.from_chain(tm.Chain([tm.RotationalSpring(k=f), tm.RotationalSpring(k=1e-10 * f),
+                                 tm.LumpedMass(m=1.0)], left="free", right="free"))
+    with pytest.raises(ModelError, match=r"Theta@p0, Y@p3 can move without strain"):
+        # a point mass on a massless rigid bar (J = 0, mass at the input) whose far end holds a
+        # spring to nothing: the bar turns freely
+        fem.from_chain(tm.Chain([tm.GroundSpring(k=3.0 * f), tm.RigidBody(m=1.0, J=0.0, L=2.0, a=0.0),
+                                 tm.Spring(k=5.0 * f)], left="free", right="free"))
+    model = fem.from_chain(_beam_spring_mass_scaled(f))
+    assert model.condensed == ("Theta@p2",)
+
+
+def _beam_spring_mass_scaled(f):
+    return tm.Chain([tm.Beam(EI=f, rhoA=1.0, L=1.0), tm.RotationalSpring(k=5.0 * f), tm.LumpedMass(m=0.5)])
+
+
+def _beam_spring_mass(J=0.0):
+    """Beam - RotationalSpring - LumpedMass(J): with J = 0 the rotation behind the spring is
+    massless (the FE model refused it as 'M[16,16]=0.0' before it was condensed)."""
+    return tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0), tm.RotationalSpring(k=5.0),
+                     tm.LumpedMass(m=0.5, J=J)])
+
+
+def test_beam_rotational_spring_lumped_mass_frequencies_converge_to_mstmm():
+    # Reference: tm.modes of the same chain (exact transfer matrices, roots to rounding).
+    # Consistent-mass Hermite FEM with the massless rotation condensed (exact for it) is a
+    # Rayleigh-Ritz upper bound converging like h^4: the error ratio per halving of h is
+    # ~16 (measured 15.0 .. 16.1 for modes 1-5 from 8 to 16 elements, 15.4 .. 16.0 from 16 to
+    # 32; accepted 12 .. 20; mode 1 at 32 elements, 9e-10, is left out of the second ratio as
+    # it nears the eps * lambda_max / lambda_1 rounding of the FE eigenvalues).  At 32
+    # elements the five modes are within 1e-4 (measured 2.1e-5 for mode 5, as h^4 predicts).
+    c = _beam_spring_mass()
+    exact = np.asarray(tm.modes(c, n=5).omega)
+    errs = {}
+    for n in (8, 16, 32):
+        model = fem.from_chain(c, elements_per_member=n)
+        assert model.condensed == ("Theta@p2",) and "Theta@p2" not in model.dofs
+        errs[n] = vk.modes(model.system).omega[:5] / exact - 1
+        assert np.all(errs[n] > 0)
+    for coarse, fine in ((errs[8], errs[16]), (errs[16][1:], errs[32][1:])):
+        ratio = coarse[:fine.size] / fine
+        assert np.all((ratio > 12) & (ratio < 20)), ratio
+    assert np.all(errs[32] < 1e-4), errs[32]
+    # with rotary inertia the rotation keeps its DOF, and nothing is condensed
+    assert fem.from_chain(_beam_spring_mass(J=0.01)).condensed == ()
+
+
+def test_condensed_rotation_statics_with_a_moment_on_it():
+    # Reference: MSTMM static response (exact); a tip moment acts on the condensed rotation:
+    # its static share K_ss^-1 f_s is added by point_displacements(u, loads); Hermite FEM is
+    # nodally exact in statics; rel 1e-12 of the largest value.
+    c = _beam_spring_mass()
+    loads = [tm.PointLoad(at=2, F=0.3, M=0.7), tm.UniformLoad(element=0, q=-1.0)]
+    s = tm.static_response(c, loads=loads)
+    model = fem.from_chain(c, elements_per_member=4)
+    pd = model.point_displacements(model.static(loads), loads)
+    np.testing.assert_allclose(pd, s.states[:, :2], rtol=0, atol=1e-12 * np.abs(s.states[:, :2]).max())
+    assert s.Theta[2] != s.Theta[1]                   # the spring kinks the rotation

@@ -224,5 +224,5 @@ def test_transient_rejects_bad_input():
         tm.transient_response(SDOF, t, initial=[1.0, 2.0])
     with pytest.raises(ParameterError, match="n_modes"):
         tm.transient_response(SDOF, t, n_modes=0)
-    with pytest.raises(ParameterError, match="must be real"):
+    with pytest.raises(ParameterError, match=r"needs real load amplitudes; loads\[0\].F = \(1\+2j\) is complex"):
         tm.transient_response(SDOF, t, loads=[tm.PointLoad(at=1, F=1.0 + 2.0j)])

@@ -114,6 +114,12 @@ class FEModel:
     x_all : ndarray, shape (n_all,)
         Axial position of the node of every full DOF [m].
     chain : Chain
+    condensed : tuple of str
+        Names of the massless DOFs that were condensed out (static condensation, exact for
+        DOFs without mass): e.g. the rotation at a LumpedMass with ``J = 0`` behind a
+        RotationalSpring, or a point between two springs.  Their motion follows the masters,
+        ``u_all = T u``, plus the static share of loads that act on them
+        (:meth:`point_displacements` with ``loads=``).
     """
 
     K: np.ndarray
@@ -125,15 +131,26 @@ class FEModel:
     x_all: np.ndarray
     chain: object
     _uniform: tuple
+    condensed: tuple = ()
+    _static: tuple | None = None
 
     @property
     def system(self) -> System:
-        """The classic :class:`vibkit.System` (M must be positive definite)."""
+        """The classic :class:`vibkit.System` of the reduced DOFs.
+
+        Massless DOFs are condensed out (:attr:`condensed`), so M is positive definite unless
+        a mass is rank-deficient on its own (a RigidBody with ``J = 0`` whose centre of mass is
+        off its input point and nothing else massive there), which System refuses.
+        """
         C = self.C if np.any(self.C) else None
         return System(self.M, self.K, C, dofs=self.dofs)
 
     def load_vector(self, loads) -> np.ndarray:
         """Consistent load vector in the reduced DOFs for MSTMM PointLoad/UniformLoad."""
+        return self.T.T @ self._full_load(loads)
+
+    def _full_load(self, loads) -> np.ndarray:
+        """The consistent load on every full DOF (before constraints and condensation)."""
         from .mstmm.loads import PointLoad, check_loads
 
         loads = check_loads(self.chain, loads)
@@ -153,7 +170,7 @@ class FEModel:
                         f[rows] += ld.q * np.array([l / 2, l**2 / 12, l / 2, -l**2 / 12])
                     else:
                         f[rows] += ld.q * np.array([l / 2, l / 2])
-        return self.T.T @ f
+        return f
 
     def static(self, loads) -> np.ndarray:
         """Static displacements ``u`` (reduced DOFs) solving ``K u = f``.
@@ -170,9 +187,17 @@ class FEModel:
                                          "unrestrained; no static solution")
         return np.linalg.solve(self.K, f)
 
-    def point_displacements(self, u) -> np.ndarray:
-        """Displacements of every connection point, shape ``(n_points, d)`` (``Y, Theta`` or ``X``)."""
+    def point_displacements(self, u, loads=()) -> np.ndarray:
+        """Displacements of every connection point, shape ``(n_points, d)`` (``Y, Theta`` or ``X``).
+
+        ``loads``: the loads acting at this instant, needed only if one of them acts on a
+        condensed massless DOF (:attr:`condensed`), whose displacement then has the static share
+        ``K_ss^{-1} f_s`` besides ``T u``.
+        """
         u_all = self.T @ np.asarray(u)
+        if self._static is not None and loads:
+            A, Ts = self._static
+            u_all = u_all + A @ (Ts.T @ self._full_load(loads))
         return u_all[self.point_rows]
 
     def __repr__(self) -> str:
@@ -231,17 +256,23 @@ def from_chain(chain, *, elements_per_member=8) -> FEModel:
     -------
     FEModel
         ``.system`` (a :class:`vibkit.System`), ``.load_vector(loads)``, ``.static(loads)``,
-        ``.point_displacements(u)``.
+        ``.point_displacements(u)``, ``.condensed`` (massless DOFs condensed out).
 
     Raises
     ------
     ModelError
-        If ``chain`` is not a Chain.
+        If ``chain`` is not a Chain; if a damper acts on a massless DOF (a first-order
+        motion, with no ``M x'' + C x' + K x = f`` model), or massless DOFs can move without
+        strain (a massless mechanism).
 
     Notes
     -----
     DOFs that carry neither mass nor stiffness (the rotations of a transverse chain of
     shear springs and point masses without rotary inertia) are left out: they do not move.
+    DOFs that carry stiffness but no mass (the rotation at a LumpedMass with ``J = 0`` behind
+    a RotationalSpring, a point between two springs) are condensed out statically, which is
+    exact for massless DOFs, so ``M`` is positive definite; their names are in
+    ``.condensed``.
 
     Examples
     --------
@@ -326,27 +357,137 @@ def from_chain(chain, *, elements_per_member=8) -> FEModel:
             if comp < d:
                 a.zeros.append(p[comp])
     n_all = len(a.names)
-
-    from scipy.sparse import coo_matrix
-
-    def assemble(parts):
-        if not parts:
-            return coo_matrix((n_all, n_all)).tocsr()
-        r = np.concatenate([np.repeat(rows, len(rows)) for rows, _ in parts])
-        c = np.concatenate([np.tile(rows, len(rows)) for rows, _ in parts])
-        v = np.concatenate([np.asarray(mat, float).ravel() for _, mat in parts])
-        return coo_matrix((v, (r, c)), shape=(n_all, n_all)).tocsr()   # duplicates are summed
     Ts, masters = _constraints(n_all, a.ties, a.zeros)
-    K, M, C = ((Ts.T @ assemble(parts) @ Ts).toarray() for parts in (a.k, a.m, a.c))
+    K, M, C = ((Ts.T @ _assemble(parts, n_all) @ Ts).toarray() for parts in (a.k, a.m, a.c))
+    K, M, C = (0.5 * (A + A.T) for A in (K, M, C))
     T = Ts.toarray()
+    names = [a.names[j] for j in masters]
     # drop reduced DOFs with no mass, stiffness or damping at all (they cannot move)
     live = np.flatnonzero(np.any(K != 0, axis=1) | np.any(M != 0, axis=1) | np.any(C != 0, axis=1))
-    T = T[:, live]
+    T, names = T[:, live], [names[j] for j in live]
     K, M, C = (A[np.ix_(live, live)] for A in (K, M, C))
-    sym = [0.5 * (A + A.T) for A in (K, M, C)]
-    return FEModel(readonly(sym[0]), readonly(sym[1]), readonly(sym[2]),
-                   tuple(a.names[masters[j]] for j in live), readonly(T),
-                   readonly(np.array(pts)), readonly(np.array(a.x)), chain, tuple(uniform))
+    K, M, C, T, names, condensed, static = _condense_massless(K, M, C, T, names, a.k)
+    return FEModel(readonly(K), readonly(M), readonly(C), tuple(names), readonly(T),
+                   readonly(np.array(pts)), readonly(np.array(a.x)), chain, tuple(uniform),
+                   tuple(condensed), static)
+
+
+def _assemble(parts, n_all):
+    """Sparse sum of element matrices ``(rows, matrix)`` (duplicates summed)."""
+    from scipy.sparse import coo_matrix
+
+    if not parts:
+        return coo_matrix((n_all, n_all)).tocsr()
+    r = np.concatenate([np.repeat(rows, len(rows)) for rows, _ in parts])
+    c = np.concatenate([np.tile(rows, len(rows)) for rows, _ in parts])
+    v = np.concatenate([np.asarray(mat, float).ravel() for _, mat in parts])
+    return coo_matrix((v, (r, c)), shape=(n_all, n_all)).tocsr()
+
+
+def _rank_one_terms(parts, T, s):
+    """Split the stiffness parts that touch the massless DOFs ``s`` into rank-one terms.
+
+    Returns ``(terms, rest)``: ``terms`` a list of ``(k, v)`` with ``sum k v v^T`` their share of
+    the reduced K (``v`` over the reduced DOFs; a spring gives ``2k`` on ``(1, -1)/sqrt 2``),
+    ``rest`` the parts that do not touch ``s`` (beams, rods and springs between masses).
+    """
+    terms, rest = [], []
+    for rows, mat in parts:
+        sub = T[rows]
+        if not np.any(sub[:, s]):
+            rest.append((rows, mat))
+            continue
+        lam, U = np.linalg.eigh(np.asarray(mat, float))
+        for j in np.flatnonzero(lam > 1e-12 * lam.max()):
+            terms.append((float(lam[j]), U[:, j] @ sub))
+    return terms, rest
+
+
+def _stiffness_rank_deficit(terms, s) -> int:
+    """How many independent strain-free motions the massless DOFs ``s`` have (structural test).
+
+    ``K_ss = sum k v_s v_s^T`` is singular exactly when the vectors ``v`` restricted to the
+    massless DOFs do not span them.  The stiffness values ``k`` do not enter (only which DOFs
+    each element joins, and the geometry of the ties), so the answer is the same in any units
+    and for any spread of stiffnesses; the rank is taken from the singular values of the row-
+    and column-equilibrated vector matrix (exact zeros stay zero).
+    """
+    if not terms:
+        return s.size
+    V = np.array([v[s] for _, v in terms]).T                # (n_s, n_terms)
+    tiny = np.finfo(float).tiny
+    for _ in range(4):
+        V = V / np.abs(V).max(axis=1, keepdims=True).clip(tiny)
+        V = V / np.abs(V).max(axis=0, keepdims=True).clip(tiny)
+    sv = np.linalg.svd(V, compute_uv=False)
+    return s.size - int(np.sum(sv > max(V.shape) * 1e3 * np.finfo(float).eps * sv[0]))
+
+
+def _star_mesh(terms, s):
+    """Eliminate the DOFs ``s`` from ``sum k v v^T`` without cancellation; the remaining terms.
+
+    Eliminating one DOF ``j`` from the terms that touch it (``S = sum k_e v_e[j]^2``) leaves,
+    for every pair of them, ``(k_e k_f / S) w w^T`` with ``w = v_f[j] v_e - v_e[j] v_f`` (the
+    star-mesh transform of a spring network, in general form; Lagrange's identity makes it
+    equal to the Schur complement).  Every weight is a product of positive stiffnesses, so a
+    soft spring in series with a stiff one keeps its digits (the plain Schur complement
+    ``k_b - k_b^2 / (k_a + k_b)`` loses ``log10(k_b / k_a)`` of them).
+    """
+    for j in s:
+        touch = [(k, v) for k, v in terms if v[j] != 0]
+        terms = [(k, v) for k, v in terms if v[j] == 0]
+        S = sum(k * v[j] ** 2 for k, v in touch)
+        for a_, (ka, va) in enumerate(touch):
+            for kb, vb in touch[a_ + 1:]:
+                w = vb[j] * va - va[j] * vb
+                w[j] = 0.0
+                if np.any(w):
+                    terms.append((ka * kb / S, w))
+    return terms
+
+
+def _condense_massless(K, M, C, T, names, parts):
+    """Static (Guyan) condensation of the DOFs that carry no mass: exact for them.
+
+    A DOF is massless when its row of the assembled M is exactly zero: no mass element touches
+    it (a structural fact, not a threshold).  Its equation has no inertia,
+    ``K_ss u_s + K_sm u_m = f_s``, so ``u_s = G u_m + K_ss^{-1} f_s`` with
+    ``G = -K_ss^{-1} K_sm``: the masters keep ``M_mm``, the Schur complement
+    ``K_mm - K_ms K_ss^{-1} K_sm`` (formed by :func:`_star_mesh`, without cancellation) and
+    ``u_all = (T_m + T_s G) u_m`` (the reduced load ``T^T f`` is then exact too).  Returns the
+    reduced matrices, ``T``, the DOF names, the names of the condensed DOFs and ``(A, B)``
+    with the static share ``A (B^T f_all)`` of loads that act on condensed DOFs.
+    """
+    from scipy.linalg import cho_factor, cho_solve
+
+    s = np.flatnonzero(~np.any(M != 0, axis=1))
+    if s.size == 0:
+        return K, M, C, T, names, [], None
+    m = np.flatnonzero(np.any(M != 0, axis=1))
+    gone = [names[j] for j in s]
+    if np.any(C[s] != 0):
+        bad = [names[j] for j in s if np.any(C[j] != 0)]
+        raise ModelError(f"a damper acts on the massless DOF(s) {', '.join(bad)}: with no mass there "
+                         "the motion is first order and has no M x'' + C x' + K x = f model; give "
+                         "the point a mass (LumpedMass m, J) or move the damper")
+    terms, rest = _rank_one_terms(parts, T, s)
+    if _stiffness_rank_deficit(terms, s):
+        raise ModelError(f"the massless DOF(s) {', '.join(gone)} can move without strain: springs "
+                         "that reach no mass and no support (a massless mechanism, e.g. a free "
+                         "rotation between rotational springs); give a point rotary inertia "
+                         "(LumpedMass J) or restrain it")
+    factor = cho_factor(K[np.ix_(s, s)])
+    G = -cho_solve(factor, K[np.ix_(s, m)])
+    Ts = T[:, s]
+    A = Ts @ cho_solve(factor, np.eye(s.size))
+    n_all = T.shape[0]
+    Kr = T[:, m].T @ (_assemble(rest, n_all) @ T[:, m])
+    for k, v in _star_mesh(terms, s):
+        vm = v[m]
+        Kr = Kr + k * np.outer(vm, vm)
+    Kr = 0.5 * (Kr + Kr.T)
+    return (Kr, M[np.ix_(m, m)], C[np.ix_(m, m)], T[:, m] + Ts @ G, [names[j] for j in m], gone,
+            (A, Ts))
 
 
 def _constraints(n_all, ties, zeros):

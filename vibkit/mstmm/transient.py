@@ -10,9 +10,13 @@ dynamics equations decouple into ``q_k'' + c_k q_k' + omega_k^2 q_k = f_k(t)``, 
 * the response ``u(x, t) = sum_k V^k(x) q_k(t)`` (states too: ``M``, ``Q`` are superposed
   the same way).
 
-Each modal equation is advanced *exactly* between samples for a load that is linear between
-samples (first-order hold: the matrix exponential of the augmented state matrix), so the
-only errors are modal truncation and the piecewise-linear load.
+Each modal equation is advanced *exactly* from output time to output time
+(:mod:`vibkit.mstmm.modal_integration`): loads given as numbers (constant from ``t[0]``) by
+the matrix exponential of the augmented state matrix; loads given as callables ``f(t)`` are
+functions of continuous time, entered through the Duhamel integral with each mode's exact
+impulse response and the load integrated by adaptive Gauss-Kronrod quadrature between the
+output times (a pulse that is zero at every output time still acts).  The only errors are
+modal truncation and the quadrature (relative ``~1e-12``).
 
 Damping (the chapter's four treatments), ``damping=``:
 
@@ -55,11 +59,13 @@ from numbers import Real
 
 import numpy as np
 
-from .._checks import option, positive_int, readonly, time_grid
-from ..errors import ModelError, OptionError, ParameterError, ShapeError
+from .._checks import finite_array, option, positive_int, readonly, time_grid
+from ..errors import ModelError, NotFiniteError, OptionError, ParameterError, ShapeError
 from .augmented import N_GAUSS, _layout, _mass_rows
 from .count import _check_chain
-from .elements import GroundSpring, RotationalSpring, Spring
+from .elements import (Beam, Disk, GroundSpring, LumpedMass, RigidBody, Rod, RotationalSpring, Shaft,
+                       Spring)
+from .modal_integration import duhamel_increments, integrate
 
 __all__ = ["DAMPING_KINDS", "TransientResponse", "transient_response"]
 
@@ -215,11 +221,25 @@ def _field_member(field, j, x, name):
             return np.zeros_like(x)
         if not callable(f):
             raise ParameterError(f"{name}[{j}] must be a callable of x for a member; got {f!r}")
-        y = np.asarray(f(x), dtype=float)
+        try:
+            raw = f(x)
+        except Exception as exc:  # noqa: BLE001 - re-raised with the argument named
+            raise ParameterError(f"{name}[{j}](x) raised {type(exc).__name__}: {exc} (it is called "
+                                 f"with an array of positions x [m] inside element {j})") from exc
+        y = np.asarray(raw)
+        if y.dtype.kind == "c":
+            raise ParameterError(f"{name}[{j}](x) must return real displacements; got complex values")
+        if y.dtype.kind not in "iuf":
+            raise ShapeError(f"{name}[{j}](x) must return real numbers; got {raw!r}")
         if y.shape != x.shape:
+            if y.ndim != 0:
+                raise ShapeError(f"{name}[{j}](x) must return one displacement per position: shape "
+                                 f"{x.shape} for x of shape {x.shape} (or one number); got shape "
+                                 f"{y.shape}")
             y = np.broadcast_to(y, x.shape)
+        y = y.astype(float)
         if not np.all(np.isfinite(y)):
-            raise ParameterError(f"{name}[{j}](x) must be finite")
+            raise NotFiniteError(f"{name}[{j}](x) must be finite")
         return y
     return np.asarray(field.at(j, x))[0].real
 
@@ -229,17 +249,29 @@ def _field_point(field, chain, j, nc, name):
         f = field.get(j)
         if f is None:
             return np.zeros(nc)
-        arr = np.atleast_1d(np.asarray(f, dtype=float))
+        what = "Y, Theta" if nc == 2 else chain.state_names[0]
+        raw = np.asarray(f) if not callable(f) else None
+        if raw is None or raw.dtype.kind not in "iufc":
+            raise ShapeError(f"{name}[{j}] must hold the {nc} coordinate(s) [{what}] of element {j} "
+                             f"({type(chain.elements[j]).__name__}) as numbers; got {f!r}")
+        if raw.dtype.kind == "c":
+            raise ParameterError(f"{name}[{j}] must be real coordinates; got {f!r}")
+        arr = np.atleast_1d(raw.astype(float))
         if arr.size == 1 and nc == 2:
             arr = np.array([arr[0], 0.0])
-        if arr.shape != (nc,) or not np.all(np.isfinite(arr)):
-            raise ShapeError(f"{name}[{j}] must hold {nc} finite coordinate(s) of element {j} "
+        if arr.shape != (nc,):
+            raise ShapeError(f"{name}[{j}] must hold {nc} coordinate(s) [{what}] of element {j} "
                              f"({type(chain.elements[j]).__name__}); got {f!r}")
+        if not np.all(np.isfinite(arr)):
+            raise NotFiniteError(f"{name}[{j}] must be finite; got {f!r}")
         return arr
     pts = getattr(field, "points", None)
     if pts is None:
         pts = field.states
     return np.asarray(pts)[j, :nc].real
+
+
+_BODIES = (Beam, Rod, Shaft, LumpedMass, Disk, RigidBody)
 
 
 def _check_field(chain, field, name):
@@ -250,6 +282,12 @@ def _check_field(chain, field, name):
             if isinstance(key, bool) or not isinstance(key, (int, np.integer)) or not 0 <= key < len(chain.elements):
                 raise ParameterError(f"{name} keys must be element indices in [0, {len(chain.elements)}); "
                                      f"got {key!r}")
+            e = chain.elements[key]
+            if not isinstance(e, _BODIES):
+                raise ParameterError(
+                    f"{name}[{key}]: element {key} is a {type(e).__name__}, which has no mass and no "
+                    "coordinates of its own; give the field of the bodies (a callable of x for a "
+                    "Beam, Rod or Shaft; coordinates for a LumpedMass, Disk or RigidBody)")
         return field
     if hasattr(field, "at") and (hasattr(field, "points") or hasattr(field, "states")):
         if getattr(field, "chain", chain) is not chain:
@@ -258,95 +296,53 @@ def _check_field(chain, field, name):
         if st is not None and np.ndim(st) != 2:
             raise ParameterError(f"{name} must be a static (or single-time) state: states of shape "
                                  f"(n_points, s); got shape {np.shape(st)}")
+        if st is not None and np.iscomplexobj(st):
+            raise ParameterError(f"{name} must be a real field; got a {getattr(field, 'kind', 'complex')} "
+                                 "response of complex amplitudes (use static_response, or build the "
+                                 "field at one instant as a dict)")
         return field
     raise ParameterError(f"{name} must be None, a StateResponse (e.g. static_response), an "
                          f"AugmentedEigenvector or a dict {{element: callable(x) or coordinates}}; "
                          f"got {type(field).__name__}")
 
 
-def _load_history(chain, loads, t, vecs, lay):
-    """Generalised forces f_k at every time sample, shape (n_modes, nt)."""
-    from .loads import PointLoad, check_loads
+def _load_terms(chain, loads, vecs, lay):
+    """The generalised forces ``f_k(t) = sum P_k * amplitude(t)``: ``(constant (n,), callables)``.
 
-    loads = check_loads(chain, loads)
-    nt = t.size
-    f = np.zeros((len(vecs), nt))
+    ``callables`` is a list of ``(P, f, label)``; the constant part sums the number amplitudes
+    (real: a load in time is real; complex amplitudes are refused by name).
+    """
+    from .loads import PointLoad, amplitude_samples
+
+    const = np.zeros(len(vecs))
+    terms = []
     nc = 2 if chain.kind == "transverse" else 1
-
-    def history(v, label):
-        if callable(v):
-            out = np.array([complex(v(float(ti))) for ti in t])
-            if np.any(out.imag != 0) or not np.all(np.isfinite(out)):
-                raise ParameterError(f"{label}(t) must return finite real numbers")
-            return out.real
-        if isinstance(v, complex) and v.imag != 0:
-            raise ParameterError(f"{label} must be real for a transient response; got {v!r}")
-        return np.full(nt, float(np.real(v)))
-
     for i, ld in enumerate(loads):
         if isinstance(ld, PointLoad):
-            Yk = np.array([v.points[ld.at, 0] for v in vecs])
-            f += Yk[:, None] * history(ld.F, f"loads[{i}].F")[None, :]
+            parts = [(np.array([v.points[ld.at, 0] for v in vecs]), ld.F, f"loads[{i}].F")]
             if nc == 2 and (callable(ld.M) or ld.M != 0):
-                Tk = np.array([v.points[ld.at, 1] for v in vecs])
-                f += Tk[:, None] * history(ld.M, f"loads[{i}].M")[None, :]
+                parts.append((np.array([v.points[ld.at, 1] for v in vecs]), ld.M, f"loads[{i}].M"))
         else:
             sel = [p for p, pc in enumerate(lay.pieces) if pc[2] == ld.element]
-            ints = np.array([np.sum(lay.gw[sel] * v._samples[0][sel]) for v in vecs])
-            f += ints[:, None] * history(ld.q, f"loads[{i}].q")[None, :]
-    return f
+            parts = [(np.array([np.sum(lay.gw[sel] * v._samples[0][sel]) for v in vecs]), ld.q,
+                      f"loads[{i}].q")]
+        for P, amp, label in parts:
+            if callable(amp):
+                terms.append((P, amp, label))
+            else:
+                const += P * float(amplitude_samples(amp, 0.0, label))
+    return const, terms
 
 
-# -- exact first-order-hold integration ---------------------------------------------------
-def _foh_matrices(omega, cdamp, h):
-    """Phi, G0, G1 (shapes (..., 2, 2), (..., 2), (..., 2)) for x' = A x + [0, 1] u, u linear."""
-    from scipy.linalg import expm
-
-    omega, cdamp, h = np.broadcast_arrays(np.asarray(omega, float), np.asarray(cdamp, float),
-                                          np.asarray(h, float))
-    shp = omega.shape
-    A = np.zeros(shp + (4, 4))
-    A[..., 0, 1] = 1.0
-    A[..., 1, 0] = -omega**2
-    A[..., 1, 1] = -cdamp
-    A[..., 1, 2] = 1.0
-    A[..., 2, 3] = 1.0
-    E = expm(A * h[..., None, None])
-    return E[..., :2, :2], E[..., :2, 2], E[..., :2, 3] / h[..., None]
-
-
-def _integrate(omega, cdamp, f, t, x0, v0, Cext=None):
-    """Modal coordinates over t: exact for f linear between samples (and no external C)."""
-    n, nt = f.shape
-    q = np.zeros((n, nt))
-    qd = np.zeros((n, nt))
-    q[:, 0], qd[:, 0] = x0, v0
-    if nt == 1:
-        return q, qd
-    h = np.diff(t)
-    uniform = np.allclose(h, h[0], rtol=1e-12, atol=0)
-    if uniform:
-        Phi, G0, G1 = _foh_matrices(omega, cdamp, h[0])
-    else:
-        Phi, G0, G1 = _foh_matrices(omega[:, None], cdamp[:, None], h[None, :])
-    for i in range(nt - 1):
-        u0, u1 = f[:, i], f[:, i + 1]
-        if Cext is not None:
-            fd = Cext @ qd[:, i]
-            u0, u1 = u0 - fd, u1 - fd
-        if uniform:
-            P, g0, g1 = Phi, G0, G1
-        else:
-            P, g0, g1 = Phi[:, i], G0[:, i], G1[:, i]
-        x = np.stack([q[:, i], qd[:, i]], -1)
-        # x_{i+1} = Phi x_i + g0 u_i + g1 (u_{i+1} - u_i)
-        nxt = np.einsum("kij,kj->ki", P, x) + g0 * u0[:, None] + g1 * (u1 - u0)[:, None]
-        q[:, i + 1], qd[:, i + 1] = nxt[:, 0], nxt[:, 1]
-    return q, qd
+def _breakpoints(breakpoints, t):
+    b = finite_array("breakpoints", breakpoints)
+    if b.ndim > 1:
+        raise ShapeError(f"breakpoints must be a 1-D sequence of times [s]; got shape {b.shape}")
+    return np.unique(np.atleast_1d(b))
 
 
 def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=None,
-                       n_modes: int = 20, damping=None) -> TransientResponse:
+                       n_modes: int = 20, damping=None, breakpoints=()) -> TransientResponse:
     """Transient response of a chain by modal superposition of augmented eigenvectors.
 
     Parameters
@@ -362,13 +358,19 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
         Shaft) and the coordinates (``[Y, Theta]`` or ``[X]``) for lumped masses, disks and
         rigid bodies.  Default: at rest.
     loads : sequence of PointLoad / UniformLoad, optional
-        Amplitudes are numbers (constant from ``t[0]``) or callables ``f(t)`` [N, N m, N/m].
+        Amplitudes are real numbers (constant from ``t[0]``) or callables ``f(t)`` [N, N m,
+        N/m] returning one real number for a float ``t``; a callable is a function of
+        continuous time, evaluated between the output times too.
     n_modes : int
         Number of lowest modes superposed (rigid-body modes included).
     damping : None, str or dict
         See the module docstring: None, ``"diagonal"``, ``"external"``,
         ``{"kind": "rayleigh", "alpha": a, "beta": b}`` (both required),
         ``{"kind": "modal", "zeta": z}`` (``z`` a ratio such as 0.05, not a percentage).
+    breakpoints : sequence of float, optional
+        Times [s] where a callable load jumps or a short pulse starts or ends.  The load is
+        evaluated at least every 1/75 of the shortest modal period (15 Gauss-Kronrod nodes
+        per segment of 1/8 period), so only features shorter than that need them.
 
     Returns
     -------
@@ -381,13 +383,18 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
     TimeGridError
         ``t`` not 1-D strictly increasing.
     OptionError, ParameterError
-        Unknown damping kind or keys, negative ratios, bad fields, loads or ``n_modes``.
+        Unknown damping kind or keys, negative ratios, bad fields, loads or ``n_modes``; a
+        complex load amplitude; a field key naming an element without mass (a spring); a
+        callable load or field that raises (re-raised as ParameterError naming it).
+    ShapeError, NotFiniteError
+        A callable load returning an array, text or NaN; a field of the wrong shape.
 
     Notes
     -----
     ``q_k'' + c_k q_k' + omega_k^2 q_k = <f(t), V^k>``, ``q_k(t_0) = <M u_0, V^k>``,
-    ``q_k'(t_0) = <M v_0, V^k>`` (unit modal mass), advanced with the exact first-order-hold
-    transition ``expm`` of ``[[0, 1, 0, 0], [-omega^2, -c, 1, 0], [0, 0, 0, 1], [0, 0, 0, 0]] h``.
+    ``q_k'(t_0) = <M v_0, V^k>`` (unit modal mass), advanced with the exact transition
+    ``expm`` of ``[[0, 1, 0, 0], [-omega^2, -c, 1, 0], [0, 0, 0, 1], [0, 0, 0, 0]] h``; a
+    callable load adds ``int [g, g'](t_{i+1} - tau) f_k(tau) dtau`` over each interval.
 
     Examples
     --------
@@ -406,13 +413,18 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
     kind, par = _damping_spec(damping)
     initial = _check_field(chain, initial, "initial")
     initial_velocity = _check_field(chain, initial_velocity, "initial_velocity")
-    from .loads import check_loads
+    from .loads import check_loads, real_amplitudes
 
     loads = check_loads(chain, loads)
-    try:
-        am = _modes(chain, n=n_modes)
-    except ParameterError:
-        am = _modes(chain)                 # a lumped chain with fewer modes than n_modes
+    real_amplitudes(loads, "transient_response")
+    bps = _breakpoints(breakpoints, t)
+    if any(isinstance(e, (Beam, Rod, Shaft)) for e in chain.elements):
+        am = _modes(chain, n=n_modes)      # infinitely many modes: n_modes is always available
+    else:
+        try:
+            am = _modes(chain, n=n_modes)
+        except ParameterError:
+            am = _modes(chain)             # a lumped chain with fewer modes than n_modes: all
     if kind == "modal" and par["zeta"].size not in (1, len(am)):
         raise ParameterError(f"damping['zeta'] must have 1 entry (for all modes) or {len(am)} "
                              f"(one ratio per superposed mode, n_modes={n_modes}); got "
@@ -425,7 +437,8 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
     x0 = np.zeros(len(vecs)) if initial is None else Xm.T @ (W * _field_rows(chain, lay, initial, "initial"))
     v0 = np.zeros(len(vecs)) if initial_velocity is None else \
         Xm.T @ (W * _field_rows(chain, lay, initial_velocity, "initial_velocity"))
-    f = _load_history(chain, loads, t, vecs, lay) if loads else np.zeros((len(vecs), t.size))
+    const, terms = _load_terms(chain, loads, vecs, lay)
+    f = np.repeat(const[:, None], t.size, 1)
     cdamp = np.zeros(len(vecs))
     Cext = None
     if kind == "diagonal":
@@ -436,7 +449,8 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
         cdamp = 2 * np.broadcast_to(par["zeta"], omega.shape) * omega
     elif kind == "external":
         Cext = _modal_damping_matrix(vecs)
-    q, qd = _integrate(omega, cdamp, f, t, x0, v0, Cext)
+    inc = duhamel_increments(omega, cdamp, terms, t, bps) if terms else None
+    q, qd = integrate(omega, cdamp, f, t, x0, v0, Cext, inc)
     Pk = np.stack([v.points for v in vecs], -1)                  # (n_points, s, n)
     states = Pk @ q
     return TransientResponse(chain, readonly(t), am, readonly(q), readonly(qd), kind,
