@@ -29,6 +29,7 @@ import argparse
 import concurrent.futures
 import difflib
 import os
+import re
 import sys
 import time
 from pathlib import Path
@@ -37,6 +38,7 @@ ROOT = Path(__file__).resolve().parents[1]
 FOLDERS = ("notebooks", "exercises")
 #: seconds one cell may run (the slowest cell takes a few seconds on a laptop)
 CELL_TIMEOUT = 600
+ANSI = re.compile(r"\x1b\[[0-9;]*m")
 #: output fields that are not text the reader sees, or that differ on every run
 NOT_TEXT = ("image/png", "image/jpeg", "application/vnd.jupyter.widget-view+json")
 
@@ -90,7 +92,9 @@ def text_outputs(cell) -> list[str]:
         if out["output_type"] == "stream":
             texts.append(f"[{out['name']}]\n{out['text']}")
         elif out["output_type"] == "error":
-            texts.append(f"[error] {out['ename']}: {out['evalue']}")
+            marked = [ln for tb in out.get("traceback", []) for ln in ANSI.sub("", tb).splitlines()
+                      if ln.lstrip().startswith("---->")]
+            texts.append(f"[error] {out['ename']}: {out['evalue']}" + (f"\n{marked[-1]}" if marked else ""))
         else:
             data = out.get("data", {})
             widget = "application/vnd.jupyter.widget-view+json" in data
@@ -102,8 +106,9 @@ def text_outputs(cell) -> list[str]:
     return texts
 
 
-def execute(path: Path):
-    """Execute one notebook in a fresh kernel; return (notebook, seconds).  Raises on a failed cell."""
+def execute(path: Path, *, kernel_args: tuple[str, ...] = (), allow_errors: bool = False):
+    """Execute one notebook in a fresh kernel; return (notebook, seconds).  Raises on a failed
+    cell unless ``allow_errors``; ``kernel_args`` are extra IPython kernel options."""
     import nbformat
     from nbclient import NotebookClient
 
@@ -114,10 +119,10 @@ def execute(path: Path):
     env_backend = os.environ.pop("MPLBACKEND", None)
     t0 = time.perf_counter()
     try:
-        client = NotebookClient(nb, km=_kernel_manager(), timeout=CELL_TIMEOUT, allow_errors=False,
+        client = NotebookClient(nb, km=_kernel_manager(), timeout=CELL_TIMEOUT, allow_errors=allow_errors,
                                 record_timing=False, store_widget_state=False,
                                 # the kernel's own log (a TCP-transport warning) is not ours
-                                extra_arguments=["--IPKernelApp.log_level=ERROR"],
+                                extra_arguments=["--IPKernelApp.log_level=ERROR", *kernel_args],
                                 resources={"metadata": {"path": str(path.parent)}})
         client.execute()
     finally:

@@ -45,6 +45,8 @@ _LAZY = {
     "rayleigh_coefficients": "damping",
     "RayleighCoefficients": "damping",
     "proportionality_residual": "damping",
+    # _format.py: a rounding-limited number as digits above its noise or as a bound
+    "format_bound": "_format",
 }
 _SUBMODULES = ("models", "symbolic", "mstmm", "fem", "plotting", "widgets", "exercises",
                "errors", "response", "steady_state", "damping", "builders", "modal", "system")
