@@ -23,10 +23,19 @@ vanish at every node; a member pole makes ``s`` drop by one exactly when ``J_0``
 Because only *signs* of pivots are used, the result is an integer that needs no tolerance:
 rounding can only move a count jump by the rounding error of the frequency itself.
 
-For ``omega > 0`` the count is never below the number of rigid-body modes (the null space of
-the static stiffness, found once from the pivots of ``K(0)`` relative to its diagonal): at
-trial frequencies so small that ``omega^2 m`` is below the rounding of the stiffness, their
-eigenvalues ``-omega^2 m`` cannot be resolved and are added explicitly.
+Rigid-body modes are decided by structure (:mod:`vibkit.mstmm.rigid`), never by a small
+number.  The *free* motions of the chain (rigid motions allowed by its boundaries and
+supports, ``Y = a + b x``) are deflated exactly: in the congruent basis ``[e_d (d not in P),
+R]`` (``R`` the free motions, ``P`` as many DOFs fixing them) the dynamic stiffness is the
+banded ``K`` with the DOFs ``P`` removed, bordered by ``K R`` and ``R^T K R``, and ``K R`` is
+computed element by element from exact expressions (members moved rigidly store no strain
+energy: their end forces are the series of :mod:`~vibkit.mstmm.dynamic_stiffness`, exactly
+zero at rest; masses give ``-omega^2 M R``; ground springs ``k Y``).  So the rigid block is
+``-omega^2 M_R + O(omega^4)`` at every ``omega > 0`` and a ground spring of any stiffness
+acts exactly: the count is ``n_rigid`` at ``omega -> 0+`` without any threshold.  That is
+checked once per model (:meth:`DynamicModel.check_rest`): every other pivot of ``K(0)`` must
+be positive above its rounding level, else a :class:`~vibkit.errors.ModelError` says the
+stiffnesses span more than double precision resolves.
 
 Nodes and degrees of freedom (DOFs) follow the chain: each connection point has the
 displacements of its state (``Y, Theta`` transverse, one component otherwise).  Springs share
@@ -49,83 +58,27 @@ array([0, 1, 1, 2])
 
 from __future__ import annotations
 
-from math import factorial
+from fractions import Fraction
 
 import numpy as np
 
-from .elements import (
-    Beam,
-    Disk,
-    GroundSpring,
-    LumpedMass,
-    RigidBody,
-    Rod,
-    RotationalSpring,
-    Shaft,
-    Spring,
-    Support,
-    frequencies,
-)
+from ..errors import ModelError, ParameterError
+from .dynamic_stiffness import beam_rigid_forces, beam_stiffness_entries, wave_rigid_force
+from .elements import Beam, Disk, GroundSpring, LumpedMass, RigidBody, Rod, RotationalSpring, Shaft, Spring, Support, frequencies
+from .rigid import exact_rank, positions, rigid_motions
 
-__all__ = ["LAMBDA_CAP", "RIGID_RTOL", "DynamicModel", "count_below"]
+__all__ = ["LAMBDA_CAP", "MAX_PIECE_LAMBDA", "REST_PIVOT_RTOL", "DynamicModel", "count_below"]
 
 #: Largest frequency parameter (beta l or kappa l) of an internal piece at the design frequency.
 LAMBDA_CAP = 3.0
-#: A pivot of K(0) smaller than this times its original diagonal entry marks a rigid-body mode.
-RIGID_RTOL = 1e-9
-_SERIES_MAX = 2.0
-_NT = 12
+#: Largest frequency parameter of a member piece at which the count is evaluated: 2^40
+#: (its rounding, 2^40 eps ~ 2e-4, stays far below pi).
+MAX_PIECE_LAMBDA = 2.0**40
+#: A pivot of K(0) (rigid motions deflated) is certainly positive when it exceeds this times
+#: (bandwidth + 1) times its diagonal entry: the rounding bound of a banded L D L^T of a positive
+#: definite matrix is 2 (b + 1) eps K_ii; 8x margin.
+REST_PIVOT_RTOL = 16 * np.finfo(float).eps
 _BOUNDARY_ZERO = {"clamped": (0, 1), "pinned": (0,), "sliding": (1,), "free": ()}
-
-
-def _alt(mu, j):
-    """c_j = sum_k (-4)^k mu^k / (4k + j)!  (mu = lambda^4), Horner."""
-    out = np.full(mu.shape, (-4.0) ** (_NT - 1) / factorial(4 * (_NT - 1) + j))
-    for k in range(_NT - 2, -1, -1):
-        out = out * mu + (-4.0) ** k / factorial(4 * k + j)
-    return out
-
-
-def _pos(mu, j):
-    """s_j = sum_k mu^k / (4k + j)!."""
-    out = np.full(mu.shape, 1.0 / factorial(4 * (_NT - 1) + j))
-    for k in range(_NT - 2, -1, -1):
-        out = out * mu + 1.0 / factorial(4 * k + j)
-    return out
-
-
-def beam_stiffness_entries(lam):
-    """Dimensionless dynamic-stiffness functions of a beam member, stable for every lambda.
-
-    Returns ``(k11, k12, k13, k14, k22, k24, d)`` with the member matrix (DOFs
-    ``[Y_I, Theta_I, Y_O, Theta_O]``, forces on the member ``[Q_I, -M_I, -Q_O, M_O]``)::
-
-        K = [[ k11/l^3,  k12/l^2,  k13/l^3,  k14/l^2],
-             [ k12/l^2,  k22/l,   -k14/l^2,  k24/l  ],
-             [ k13/l^3, -k14/l^2,  k11/l^3, -k12/l^2],
-             [ k14/l^2,  k24/l,   -k12/l^2,  k22/l  ]] * EI
-
-    (``12, 6, -12, 6, 4, 2`` at ``lambda = 0``) and ``d`` of the sign of
-    ``1 - cosh(lambda) cos(lambda)``.  Power series below ``lambda = 2``; beyond, every
-    closed form is divided by ``cosh(lambda)`` so nothing overflows.
-    """
-    lam = np.asarray(lam, dtype=float)
-    small = lam <= _SERIES_MAX
-    mu = np.where(small, lam, 0.0) ** 4
-    c4 = _alt(mu, 4)
-    out_s = (_alt(mu, 1) / (2 * c4), _alt(mu, 2) / (2 * c4), -_pos(mu, 1) / (2 * c4),
-             _pos(mu, 2) / (2 * c4), _alt(mu, 3) / c4, _pos(mu, 3) / (2 * c4), c4)
-    if np.all(small):
-        return out_s
-    L = np.where(small, 3.0, lam)
-    c, s, th = np.cos(L), np.sin(L), np.tanh(L)
-    e = np.exp(-L)
-    sech = 2 * e / (1 + e * e)
-    D = sech - c
-    L2, L3 = L * L, L * L * L
-    out_l = (L3 * (c * th + s) / D, L2 * s * th / D, -L3 * (s * sech + th) / D,
-             L2 * (1 - c * sech) / D, L * (s - c * th) / D, L * (th - s * sech) / D, D)
-    return tuple(np.where(small, a, b) for a, b in zip(out_s, out_l))
 
 
 class DynamicModel:
@@ -138,30 +91,38 @@ class DynamicModel:
         Beams, rods and shafts are split so that every piece has ``beta l`` (or
         ``kappa l``) at most :data:`LAMBDA_CAP` at this frequency [rad/s].  ``0`` keeps one
         piece per member.
+
+    Raises
+    ------
+    ModelError
+        A rigid motion without inertia (:func:`~vibkit.mstmm.rigid.rigid_motions`), or a
+        static stiffness whose positive definiteness (rigid motions removed) double precision
+        cannot confirm (:meth:`check_rest`).
     """
 
     def __init__(self, chain, omega_design: float = 0.0):
         self.chain = chain
         self.kind = chain.kind
-        self.nc = 2 if chain.kind == "transverse" else 1
-        nc = self.nc
-        exprs = []                     # per node, per component: {dof: coef}
+        self.nc = nc = 2 if chain.kind == "transverse" else 1
+        self.motions = rigid_motions(chain)
+        exprs = []                     # per node, per component: {dof: Fraction coefficient}
         self.point_node = []
-        self.node_x = []               # axial position of each node
+        node_X = []                    # exact axial position of each node
+        origin = []                    # (node, component) at which each fresh DOF was created
         self.pieces = []               # (element index, node_a, node_b, x0, length)
-        springs, grounds, masses = [], [], []   # (comp, na, nb, k) / (node, comp, k) / (node, 2x2 or 1x1)
+        springs, grounds, masses = [], [], []   # (comp, na, nb, k) / (node, comp, k) / (node, M)
         supports = []
-        fresh = [0]
+        one = Fraction(1)
 
-        def new_node(x):
-            exprs.append([{fresh[0] + c: 1.0} for c in range(nc)])
-            fresh[0] += nc
-            self.node_x.append(x)
+        def new_node(X):
+            exprs.append([{len(origin) + c: one} for c in range(nc)])
+            origin.extend((len(exprs) - 1, c) for c in range(nc))
+            node_X.append(X)
             return len(exprs) - 1
 
+        X_pts = positions(chain)
         x_pts = chain.point_positions()
-        node = new_node(0.0)
-        self.point_node.append(node)
+        self.point_node.append(new_node(X_pts[0]))
         els = chain.elements
         j = 0
         while j < len(els):
@@ -178,7 +139,7 @@ class DynamicModel:
                 ell = L_run / nsub
                 prev = a
                 for p in range(nsub):
-                    nxt = new_node(x_pts[j] + (p + 1) * ell)
+                    nxt = new_node(X_pts[j] + (X_pts[run] - X_pts[j]) * (p + 1) / nsub)
                     self.pieces.append((j, prev, nxt, p * ell, ell))
                     prev = nxt
                 self.point_node.extend([None] * (run - j - 1) + [prev])
@@ -186,18 +147,18 @@ class DynamicModel:
                 continue
             elif isinstance(e, (Spring, RotationalSpring)):
                 comp = 1 if (isinstance(e, RotationalSpring) and nc == 2) else 0
-                out = new_node(x_pts[j + 1])
+                out = new_node(X_pts[j + 1])
                 for c in range(nc):
                     if c != comp:
                         exprs[out][c] = dict(exprs[a][c])
                 springs.append((comp, a, out, e.k))
             elif isinstance(e, RigidBody):
-                out = new_node(x_pts[j + 1])
+                out = new_node(X_pts[j + 1])
                 ya, ta = exprs[a]
                 yo = dict(ya)
                 for d, v in ta.items():
-                    yo[d] = yo.get(d, 0.0) + e.L * v
-                exprs[out] = [yo, dict(ta)]
+                    yo[d] = yo.get(d, 0) + Fraction(e.L) * v
+                exprs[out] = [{d: v for d, v in yo.items() if v}, dict(ta)]
                 m, J, aa = e.m, e.J, e.a
                 masses.append((a, np.array([[m, m * aa], [m * aa, m * aa * aa + J]])))
             else:
@@ -216,7 +177,8 @@ class DynamicModel:
             self.point_node.append(out)
             j += 1
 
-        # constraints: boundaries and supports
+        # constraints (boundaries and supports), substituted in exact rational arithmetic, so
+        # a constraint already implied by earlier ones is recognised exactly (no tolerance)
         zl = _BOUNDARY_ZERO[chain.left] if nc == 2 else ((0,) if chain.left == "clamped" else ())
         zr = _BOUNDARY_ZERO[chain.right] if nc == 2 else ((0,) if chain.right == "clamped" else ())
         cons = [(self.point_node[0], c) for c in zl] + [(self.point_node[-1], c) for c in zr]
@@ -225,16 +187,12 @@ class DynamicModel:
         #: Support elements whose point is already fixed (by a boundary or another support)
         self.redundant_supports = set()
         for ic, (cn, cc) in enumerate(cons):
-            # read the constraint now: earlier substitutions are already in exprs
-            ex = exprs[cn][cc]
-            top = max(map(abs, ex.values()), default=0.0)
-            con = {d: v for d, v in ex.items() if abs(v) > 1e-14 * max(1.0, top)}
+            con = dict(exprs[cn][cc])          # earlier substitutions are already in exprs
             if not con:
                 if ic >= n_bc:
                     self.redundant_supports.add(supports[ic - n_bc][0])
                 continue
-            big = max(abs(v) for v in con.values())
-            piv = max(d for d, v in con.items() if abs(v) >= 0.5 * big)
+            piv = max(con, key=lambda d: (abs(con[d]), d))
             cp = con.pop(piv)
             sub = {d: -v / cp for d, v in con.items()}
             for n_ in range(len(exprs)):
@@ -243,12 +201,20 @@ class DynamicModel:
                     if piv in ex:
                         coef = ex.pop(piv)
                         for d, v in sub.items():
-                            ex[d] = ex.get(d, 0.0) + coef * v
+                            nv = ex.get(d, 0) + coef * v
+                            if nv:
+                                ex[d] = nv
+                            else:
+                                ex.pop(d, None)
         used = sorted({d for ex in exprs for comp in ex for d in comp})
         renum = {d: i for i, d in enumerate(used)}
-        self.exprs = [[{renum[d]: v for d, v in comp.items() if v != 0.0} for comp in ex] for ex in exprs]
+        self._exact = [[{renum[d]: v for d, v in comp.items()} for comp in ex] for ex in exprs]
+        self.exprs = [[{d: float(v) for d, v in comp.items()} for comp in ex] for ex in self._exact]
         self.N = N = len(used)
-        self.node_x = np.array(self.node_x)
+        self.node_X = node_X
+        self.node_x = np.array([float(x) for x in node_X])
+        self.dof_origin = [origin[d] for d in used]
+        del x_pts
 
         # local blocks: list of (local comps [(node, comp)], ...)
         def dofs_of(locs):
@@ -256,8 +222,7 @@ class DynamicModel:
 
         blocks = []
         for (j, na, nb, x0, ell) in self.pieces:
-            locs = [(na, 0), (na, 1), (nb, 0), (nb, 1)] if nc == 2 else [(na, 0), (nb, 0)]
-            blocks.append(locs)
+            blocks.append([(na, 0), (na, 1), (nb, 0), (nb, 1)] if nc == 2 else [(na, 0), (nb, 0)])
         for (comp, na, nb, k) in springs:
             blocks.append([(na, comp), (nb, comp)])
         for (n_, comp, k) in grounds:
@@ -272,23 +237,14 @@ class DynamicModel:
         self.b = b
         width = b + 1
 
-        # per-DOF symmetric scaling for the pivoted determinant: rotations by a piece length
-        scale = np.full(N, np.inf)
-        if nc == 2:
-            for (j, na, nb, x0, ell) in self.pieces:
-                for n_ in (na, nb):
-                    for d in self.exprs[n_][1]:
-                        scale[d] = min(scale[d], ell)
-        self.dof_scale = np.where(np.isinf(scale), 1.0, scale)
-
-        def scatter(locs, nsrc_offset, rows, cols, vals, full_local):
+        def scatter(locs, nsrc_offset, rows, cols, vals):
             """Entries of T^T k T in the lower band, for each local entry (i, j)."""
             m = len(locs)
             for i in range(m):
                 ei = self.exprs[locs[i][0]][locs[i][1]]
                 for jj in range(m):
                     ej = self.exprs[locs[jj][0]][locs[jj][1]]
-                    src = nsrc_offset + (i * m + jj if full_local else 0)
+                    src = nsrc_offset + i * m + jj
                     for da, va in ei.items():
                         for db, vb in ej.items():
                             if da >= db:
@@ -302,7 +258,7 @@ class DynamicModel:
         r_, c_, v_ = [], [], []
         m_loc = 4 if nc == 2 else 2
         for p, locs in enumerate(blocks[:len(self.pieces)]):
-            scatter(locs, p * m_loc * m_loc, r_, c_, v_, True)
+            scatter(locs, p * m_loc * m_loc, r_, c_, v_)
         self._S_pieces = sparse.csr_matrix((v_, (r_, c_)), shape=(max(1, len(self.pieces)) * m_loc * m_loc,
                                                                  N * width))
         # constant stiffness (springs, ground springs) and mass parts, assembled directly
@@ -311,18 +267,18 @@ class DynamicModel:
         pos = len(self.pieces)
         for (comp, na, nb, k) in springs:
             r_, c_, v_ = [], [], []
-            scatter(blocks[pos], 0, r_, c_, v_, True)
+            scatter(blocks[pos], 0, r_, c_, v_)
             kl = k * np.array([1.0, -1.0, -1.0, 1.0])
             np.add.at(Kc, c_, kl[r_] * np.array(v_))
             pos += 1
         for (n_, comp, k) in grounds:
             r_, c_, v_ = [], [], []
-            scatter(blocks[pos], 0, r_, c_, v_, True)
+            scatter(blocks[pos], 0, r_, c_, v_)
             np.add.at(Kc, c_, k * np.array(v_))
             pos += 1
         for (n_, Mm) in masses:
             r_, c_, v_ = [], [], []
-            scatter(blocks[pos], 0, r_, c_, v_, True)
+            scatter(blocks[pos], 0, r_, c_, v_)
             np.add.at(Mc, c_, Mm.ravel()[r_] * np.array(v_))
             pos += 1
         self._Kc, self._Mc = Kc, Mc
@@ -333,9 +289,106 @@ class DynamicModel:
             self._pS = np.array([_stiff_param(e) for e in el])
             self._pR = np.array([_mass_param(e) for e in el])
             self._pL = np.array([p[4] for p in self.pieces])
-        self._n_rigid = None
+            _check_piece_range(chain, self.pieces, self._pS, self._pL, nc)
+        self._deflation()
+        self.check_rest()
 
-    # ------------------------------------------------------------------------------------
+    # -- structure ---------------------------------------------------------------------------
+    @property
+    def n_rigid(self) -> int:
+        """Number of rigid-body modes (structural, :func:`~vibkit.mstmm.rigid.rigid_motions`)."""
+        return self.motions.n_rigid
+
+    def _deflation(self):
+        """Free motions R (N x r_f), the DOFs P that fix them, and the exact data of K R."""
+        mot, N, nc = self.motions, self.N, self.nc
+        rf = mot.n_free if N else 0
+        self.n_free = rf
+        if not rf:
+            return
+
+        def value(node, comp, vec):
+            return mot.values(vec, self.node_X[node], comp)
+
+        exact = [[Fraction(value(n_, c, v)) for v in mot.free] for (n_, c) in self.dof_origin]
+        # P: the first DOFs (left to right) whose rows of R are independent, exactly
+        P, rows = [], []
+        for d in range(N):
+            if exact_rank([dict(enumerate(r)) for r in rows + [exact[d]]]) > len(rows):
+                P.append(d)
+                rows.append(exact[d])
+                if len(P) == rf:
+                    break
+        self.P = P
+        self._R = np.array([[float(v) for v in r] for r in exact])
+        keep = np.ones((N, self.b + 1))
+        for p in P:
+            keep[p, :] = 0.0
+            for d in range(1, self.b + 1):
+                if p + d < N:
+                    keep[p + d, d] = 0.0
+        self._keep = keep
+        self._unit = np.zeros((N, self.b + 1))
+        self._unit[P, 0] = 1.0
+        self._nonP = np.ones(N)
+        self._nonP[P] = 0.0
+
+        def scatter(locs, local):
+            """Generalised forces on the DOFs of local forces (len(locs), r_f)."""
+            out = np.zeros((N, rf))
+            for (n_, c), f in zip(locs, np.asarray(local, float)):
+                for d, v in self.exprs[n_][c].items():
+                    out[d] += v * f
+            return out
+
+        # ground springs: k Y (Y exact: 0.0 exactly for motions that do not stretch the spring)
+        KgR = np.zeros((N, rf))
+        for (n_, comp, k) in self.grounds:
+            KgR += scatter([(n_, 0)], [[k * value(n_, 0, v) for v in mot.free]])
+        MR = np.zeros((N, rf))
+        for (n_, Mm) in self.masses:
+            vloc = np.array([[value(n_, c, v) for v in mot.free] for c in range(Mm.shape[0])])
+            MR += scatter([(n_, c) for c in range(Mm.shape[0])], Mm @ vloc)
+        self._KgR, self._MR = KgR, MR
+        # members: K_e v = alpha K_e t + beta K_e rho, alpha = Y at the input, beta = rotation
+        if self.pieces:
+            from scipy import sparse
+
+            m_loc = 2 * nc
+            r_, c_, v_ = [], [], []
+            for p, (j, na, nb, x0, ell) in enumerate(self.pieces):
+                locs = [(na, 0), (na, 1), (nb, 0), (nb, 1)] if nc == 2 else [(na, 0), (nb, 0)]
+                for i, (n_, c) in enumerate(locs):
+                    for d, v in self.exprs[n_][c].items():
+                        r_.append(d)
+                        c_.append(p * m_loc + i)
+                        v_.append(v)
+            self._G = sparse.csr_matrix((v_, (r_, c_)), shape=(N, len(self.pieces) * m_loc))
+            self._alpha = np.array([[value(p[1], 0, v) for v in mot.free] for p in self.pieces])
+            self._beta = (np.array([[float(v[1]) for v in mot.free] for _ in self.pieces])
+                          if nc == 2 else None)
+
+    def rigid_forces(self, w):
+        """``K(omega) R`` from exact element expressions, shape ``w.shape + (N, r_f)``."""
+        w = np.asarray(w, float)
+        out = np.broadcast_to(self._KgR, w.shape + self._KgR.shape) - (w**2)[..., None, None] * self._MR
+        if not self.pieces:
+            return out
+        lam = self.piece_lambda(w)                                  # (..., P)
+        S, ell = self._pS, self._pL
+        if self.nc == 2:
+            t0, t1, r0, r1, r2, r3 = beam_rigid_forces(lam)
+            ft = np.stack([t0 / ell**3, t1 / ell**2, t0 / ell**3, -t1 / ell**2], -1) * S[:, None]
+            fr = np.stack([r0 / ell**2, r1 / ell, r2 / ell**2, r3 / ell], -1) * S[:, None]
+            loc = ft[..., None] * self._alpha[:, None, :] + fr[..., None] * self._beta[:, None, :]
+        else:
+            f = wave_rigid_force(lam) * S / ell
+            loc = np.stack([f, f], -1)[..., None] * self._alpha[:, None, :]
+        flat = loc.reshape((-1, loc.shape[-3] * loc.shape[-2], self.n_free))   # (nw, P*m, r_f)
+        add = np.stack([self._G @ flat[i] for i in range(flat.shape[0])])
+        return out + add.reshape(w.shape + (self.N, self.n_free))
+
+    # -- frequency-dependent parts ------------------------------------------------------------
     def piece_lambda(self, w):
         """Frequency parameter of every piece, shape ``w.shape + (n_pieces,)``."""
         w = np.asarray(w, float)[..., None]
@@ -382,17 +435,28 @@ class DynamicModel:
             J = i - (1 - (-1.0) ** i * sg) / 2
         else:
             J = np.maximum(np.ceil(lam / np.pi) - 1, 0)
-        return np.minimum(J.sum(-1), 2.0**62).astype(np.int64)
+        return J.sum(-1).astype(np.int64)
 
-    def negative_pivots(self, w):
-        """s{K(omega)}: negative pivots of the band L D L^T (no pivoting), shape ``w.shape``."""
-        w = np.asarray(w, float)
-        shape = w.shape
-        Kb = self.band(w.ravel())
-        nw, N, b = Kb.shape[0], self.N, self.b
-        neg = np.zeros(nw, int)
-        if N == 0:
-            return neg.reshape(shape)
+    def _factor(self, w):
+        """Banded L D L^T of the deflated, bordered K(omega) (no pivoting), vectorised.
+
+        Returns ``(neg, piv, diag)``: negative pivots per frequency, all pivots (the N band
+        pivots, the P ones equal to 1, then the r_f border pivots) and the diagonal entries
+        they came from, shapes ``(nw,)``, ``(nw, N + r_f)``, ``(nw, N + r_f)``.
+        """
+        Kb = self.band(w)
+        nw, N, b, rf = Kb.shape[0], self.N, self.b, self.n_free
+        if rf:
+            Kb = Kb * self._keep + self._unit
+            KR = self.rigid_forces(w)
+            A = np.einsum("dc,wde->wce", self._R, KR)
+            S = 0.5 * (A + np.swapaxes(A, 1, 2))
+            Bm = KR * self._nonP[None, :, None]
+            Bw = np.zeros((nw, b + 1, rf))
+            Bw[:, :min(b + 1, N)] = Bm[:, :b + 1]
+        piv = np.zeros((nw, N + rf))
+        diag = np.zeros((nw, N + rf))
+        diag[:, :N] = Kb[:, :, 0]
         tiny = np.finfo(float).tiny
         W = np.zeros((nw, b + 1, b + 1))
         for r in range(min(b + 1, N)):
@@ -402,7 +466,7 @@ class DynamicModel:
             W[:, r, r] = 1.0
         for i in range(N):
             p = W[:, 0, 0]
-            neg += p < 0
+            piv[:, i] = p
             z = p == 0
             if z.any():
                 # an exact zero pivot is an eigenvalue at omega itself: count it as positive
@@ -421,104 +485,144 @@ class DynamicModel:
             Wn[:, b, :] = row
             Wn[:, :, b] = row
             W = Wn
-        return neg.reshape(shape)
+            if rf:
+                bi = Bw[:, 0, :] / p[:, None]
+                S -= Bw[:, 0, :, None] * bi[:, None, :]
+                Bn = np.zeros_like(Bw)
+                Bn[:, :b] = Bw[:, 1:] - col[:, :, None] * bi[:, None, :]
+                if r < N:
+                    Bn[:, b] = Bm[:, r]
+                Bw = Bn
+        if rf:
+            diag[:, N:] = np.diagonal(S, axis1=1, axis2=2)
+            first_rigid = rf - self.n_rigid
+            for k in range(rf):                      # soft directions first, rigid ones last
+                p = S[:, k, k].copy()
+                z = p == 0
+                if z.any():
+                    ref = np.abs(S[:, k, :]).max(axis=1) + tiny
+                    # a rigid pivot is -omega^2 m (1 + O(omega^2)): exactly 0 at omega > 0 only
+                    # when omega^2 underflows, and then it is negative
+                    sign = np.where((k >= first_rigid) & (w > 0), -1.0, 1.0)
+                    p = np.where(z, sign * np.finfo(float).eps * ref, p)
+                piv[:, N + k] = np.where(z & (k >= first_rigid) & (w > 0), p, S[:, k, k])
+                S[:, k + 1:, k + 1:] -= S[:, k + 1:, k, None] * (S[:, k, k + 1:] / p[:, None])[:, None, :]
+        return np.sum(piv < 0, axis=1), piv, diag
+
+    def negative_pivots(self, w):
+        """s{K(omega)}: negative pivots of the deflated band L D L^T, shape ``w.shape``."""
+        w = np.asarray(w, float)
+        if self.N == 0:
+            return np.zeros(w.shape, int)
+        return self._factor(w.ravel())[0].reshape(w.shape)
 
     def count(self, w):
         """Wittrick-Williams count J(omega) (strictly below), shape ``w.shape``.
 
-        For ``omega > 0`` the count is at least the number of rigid-body modes: at tiny
-        trial frequencies (``omega^2 m`` below the rounding of the static stiffness) their
-        negative eigenvalues ``-omega^2 m`` cannot be resolved, so they are added explicitly.
+        Raises
+        ------
+        ParameterError
+            If ``omega`` is so large that the dynamic stiffness overflows double precision.
         """
         w = np.asarray(w, float)
-        J = self.j0(w) + self.negative_pivots(w)
-        r = self.n_rigid
-        return np.where(w > 0, np.maximum(J, r), J) if r else J
+        with np.errstate(over="ignore", invalid="ignore"):
+            bad = ~np.isfinite(w**2 * max(1.0, float(np.abs(self._Mc).max(initial=0.0))))
+            if self.pieces:
+                lam = self.piece_lambda(w)
+                S = self._pS / self._pL ** (3 if self.nc == 2 else 1)
+                bad |= ~np.all(np.isfinite(lam) & np.isfinite(S * lam**4), axis=-1)
+                far = ~bad & np.any(lam > MAX_PIECE_LAMBDA, axis=-1)
+                if far.any():
+                    raise ParameterError(
+                        f"omega = {float(w[far].flat[0]):.6g} rad/s is too large for this chain: "
+                        f"a member's frequency parameter beta*l (kappa*l) there is "
+                        f"{float(lam[far].max()):.3g}, above {MAX_PIECE_LAMBDA:.3g}, where its "
+                        "rounding approaches pi and the count of the natural frequencies below "
+                        "omega (about beta*l/pi per member) would not be exact")
+            if bad.any():
+                raise ParameterError(
+                    f"omega = {float(w[bad].flat[0]):.6g} rad/s is too large for this chain: the "
+                    "dynamic stiffness (omega^2 times a mass, or a member's EI beta^4 l) "
+                    "overflows double precision")
+            return self.j0(w) + self.negative_pivots(w)
 
-    @property
-    def n_rigid(self) -> int:
-        """Number of rigid-body modes (cached :meth:`rigid_count`)."""
-        if self._n_rigid is None:
-            self._n_rigid = self.rigid_count()
-        return self._n_rigid
+    def check_rest(self):
+        """Check ``J(omega -> 0+) = n_rigid``: the consistency of structure and arithmetic.
 
-    def log_det(self, w):
-        """``(sign, log|det|)`` of the symmetrically scaled K(omega), banded LU with pivoting."""
-        w = np.asarray(w, float)
-        shape = w.shape
-        Kb = self.band(w.ravel())
-        nw, N, b = Kb.shape[0], self.N, self.b
-        sgn = np.ones(nw)
-        logd = np.zeros(nw)
-        if N == 0:
-            return sgn.reshape(shape), logd.reshape(shape)
-        sc = self.dof_scale
-        # scaled full band rows: A[r, r - b .. r + b]
-        Ab = np.zeros((nw, N + b + 1, 2 * b + 1))
-        for d in range(b + 1):
-            rows = np.arange(d, N)
-            v = Kb[:, rows, d] * (sc[rows] * sc[rows - d])
-            Ab[:, rows, b - d] = v                     # A[r, r - d]
-            Ab[:, rows - d, b + d] = v                 # A[r - d, r]
-        Ab[:, N:, b] = 1.0
-        # window: rows i .. i+b, columns i .. i+2b
-        W = np.zeros((nw, b + 1, 2 * b + 1))
-        for r in range(b + 1):
-            W[:, r, :b + r + 1] = Ab[:, r, b - r:]
-        ar = np.arange(nw)
-        for i in range(N):
-            piv = np.argmax(np.abs(W[:, :, 0]), axis=1)
-            swap = piv != 0
-            if np.any(swap):
-                top = W[ar, piv].copy()
-                W[ar, piv] = W[:, 0]
-                W[:, 0] = top
-                sgn = np.where(swap, -sgn, sgn)
-            p = W[:, 0, 0]
-            zero = p == 0
-            sgn = np.where(zero, 0.0, sgn * np.sign(p))
-            p = np.where(zero, 1.0, p)
-            with np.errstate(divide="ignore"):
-                logd = logd + np.log(np.abs(p))
-            f = W[:, 1:, 0] / p[:, None]
-            Wn = np.zeros_like(W)
-            Wn[:, :b, :2 * b] = W[:, 1:, 1:] - f[:, :, None] * W[:, 0:1, 1:]
-            Wn[:, b, :] = Ab[:, i + b + 1, :]
-            W = Wn
-        logd = logd - 2 * np.log(sc).sum()
-        return sgn.reshape(shape), logd.reshape(shape)
+        At ``omega = 0`` the deflated factorisation must give exactly zero pivots for the
+        rigid-body modes (their blocks vanish exactly) and, for every other DOF and for the
+        soft directions, a pivot above its rounding level (:data:`REST_PIVOT_RTOL`); then for
+        small ``omega > 0`` exactly the ``n_rigid`` rigid pivots ``-omega^2 m`` are negative.
 
-    def full_matrix(self, w):
-        """Dense symmetric K(omega) at one frequency (shape (N, N))."""
-        Kb = self.band(np.array([float(w)]))[0]
-        N, b = self.N, self.b
-        K = np.zeros((N, N))
-        for d in range(b + 1):
-            r = np.arange(d, N)
-            K[r, r - d] = Kb[r, d]
-            K[r - d, r] = Kb[r, d]
-        return K
-
-    def rigid_count(self) -> int:
-        """Number of rigid-body modes: zero pivots of the static stiffness K(0)."""
+        Raises
+        ------
+        ModelError
+            If a pivot is at or below its rounding level: the chain's stiffnesses span more
+            than double precision resolves (e.g. a spring 1e15 times stiffer or softer than
+            the members it joins), so the count could not be trusted.
+        """
         if self.N == 0:
-            return 0
-        K = self.full_matrix(0.0)
-        diag = np.abs(np.diag(K)).copy()
-        N, b = self.N, self.b
-        zero = 0
-        tiny = np.finfo(float).tiny
-        # banded L D L^T of the positive semidefinite K(0); a pivot at rounding level is a zero
-        for i in range(N):
-            p = K[i, i]
-            ref = max(diag[i], tiny)
-            if abs(p) <= RIGID_RTOL * ref:
-                zero += 1
-                continue                       # semidefinite: the column is zero to rounding too
-            hi = min(N, i + b + 1)
-            col = K[i + 1:hi, i].copy()
-            K[i + 1:hi, i + 1:hi] -= np.outer(col, col) / p
-        return zero
+            return
+        _, piv, diag = self._factor(np.array([0.0]))
+        piv, diag = piv[0], diag[0]
+        N, rf, r = self.N, self.n_free, self.n_rigid
+        rigid = np.zeros(N + rf, bool)
+        rigid[N + rf - r:] = True
+        if np.any(piv[rigid] != 0.0):              # pragma: no cover - would be a bug
+            raise ModelError("internal inconsistency: a rigid-body block of K(0) is not exactly zero")
+        nterms = np.where(np.arange(N + rf) < N, self.b + 1, N + rf)
+        ok = piv[~rigid] > REST_PIVOT_RTOL * nterms[~rigid] * np.abs(diag[~rigid])
+        if not np.all(ok):
+            i = int(np.flatnonzero(~rigid)[np.flatnonzero(~ok)[0]])
+            ratio = piv[i] / diag[i] if diag[i] else float("nan")
+            where = (f"DOF {self._describe(i)}" if i < N else "a motion carried by ground springs only")
+            raise ModelError(
+                f"the count of natural frequencies cannot be trusted for this chain: the static "
+                f"stiffness (its {r} rigid-body mode(s) removed) has a pivot of {ratio:.3g} "
+                f"times its diagonal at {where}, which is at the rounding level of double "
+                "precision: stiffnesses that differ by more than about 1e13 (a spring far "
+                "stiffer or softer than the members it joins) cannot be resolved; make the "
+                "joint rigid (one member) or the spring a Support/free end")
+
+    def _describe(self, d):
+        n_, c = self.dof_origin[d]
+        names = self.chain.state_names
+        return f"{names[c]} at x = {self.node_x[n_]:.6g} m"
+
+    # -- mass rank of chains without members -------------------------------------------------------
+    def mass_rank(self) -> int:
+        """Rank of the mass matrix, exactly (structural): the number of modes of a chain without
+        beams, rods or shafts.  Each element's inertia rows, expressed in the DOFs."""
+        rows = []
+        kind = self.kind
+        for j, e in enumerate(self.chain.elements):
+            dirs = e.inertia_directions(kind)
+            node = self.point_node[j] if self.point_node[j] is not None else None
+            if not dirs or node is None or isinstance(e, (Beam, Rod, Shaft)):
+                continue
+            for _, coeffs in dirs:
+                row = {}
+                for c, cv in enumerate(coeffs):
+                    if cv:
+                        for d, v in self._exact[node][c].items():
+                            row[d] = row.get(d, 0) + Fraction(cv) * v
+                rows.append(row)
+        return exact_rank(rows)
+
+
+def _check_piece_range(chain, pieces, S, ell, nc):
+    """Member stiffnesses EI/l^3 (EA/l, GJ/l) of the pieces must be normal doubles."""
+    power = 3 if nc == 2 else 1
+    lg = np.log10(S) - power * np.log10(ell)
+    bad = (lg > 300) | (lg < -300)
+    if bad.any():
+        j = pieces[int(np.flatnonzero(bad)[0])][0]
+        e = chain.elements[j]
+        what = "EI/L^3" if nc == 2 else ("EA/L" if isinstance(e, Rod) else "GJ/L")
+        raise ModelError(
+            f"element {j} ({type(e).__name__}): its stiffness {what} = 10^{lg[bad][0]:.0f} is "
+            "outside the range double precision can work with (10^-300 .. 10^300); express "
+            "the chain's lengths, masses and times in other units")
 
 
 def _params(e):

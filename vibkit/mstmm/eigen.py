@@ -2,35 +2,48 @@ r"""Guaranteed natural frequencies and augmented eigenvectors of an MSTMM chain.
 
 :func:`modes` never misses or invents a mode, and says how it knows:
 
+0. **Rigid-body modes from the structure.**  Their number and shapes are the rigid motions
+   ``Y = a + b x`` (``X = a``, ``Theta_x = a``) that the boundaries, supports and ground
+   springs allow (:mod:`vibkit.mstmm.rigid`, exact rational arithmetic): returned as exactly
+   ``0.0``, flagged, with exact shapes.  No small number decides it: a ground spring of
+   1e-14 N/m or a joint of 1e12 N m/rad is elastic.  The count confirms it, ``J(0+) =
+   n_rigid``, or a :class:`~vibkit.errors.ModelError` is raised
+   (:meth:`~vibkit.mstmm.count.DynamicModel.check_rest`).
 1. **Bracketing with the exact count.**  :func:`~vibkit.mstmm.count_below` (Wittrick-Williams)
-   gives the exact number of natural frequencies below any trial ``omega``.  Bisection on the
-   count, vectorised (all open brackets are halved in one call per round), isolates every
-   root in a bracket ``[a, b)`` with ``J(b) - J(a) = 1``.  Because the count is "strictly
-   below", a root that falls exactly on a sample point (a lumped chain with ``omega = 2.0``
-   sampled at powers of two) still sits inside the bracket that starts there.
-2. **Polishing.**  Each isolated root is polished by the Illinois (modified regula falsi)
-   method on :func:`~vibkit.mstmm.characteristic` -- the wavelength-scaled multiple-shooting
-   determinant, LU with partial pivoting, free of poles -- to ~1e-15 relative.
-3. **Multiplicity.**  A bracket whose count jumps by ``m >= 2`` and which cannot be split
-   down to ``CLUSTER_RTOL`` is an ``m``-fold root: it is returned ``m`` times, with an
-   orthonormal (unit-modal-mass) basis of its null space.
+   gives the exact number of natural frequencies below any trial ``omega``; elastic roots are
+   bracketed above zero.  Bisection on the count, vectorised (all open brackets are halved in
+   one call per round), isolates every root in a bracket ``[a, b)`` with ``J(b) - J(a) = 1``.
+   Because the count is "strictly below", a root that falls exactly on a sample point (a
+   lumped chain with ``omega = 2.0`` sampled at powers of two) still sits inside the bracket
+   that starts there.  The search range comes from the chain's own parameters (no absolute
+   frequency): the same chain in other units gives the same ``beta L``.
+2. **Polishing.**  Each isolated root is polished separately by the Illinois (modified regula
+   falsi) method on :func:`~vibkit.mstmm.characteristic` -- the wavelength-scaled
+   multiple-shooting determinant, LU with partial pivoting, free of poles -- to ~1e-15
+   relative (:mod:`vibkit.mstmm.roots`).
+3. **Multiplicity.**  Only a bracket whose count still jumps by ``m >= 2`` at a relative width
+   of ``CLUSTER_RTOL`` (a few rounding units of the frequency) is an ``m``-fold root: it is
+   returned ``m`` times, with an orthonormal (unit-modal-mass) basis of its null space, whose
+   dimension is checked.  Roots that the count separates are distinct and keep their own
+   shapes, however close (measured: two decoupled rods whose lengths differ by 1e-12).
 4. **Verification.**  ``count_below(omega_top)`` equals the number of frequencies returned
    below ``omega_top`` (recorded in :attr:`ChainModes.verification`).  A chain without
-   beams, rods or shafts has finitely many modes (the rank of its mass matrix); when all are
-   returned the record says so and counts at twice the highest frequency (or over decades
-   1e-3 .. 1e9 rad/s when there is no elastic mode).  A polished root
-   is accepted only when the characteristic function changes sign across
+   beams, rods or shafts has finitely many modes (the exact rank of its mass matrix); when
+   all are returned the record says so and counts at twice the highest frequency.  A
+   polished root is accepted only when the characteristic function changes sign across
    ``omega (1 -+ VERIFY_RTOL)``.
 
 The count is exact for the assembled dynamic stiffness, but right at a root its sign is
 decided by rounding: for a chain of 100 short members the window is ~1e-8 relative.  That
 is why roots are polished on the characteristic function and not on the count; a bracket end
 that happens to fall inside such a window (no sign change of the characteristic function) is
-widened by ``NOISE_RTOL`` and polished again, and only if that fails too is the root found
-by count bisection alone (said in :attr:`ChainModes.verification`).
+widened by ``NOISE_RTOL`` (never into a neighbouring bracket) and polished again, and only if
+that fails too is the root found by count bisection alone (said in
+:attr:`ChainModes.verification`).
 
-Rigid-body modes (a static stiffness with a null space, e.g. free-free beams) are returned as
-exactly ``0.0`` and flagged.
+Limits, decided before any heavy work: at most :data:`MAX_MODES` modes per call (the work
+grows as ``n^2``), and natural frequencies whose square stays within double precision
+(about 1e-150 .. 1e150 rad/s): outside, a clear error asks for other units.
 
 Examples
 --------
@@ -45,34 +58,32 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from math import exp, log
 
 import numpy as np
 
 from .._checks import positive_int, readonly, scalar
-from ..errors import ParameterError
+from ..errors import ModelError, ParameterError
 from .count import DynamicModel, _check_chain
-from .elements import Beam, Rod, Shaft
+from .elements import Beam, Disk, GroundSpring, LumpedMass, RigidBody, Rod, RotationalSpring, Shaft, Spring
 from .frequency_equation import ShootingSystem
+from .roots import NOISE_RTOL, POLISH_RTOL, TIGHTEN_RTOL, bisect_count, illinois, tighten
+from .roots import _MAX_ROUNDS
 
-__all__ = ["CLUSTER_RTOL", "POLISH_RTOL", "ChainModes", "modes"]
+__all__ = ["CLUSTER_RTOL", "MAX_MODES", "POLISH_RTOL", "ChainModes", "modes"]
 
-#: Relative width below which a bracket whose count jumps by m >= 2 is an m-fold root.
-CLUSTER_RTOL = 1e-11
-#: Relative bracket width at which polishing stops.
-POLISH_RTOL = 4 * np.finfo(float).eps
-#: Relative secant step below which a polished root is accepted (superlinear convergence).
-STEP_RTOL = 1e-11
-#: Relative widening of a bracket whose ends show no sign change (count rounding window).
-NOISE_RTOL = 1e-6
-#: Largest relative residual of a null vector accepted as part of a multiple root.
+#: Relative width below which a bracket whose count still jumps by m >= 2 is an m-fold root:
+#: 64 rounding units of the frequency (the count's sign decisions are exact integers; below
+#: this width the brackets' ends are a few ulps apart and nothing smaller is resolvable).
+CLUSTER_RTOL = 64 * np.finfo(float).eps
+#: Largest relative residual of a null vector accepted as part of a multiple root (a sanity
+#: check: at a multiple root the residuals are at rounding level, ~1e-15).
 NULLITY_RTOL = 1e-8
-#: Half-width of the sign check that accepts a polished root.
-VERIFY_RTOL = 4e-15
-#: Relative bracket width reached by count bisection before polishing.
-TIGHTEN_RTOL = 1e-3
-#: Roots closer than this (relative) get their shapes from one joint null space (Rayleigh-Ritz).
-SHAPE_CLUSTER_RTOL = 1e-6
-_MAX_ROUNDS = 200
+#: Most modes one call computes: bracketing and shapes cost ~n^2 (n = 1000: minutes).
+MAX_MODES = 2000
+#: Natural frequencies are computed in [OMEGA_RANGE[0], OMEGA_RANGE[1]] rad/s: omega^2 and
+#: omega^2 times masses must stay finite and normal in double precision.
+OMEGA_RANGE = (1e-150, 1e150)
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -118,6 +129,7 @@ class ChainModes:
     verification: str
     normalization: str = "mass"
     _system: object = field(default=None, repr=False)
+    _rigid: tuple = field(default=(), repr=False)
 
     def __len__(self) -> int:
         return self.omega.size
@@ -135,29 +147,33 @@ class ChainModes:
 
     @cached_property
     def vectors(self) -> tuple:
-        """All augmented eigenvectors (computed once, stably, from null vectors)."""
-        from .augmented import AugmentedEigenvector, _normalized, _ritz
+        """All augmented eigenvectors (computed once, stably).
+
+        Rigid-body modes: the exact rigid motions (``[a + b x, b, 0, 0]`` at every station),
+        M-orthonormalised.  Every distinct elastic frequency: the null vector of the shooting
+        matrix at that frequency alone, so nearly equal frequencies keep their own shapes.
+        An ``m``-fold frequency (equal to rounding, :data:`CLUSTER_RTOL`): an ``m``-dimensional
+        null space, M-orthonormal and K-diagonal (Rayleigh-Ritz) -- only there is a basis a
+        choice.
+        """
+        from .augmented import AugmentedEigenvector, _m_orthonormal, _normalized, _ritz
 
         sysm = self._system
         n = self.omega.size
-        out = [None] * n
-        # shape clusters: repeated roots and roots closer than SHAPE_CLUSTER_RTOL share one
-        # null-space computation and a Rayleigh-Ritz step, so their vectors are orthogonal
-        k = 0
+        out = []
+        if self._rigid:
+            vecs = _m_orthonormal([AugmentedEigenvector(self.chain, 0.0, Z, sysm) for Z in self._rigid])
+            out += [_normalized(v, self.normalization) for v in vecs[:n]]
+        k = len(out)
         while k < n:
-            e = k + int(self.multiplicity[k])
-            while e < n and self.omega[e] - self.omega[e - 1] <= SHAPE_CLUSTER_RTOL * self.omega[e]:
-                e += int(self.multiplicity[e])
-            m = e - k
-            w = float(0.5 * (self.omega[k] + self.omega[e - 1]))
+            m = int(self.multiplicity[k])
+            w = float(self.omega[k])
             Z = sysm.null_states(w, m)
-            vecs = [AugmentedEigenvector(self.chain, float(self.omega[k + i]), Z[i], sysm)
-                    for i in range(m)]
+            vecs = [AugmentedEigenvector(self.chain, w, Z[i], sysm) for i in range(m)]
             if m > 1:
-                vecs = _ritz(vecs, self.omega[k:e])
-            for i in range(min(m, n - k)):
-                out[k + i] = _normalized(vecs[i], self.normalization)
-            k = e
+                vecs = _ritz(vecs, np.full(m, w))
+            out += [_normalized(v, self.normalization) for v in vecs[:n - k]]
+            k += m
         return tuple(out)
 
     def __getitem__(self, k):
@@ -183,7 +199,7 @@ class ChainModes:
 
         option("normalize", how, ("mass", "max"))
         return ChainModes(self.chain, self.omega, self.rigid, self.multiplicity, self.omega_top,
-                          self.count_at_top, self.verification, how, self._system)
+                          self.count_at_top, self.verification, how, self._system, self._rigid)
 
     def __repr__(self) -> str:
         lines = [(f"ChainModes: {len(self)} modes of a {self.chain.kind} chain "
@@ -202,21 +218,78 @@ def _has_members(chain) -> bool:
 
 
 def mass_rank(model) -> int:
-    """Number of degrees of freedom with mass of a chain without members: rank of ``M``.
+    """Number of degrees of freedom with mass of a chain without members (exact rank of ``M``)."""
+    return model.mass_rank()
 
-    ``M = K(0) - K(1)`` (the lumped dynamic stiffness is exactly ``K - omega^2 M``); its
-    eigenvalues above the rounding level of ``K`` are counted.  A chain without beams, rods or
-    shafts has exactly this many natural frequencies (rigid-body modes included).
+
+def _log_scale(chain) -> float:
+    """ln of a typical natural frequency [rad/s] of the chain's parts, from its parameters.
+
+    Members: ``sqrt(EI / rhoA) / L^2`` (beams), ``sqrt(EA / rhoA) / L`` (rods, shafts); point
+    elements: ``sqrt(k / m)`` of the median stiffness and inertia.  Only the start of the
+    search (in logarithms, so nothing overflows): any unit system gives the same search.
     """
-    if model.N == 0:
-        return 0
-    K0, K1 = model.full_matrix(0.0), model.full_matrix(1.0)
-    ev = np.linalg.eigvalsh(K0 - K1)
-    tol = 1e3 * np.finfo(float).eps * max(np.abs(K0).max(), np.abs(K1).max())
-    return int(np.sum(ev > tol))
+    logs, ks, ms = [], [], []
+    for e in chain.elements:
+        if isinstance(e, Beam):
+            logs.append(0.5 * (log(e.EI) - log(e.rhoA)) - 2.0 * log(e.L))
+        elif isinstance(e, (Rod, Shaft)):
+            S, rho = (e.EA, e.rhoA) if isinstance(e, Rod) else (e.GJ, e.rhoJ)
+            logs.append(0.5 * (log(S) - log(rho)) - log(e.L))
+        elif isinstance(e, (Spring, RotationalSpring)) or (isinstance(e, GroundSpring) and e.k > 0):
+            ks.append(log(e.k))
+        elif isinstance(e, (LumpedMass, RigidBody)):
+            ms.append(log(e.m))
+        elif isinstance(e, Disk):
+            ms.append(log(e.J))
+    if ks and ms:
+        logs.append(0.5 * (float(np.median(ks)) - float(np.median(ms))))
+    return float(np.mean(logs)) if logs else 0.0
 
 
-def _finite_verification(model, omega, r, note):
+def _range_error(log_s, what):
+    return ModelError(
+        f"{what}: natural frequencies are computed between {OMEGA_RANGE[0]:g} and "
+        f"{OMEGA_RANGE[1]:g} rad/s (omega^2 times a mass must stay within double precision); "
+        f"this chain's own frequency scale is about 10^{log_s / log(10):.0f} rad/s (from its "
+        "parameters): express its lengths, masses and times in units that bring its "
+        "frequencies nearer 1 rad/s")
+
+
+def _find_top(model, n, log_s):
+    """Smallest frequency of a geometric grid (ratio 8, around the chain's own scale) with at
+    least ``n`` roots below it, refined to within 1/32.  Raises ModelError outside OMEGA_RANGE."""
+    ln8 = log(8.0)
+    lo_l, hi_l = log(OMEGA_RANGE[0]), log(OMEGA_RANGE[1])
+    k_lo, k_hi = -8, 8
+    while True:
+        ks = np.arange(k_lo, k_hi + 1)
+        lg = np.clip(log_s + ln8 * ks, lo_l, hi_l)
+        grid = np.unique(np.exp(lg))
+        try:
+            cnt = np.maximum.accumulate(model.count(grid))
+        except ParameterError:
+            raise _range_error(log_s, f"the lowest {n} natural frequencies of this "
+                               "chain could not be reached") from None
+        if cnt[-1] < n:
+            if lg[-1] >= hi_l:
+                raise _range_error(log_s, f"fewer than n={n} natural frequencies lie "
+                                   f"below {OMEGA_RANGE[1]:g} rad/s")
+            k_lo, k_hi = k_hi, k_hi + 16
+            continue
+        if cnt[0] >= n and n > model.n_rigid and lg[0] > lo_l:
+            k_lo, k_hi = k_lo - 16, k_lo
+            continue
+        if cnt[0] > model.n_rigid and lg[0] <= lo_l:
+            raise _range_error(log_s, f"natural frequencies lie below {OMEGA_RANGE[0]:g} rad/s")
+        break
+    hi = float(grid[np.flatnonzero(cnt >= n)[0]])
+    fine = np.linspace(hi / 8, hi, 29)[1:]            # tighten to within 1/32 of the top
+    cf = np.maximum.accumulate(model.count(fine))
+    return float(fine[np.flatnonzero(cf >= n)[0]])
+
+
+def _finite_verification(model, omega, r, note, log_s):
     """Verification record of a chain with finitely many modes, all of them returned."""
     n = omega.size
     if n and omega.max() > 0:
@@ -226,122 +299,27 @@ def _finite_verification(model, omega, r, note):
                 f"rank of M = {n}); count_below({w_chk:.6g}) = {c} at twice the highest "
                 f"frequency; {n} returned ({r} rigid); every root bracketed by a count jump")
         return w_chk, c, text + note, c == n
-    decades = 10.0 ** np.arange(-3.0, 10.0)
-    cs = np.asarray(model.count(decades))
+    grid = np.exp(np.clip(log_s + np.log(8.0) * np.arange(-8, 9), log(OMEGA_RANGE[0]), log(OMEGA_RANGE[1])))
+    cs = np.asarray(model.count(grid))
+    span = f"omega = {grid[0]:.3g} .. {grid[-1]:.3g} rad/s (8^-8 .. 8^8 times the chain's scale)"
     if n == 0:
         text = ("the chain has no degree of freedom with mass (rank of M = 0), so no modes: "
-                f"count_below(omega) = {int(cs.max())} for omega = 1e-3 .. 1e9 rad/s")
+                f"count_below(omega) = {int(cs.max())} for {span}")
     else:
-        text = (f"the chain has {n} mode{'s' if n > 1 else ''} in all, all rigid (rank of M = {n}, no elastic "
-                f"mode): count_below(omega) = {n} for omega = 1e-3 .. 1e9 rad/s")
-    return float(decades[-1]), int(cs[-1]), text + note, bool(np.all(cs == n))
+        text = (f"the chain has {n} mode{'s' if n > 1 else ''} in all, all rigid (rank of M = {n} = "
+                f"number of rigid-body motions, no elastic mode): count_below(omega) = {n} for {span}")
+    return float(grid[-1]), int(cs[-1]), text + note, bool(np.all(cs == n))
 
 
-def _find_top(model, n, rigid):
-    """Smallest frequency of a geometric grid with at least n roots below it."""
-    grid = 2.0 ** np.arange(-40.0, 43.0, 3.0)
-    cnt = np.maximum.accumulate(model.count(grid))
-    ok = np.flatnonzero(cnt >= n)
-    if ok.size == 0:
-        return None, int(cnt[-1])
-    hi = float(grid[ok[0]])
-    fine = np.linspace(hi / 8, hi, 29)[1:]            # tighten to within 1/32 of the top
-    cf = np.maximum.accumulate(model.count(fine))
-    return float(fine[np.flatnonzero(cf >= n)[0]]), int(cnt[-1])
+def _rigid_states(chain, sysm, motions):
+    """Station states of the rigid-body modes (exact motions), one array (n_st, s) each."""
+    from fractions import Fraction
 
+    from .rigid import positions
 
-def _illinois(sysm, a, b):
-    """Polish roots bracketed in [a, b) (one sign change each), vectorised."""
-    sa, la = sysm.slogdet(a)
-    sb, lb = sysm.slogdet(b)
-    a, b = a.copy(), b.copy()
-    root = np.full(a.shape, np.nan)
-    root[sa == 0] = a[sa == 0]
-    bad = (sa * sb > 0)
-    active = np.isnan(root) & ~bad
-    side = np.zeros(a.shape, int)
-    prev = np.full(a.shape, np.nan)            # previous iterate and its (sign, log|F|)
-    sprev = np.zeros(a.shape)
-    lprev = np.zeros(a.shape)
-    for _ in range(_MAX_ROUNDS):
-        if not active.any():
-            break
-        idx = np.flatnonzero(active)
-        A, B = a[idx], b[idx]
-        t = 1.0 / (1.0 + np.exp(np.clip(lb[idx] - la[idx], -700, 700)))
-        x = A + (B - A) * t
-        mid = 0.5 * (A + B)
-        x = np.where((x <= A) | (x >= B) | ~np.isfinite(x), mid, x)
-        sx, lx = sysm.slogdet(x)
-        hit = sx == 0
-        root[idx[hit]] = x[hit]
-        left = (sx == sa[idx]) & ~hit           # root in [x, b)
-        right = ~left & ~hit
-        il, ir = idx[left], idx[right]
-        a[il], la[il] = x[left], lx[left]
-        b[ir], lb[ir] = x[right], lx[right]
-        # Illinois: halve the retained end's value when the same side moves twice
-        lb[il[side[il] == 1]] -= np.log(2.0)
-        la[ir[side[ir] == -1]] -= np.log(2.0)
-        side[il], side[ir] = 1, -1
-        # converged: the bracket is at rounding level, or the iterates agree to STEP_RTOL;
-        # then one plain secant step through the last two iterates (no extra evaluation)
-        # squares the remaining error
-        xp, sp, lp = prev[idx], sprev[idx], lprev[idx]
-        step = np.abs(x - xp)
-        width = (b[idx] - a[idx]) <= POLISH_RTOL * np.abs(b[idx])
-        done = width | (step <= STEP_RTOL * np.abs(b[idx]))
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            r = sp * sx * np.exp(np.clip(lp - lx, -700, 700))        # F(xp) / F(x)
-            xs = x - (x - xp) / (1.0 - r)
-        ok = np.isfinite(xs) & (xs >= a[idx]) & (xs <= b[idx]) & ~width
-        final = np.where(ok, xs, x)
-        prev[idx], sprev[idx], lprev[idx] = x, sx, lx
-        root[idx[width & ~hit]] = final[width & ~hit]
-        # a small step alone is no proof (regula falsi can creep from one side): accept the
-        # candidate only if F changes sign across final * (1 -+ VERIFY_RTOL); those two
-        # evaluations also tighten the bracket when the check fails
-        cand = done & ~hit & ~width
-        if cand.any():
-            ic = idx[cand]
-            xc = final[cand]
-            lo_, hi_ = xc * (1 - VERIFY_RTOL), xc * (1 + VERIFY_RTOL)
-            sv, lv = sysm.slogdet(np.concatenate([lo_, hi_]))
-            k = ic.size
-            s_lo, s_hi, l_lo, l_hi = sv[:k], sv[k:], lv[:k], lv[k:]
-            good = (s_lo != 0) & (s_hi != 0) & (s_lo != s_hi)
-            good |= (s_lo == 0) | (s_hi == 0)
-            root[ic[good]] = np.where(s_lo[good] == 0, lo_[good], np.where(s_hi[good] == 0, hi_[good], xc[good]))
-            for pts, sg, lg in ((lo_, s_lo, l_lo), (hi_, s_hi, l_hi)):
-                inside = ~good & (pts > a[ic]) & (pts < b[ic]) & (sg != 0)
-                to_a = inside & (sg == sa[ic])
-                to_b = inside & (sg != sa[ic])
-                a[ic[to_a]], la[ic[to_a]] = pts[to_a], lg[to_a]
-                b[ic[to_b]], lb[ic[to_b]] = pts[to_b], lg[to_b]
-        active = np.isnan(root) & ~bad
-    return root, bad
-
-
-def _tighten(model, a, b, ca, rtol):
-    """Bisection on the count: shrink [a, b) to relative width rtol keeping one root inside."""
-    a, b = a.copy(), b.copy()
-    for _ in range(_MAX_ROUNDS):
-        open_ = (b - a) > rtol * b
-        if not open_.any():
-            break
-        idx = np.flatnonzero(open_)
-        m = 0.5 * (a[idx] + b[idx])
-        cm = model.count(m)
-        lo = cm <= ca[idx]
-        a[idx[lo]] = m[lo]
-        b[idx[~lo]] = m[~lo]
-    return a, b
-
-
-def _bisect_count(model, a, b, ca, rtol):
-    """Bisection on the count alone (fallback): the midpoint of the bracket tightened to rtol."""
-    a, b = _tighten(model, a, b, ca, rtol)
-    return 0.5 * (a + b)
+    X = positions(chain)
+    st = [X[j] + Fraction(x0) for (j, x0, _, _) in (step[0] for step in sysm.steps)] + [X[-1]]
+    return tuple(motions.states(v, st, sysm.s) for v in motions.rigid)
 
 
 def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainModes:
@@ -351,7 +329,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
     ----------
     chain : Chain
     n : int, optional
-        Number of lowest modes (rigid-body modes included).
+        Number of lowest modes (rigid-body modes included), at most :data:`MAX_MODES`.
     omega_max : float, optional
         Return every mode strictly below this frequency [rad/s] (with ``n``: at most ``n``).
         One of ``n`` / ``omega_max`` is required when the chain has beams, rods or shafts;
@@ -364,18 +342,21 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
     Raises
     ------
     ModelError
-        If ``chain`` is not a Chain.
+        If ``chain`` is not a Chain, has a rigid motion without inertia, stiffnesses beyond
+        what double precision resolves, or natural frequencies outside :data:`OMEGA_RANGE`.
     ParameterError
-        Bad ``n`` / ``omega_max``, neither given for a chain with continuous members, or
-        ``n`` larger than the number of modes of a lumped chain.
+        Bad ``n`` / ``omega_max``, neither given for a chain with continuous members, ``n``
+        larger than the number of modes of a lumped chain, or more than :data:`MAX_MODES`
+        modes asked for (``n``, or the count below ``omega_max``).
 
     Notes
     -----
-    Bracketing by bisection on the Wittrick-Williams count ``J(omega)`` (exact), polishing
-    by Illinois on the scaled multiple-shooting determinant, multiple roots detected as
-    brackets whose count jumps by ``m`` and that cannot be split below ``CLUSTER_RTOL``.
-    The augmented eigenvectors are null vectors of the scaled multiple-shooting matrix
-    (banded inverse iteration), evaluated on demand.
+    Rigid-body modes from the structure; elastic roots bracketed by bisection on the
+    Wittrick-Williams count ``J(omega)`` (exact), polished one by one by Illinois on the
+    scaled multiple-shooting determinant; multiple roots are brackets whose count jumps by
+    ``m`` and that cannot be split below ``CLUSTER_RTOL``.  The augmented eigenvectors are
+    null vectors of the scaled multiple-shooting matrix (banded inverse iteration) at each
+    frequency, evaluated on demand.
 
     Examples
     --------
@@ -390,29 +371,64 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
         n = positive_int("n", n)
     if omega_max is not None:
         omega_max = scalar("omega_max", omega_max, positive=True)
+    members = _has_members(chain)
+    if members and n is None and omega_max is None:
+        raise ParameterError("modes needs n (number of modes) or omega_max for a chain with "
+                             "beams, rods or shafts (they have infinitely many modes); got neither")
+    if n is not None and n > MAX_MODES:
+        raise ParameterError(
+            f"n={n} is more than MAX_MODES={MAX_MODES} modes per call: the work grows as n^2 "
+            "(n = 1000 takes minutes); ask for fewer modes" +
+            (" (the chain has beams, rods or shafts, so it has infinitely many)" if members else ""))
     coarse = DynamicModel(chain, 0.0)
     r = coarse.n_rigid
-    if omega_max is None:
-        if n is None and _has_members(chain):
-            raise ParameterError("modes needs n (number of modes) or omega_max for a chain with "
-                                 "beams, rods or shafts (they have infinitely many modes); got neither")
-        top, total = _find_top(coarse, n if n is not None else 10**9, r)
-        if n is None:
-            n = total
-            top, _ = _find_top(coarse, n, r)
-        if top is None:
+    log_s = _log_scale(chain)
+    if not members:
+        total = coarse.mass_rank()
+        if n is not None and n > total:
             raise ParameterError(f"n={n} but the chain has only {total} modes "
                                  f"(one per degree of freedom with mass)")
-        omega_top = top
+        if n is None and omega_max is None:
+            n = total
+    if omega_max is None:
+        omega_top = _find_top(coarse, n, log_s) if n > 0 else float(np.exp(np.clip(log_s, -300, 300)))
     else:
         omega_top = omega_max
+        c_max = int(coarse.count(np.array(omega_top)))
+        if min(c_max, n if n is not None else c_max) > MAX_MODES:
+            raise ParameterError(
+                f"omega_max={omega_max:g} rad/s lies above {c_max} natural frequencies, more than "
+                f"MAX_MODES={MAX_MODES} per call (the work grows as n^2); lower omega_max or "
+                "pass n")
     fine = DynamicModel(chain, omega_top)
     sysm = ShootingSystem(chain, omega_top, coarse.redundant_supports)
     c_top = int(fine.count(np.array(omega_top)))
     target = c_top if n is None else min(n, c_top)
     target = max(target, 0)
+    roots, mult, note = _elastic_roots(fine, sysm, omega_top, r, target)
+    omega = np.concatenate([np.zeros(r), np.repeat(roots, mult)])
+    multiplicity = np.concatenate([np.full(r, r, int) if r else np.zeros(0, int),
+                                   np.repeat(mult, mult)])
+    omega, multiplicity = omega[:target], multiplicity[:target]
+    rigid = np.zeros(omega.size, bool)
+    rigid[:min(r, omega.size)] = True
+    found_below = int(np.sum(omega < omega_top)) if omega.size else 0
+    ok = (found_below == target) and (target == c_top or n is not None)
+    verification = (f"count_below({omega_top:.6g}) = {c_top}; {omega.size} returned "
+                    f"({r} rigid, by structure; count at 0+ = {r}); every root bracketed by a "
+                    "count jump" + note)
+    if not members and omega.size == coarse.mass_rank():
+        # finitely many modes, all returned: say so, and count well above the highest one
+        omega_top, c_top, verification, ok = _finite_verification(fine, omega, r, note, log_s)
+    if not ok:                                   # pragma: no cover - would be a bug
+        raise ModelError(f"internal inconsistency in the mode count ({verification})")
+    return ChainModes(chain, readonly(omega), readonly(rigid), readonly(multiplicity),
+                      float(omega_top), c_top, verification, "mass", sysm,
+                      _rigid_states(chain, sysm, coarse.motions))
 
-    # -- bracketing: vectorised bisection on the count -----------------------------------
+
+def _elastic_roots(fine, sysm, omega_top, r, target):
+    """Elastic roots below ``omega_top`` (bracketed above 0 by the count) and multiplicities."""
     npts = max(8, 2 * target)
     pts = np.concatenate([[0.0], np.linspace(0, omega_top, npts + 1)[1:]])
     cnt = np.concatenate([[r], fine.count(pts[1:])])
@@ -440,23 +456,28 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
     mult = diff.copy()
     note = ""
     if simple.any():
-        # tighten the isolated brackets with the (cheap, exact) count, then polish
-        aa, bb = _tighten(fine, a[simple], b[simple], ca[simple], TIGHTEN_RTOL)
-        rt, bad = _illinois(sysm, aa, bb)
+        # tighten the isolated brackets with the (cheap, exact) count, then polish each
+        sa, sb, sca = a[simple], b[simple], ca[simple]
+        aa, bb = tighten(fine, sa, sb, sca, TIGHTEN_RTOL)
+        rt, bad = illinois(sysm, aa, bb)
         if bad.any():
             # no sign change of the characteristic function in the bracket: a bracket end
-            # sat within the count's rounding window of the root.  Widen by NOISE_RTOL and
-            # retry; if that fails too, fall back to bisection on the count alone.
+            # sat within the count's rounding window of the root.  Widen by NOISE_RTOL (not
+            # into the neighbouring brackets) and retry; if that fails too, fall back to
+            # bisection on the count alone.
             idx = np.flatnonzero(bad)
-            wa, wb = aa[idx] * (1 - NOISE_RTOL), bb[idx] * (1 + NOISE_RTOL)
+            pos = np.flatnonzero(simple)[idx]                 # index among all brackets
+            prev_end = np.where(pos > 0, b[np.maximum(pos - 1, 0)], 0.0)
+            next_start = np.where(pos < a.size - 1, a[np.minimum(pos + 1, a.size - 1)], np.inf)
+            wa = np.maximum(aa[idx] * (1 - NOISE_RTOL), prev_end)
+            wb = np.minimum(bb[idx] * (1 + NOISE_RTOL), next_start)
             ok = fine.count(wb) - fine.count(wa) == 1
-            rt2, bad2 = _illinois(sysm, wa, wb)
+            rt2, bad2 = illinois(sysm, wa, wb)
             bad2 |= ~ok
             rt[idx[~bad2]] = rt2[~bad2]
             left = idx[bad2]
             if left.size:
-                rt[left] = _bisect_count(fine, a[simple][left], b[simple][left], ca[simple][left],
-                                         POLISH_RTOL)
+                rt[left] = bisect_count(fine, sa[left], sb[left], sca[left], POLISH_RTOL)
                 note = f"; {left.size} root(s) polished by count bisection only"
         roots[simple] = rt
     roots[~simple] = 0.5 * (a[~simple] + b[~simple])
@@ -465,24 +486,8 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
     for w_c, m_c in zip(roots[~simple], mult[~simple]):
         res = sysm.residuals(w_c, sysm.null_states(w_c, int(m_c)))
         if np.max(res) > NULLITY_RTOL:
-            note += (f"; cluster at {w_c:.10g} rad/s: count jump {int(m_c)} but only "
-                     f"{int(np.sum(res <= NULLITY_RTOL))} null vector(s) -- MISMATCH")
-    omega = np.concatenate([np.zeros(r), np.repeat(roots, mult)])
-    multiplicity = np.concatenate([np.full(r, r, int) if r else np.zeros(0, int),
-                                   np.repeat(mult, mult)])
-    omega, multiplicity = omega[:target], multiplicity[:target]
-    rigid = np.zeros(omega.size, bool)
-    rigid[:min(r, omega.size)] = True
-    # a cluster cut by n: keep the multiplicity honest (the basis is still complete)
-    found_below = int(np.sum(omega < omega_top)) if omega.size else 0
-    ok = (found_below == target) and (target == c_top or n is not None)
-    verification = (f"count_below({omega_top:.6g}) = {c_top}; {omega.size} returned "
-                    f"({r} rigid); every root bracketed by a count jump" + note)
-    if not _has_members(chain) and omega.size == mass_rank(coarse):
-        # finitely many modes, all returned: say so, and count well above the highest one
-        # (omega_top above sits within 1/32 of it, or at 1e-13 rad/s if there are none)
-        omega_top, c_top, verification, ok = _finite_verification(fine, omega, r, note)
-    if not ok:                                   # pragma: no cover - would be a bug
-        verification += " -- MISMATCH"
-    return ChainModes(chain, readonly(omega), readonly(rigid), readonly(multiplicity),
-                      float(omega_top), c_top, verification, "mass", sysm)
+            raise ModelError(
+                f"the count jumps by {int(m_c)} within {CLUSTER_RTOL:.1e} (relative) of "
+                f"{w_c:.10g} rad/s, but only {int(np.sum(res <= NULLITY_RTOL))} null vector(s) "
+                "exist there: the chain is too ill-conditioned to separate these frequencies")
+    return roots, mult, note

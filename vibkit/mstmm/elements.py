@@ -133,9 +133,34 @@ def beam_functions(lam) -> tuple[np.ndarray, ...]:
 
 
 class Element:
-    """Common behaviour: the chain kinds an element fits and the kind check."""
+    """Common behaviour: the chain kinds an element fits and the kind check, and the
+    structural facts the solvers read (length, grounding, inertia).
+
+    Every stiffness of an element is positive (springs ``k > 0``, members ``EI, EA, GJ > 0``;
+    a ground spring with ``k = 0`` is a pure damper and stores no energy), so a motion of a
+    chain stores no strain energy exactly when it moves the whole chain rigidly: that is how
+    :mod:`vibkit.mstmm.rigid` finds the rigid-body modes from these facts alone.
+    """
 
     kinds: frozenset = frozenset()
+    #: How the element ties its point to ground: None, "rigid" (Support: the displacement is
+    #: zero) or "elastic" (a GroundSpring with k > 0: a rigid motion must not stretch it).
+    grounding: str | None = None
+
+    @property
+    def length(self) -> float:
+        """Distance from the input point to the output point along the axis [m] (0 for point elements)."""
+        return 0.0
+
+    def inertia_directions(self, kind: str) -> tuple:
+        """Where the element carries inertia, as rows ``(offset, coefficients)``.
+
+        ``coefficients`` act on the displacement components ``(Y, Theta)`` (transverse) or
+        ``(X,)`` / ``(Theta_x,)`` at distance ``offset`` [m] from the input point; the kinetic
+        energy of a motion vanishes exactly when every row gives zero.  Empty for massless
+        elements (springs, supports).
+        """
+        return ()
 
     def _kind(self, kind: str) -> str:
         option("kind", kind, KINDS)
@@ -178,6 +203,11 @@ class LumpedMass(Element):
         object.__setattr__(self, "m", scalar("LumpedMass m", self.m, positive=True))
         object.__setattr__(self, "J", scalar("LumpedMass J", self.J, nonnegative=True))
 
+    def inertia_directions(self, kind: str) -> tuple:
+        if kind == "transverse":
+            return ((0.0, (1.0, 0.0)),) + (((0.0, (0.0, 1.0)),) if self.J > 0 else ())
+        return ((0.0, (1.0,)),)
+
     def transfer(self, omega, kind: str = "transverse") -> np.ndarray:
         w = frequencies(omega)
         s = STATE_SIZE[self._kind(kind)]
@@ -202,6 +232,9 @@ class Disk(Element):
 
     def __post_init__(self):
         object.__setattr__(self, "J", scalar("Disk J", self.J, positive=True))
+
+    def inertia_directions(self, kind: str) -> tuple:
+        return ((0.0, (1.0,)),)
 
     def transfer(self, omega, kind: str = "torsional") -> np.ndarray:
         w = frequencies(omega)
@@ -285,6 +318,11 @@ class GroundSpring(Element):
         object.__setattr__(self, "k", k)
         object.__setattr__(self, "c", c)
 
+    @property
+    def grounding(self) -> str | None:
+        """``"elastic"`` when ``k > 0``; a pure damper (``k = 0``) stores no energy: None."""
+        return "elastic" if self.k > 0 else None
+
     def transfer(self, omega, kind: str = "transverse") -> np.ndarray:
         w = frequencies(omega)
         s = STATE_SIZE[self._kind(kind)]
@@ -304,6 +342,7 @@ class Support(Element):
     """
 
     kinds = frozenset(KINDS)
+    grounding = "rigid"
 
     def transfer(self, omega, kind: str = "transverse") -> np.ndarray:
         raise ModelError(
@@ -349,6 +388,14 @@ class RigidBody(Element):
         a = 0.5 * self.L if self.a is None else scalar("RigidBody a", self.a)
         object.__setattr__(self, "a", a)
 
+    @property
+    def length(self) -> float:
+        return self.L
+
+    def inertia_directions(self, kind: str) -> tuple:
+        """The mass at the centre of mass (``Y_I + a Theta_I``) and, with ``J > 0``, the rotation."""
+        return ((0.0, (1.0, self.a)),) + (((0.0, (0.0, 1.0)),) if self.J > 0 else ())
+
     def transfer(self, omega, kind: str = "transverse") -> np.ndarray:
         w = frequencies(omega)
         self._kind(kind)
@@ -372,6 +419,16 @@ class _Continuous(Element):
         for f in fields(self):
             value = scalar(f"{type(self).__name__} {f.name}", getattr(self, f.name), positive=True)
             object.__setattr__(self, f.name, value)
+
+    @property
+    def length(self) -> float:
+        return self.L
+
+    def inertia_directions(self, kind: str) -> tuple:
+        """Mass spread over a positive length: a rigid motion of the member (linear in x) has
+        no kinetic energy only if its displacement vanishes at both ends."""
+        one = (1.0, 0.0) if kind == "transverse" else (1.0,)
+        return ((0.0, one), (self.L, one))
 
     def _x(self, x) -> np.ndarray:
         xa = finite_array("x", x)

@@ -1,0 +1,231 @@
+r"""Rigid-body motions of an MSTMM chain, decided by structure in exact rational arithmetic.
+
+Every stiffness in a chain is positive (see :class:`~vibkit.mstmm.elements.Element`), so a
+motion stores no strain energy exactly when nothing deforms: the whole chain moves rigidly,
+
+* transverse: ``Y(x) = a + b (x - x_ref)``, ``Theta = b`` (beams do not bend, rigid bodies
+  move as one, springs of zero length are not stretched or turned);
+* longitudinal ``X = a``; torsional ``Theta_x = a``.
+
+Each boundary, :class:`~vibkit.mstmm.Support` and :class:`~vibkit.mstmm.GroundSpring`
+(``k > 0``) imposes linear conditions on ``(a, b)`` at its position (clamped: ``Y = Theta
+= 0``; pinned and supports: ``Y = 0``; sliding ``Theta = 0``; a ground spring must not be
+stretched).  The rigid-body modes are the solutions of this small system -- its null space,
+computed exactly with :class:`fractions.Fraction` (every float is an exact rational, so no
+tolerance enters) -- and each must carry inertia: a rigid motion with neither stiffness nor
+inertia (a transverse chain of point masses without rotary inertia, free to turn) makes
+``det(K - omega^2 M)`` vanish identically and is refused with a :class:`ModelError`.
+
+The same analysis without the ground springs gives the *free* motions (boundaries and
+supports only): :class:`~vibkit.mstmm.count.DynamicModel` deflates them exactly from the
+dynamic stiffness, so rigid-body modes and modes carried by soft ground springs are counted
+without rounding.
+
+Examples
+--------
+>>> from vibkit import mstmm as tm
+>>> beam = lambda: tm.Beam(EI=1.0, rhoA=1.0, L=1.0)
+>>> rigid_motions(tm.Chain([beam()], left="free", right="free")).n_rigid
+2
+>>> rigid_motions(tm.Chain([beam()], left="pinned", right="free")).n_rigid
+1
+>>> g = rigid_motions(tm.Chain([tm.GroundSpring(k=1e-14), beam()], left="free", right="free"))
+>>> g.n_free, g.n_rigid           # the soft spring removes one rigid mode, whatever its k
+(2, 1)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
+from ..errors import ModelError
+
+__all__ = ["RigidMotions", "rigid_motions", "exact_rank", "null_space"]
+
+_ZERO = Fraction(0)
+# displacement components fixed by each boundary: 0 = Y (X, Theta_x), 1 = Theta
+_FIXED = {"transverse": {"clamped": (0, 1), "pinned": (0,), "sliding": (1,), "free": ()},
+          "longitudinal": {"clamped": (0,), "free": ()}, "torsional": {"clamped": (0,), "free": ()}}
+
+
+def exact_rank(rows) -> int:
+    """Rank of sparse rational rows (dicts ``column -> Fraction``), by exact elimination."""
+    pivots: dict = {}
+    rank = 0
+    for row in rows:
+        row = {c: v for c, v in row.items() if v != 0}
+        while row:
+            c = min(row)
+            p = pivots.get(c)
+            if p is None:
+                inv = 1 / row[c]
+                pivots[c] = {k: v * inv for k, v in row.items()}
+                rank += 1
+                break
+            f = row[c]
+            for k, v in p.items():
+                nv = row.get(k, _ZERO) - f * v
+                if nv:
+                    row[k] = nv
+                else:
+                    row.pop(k, None)
+    return rank
+
+
+def null_space(rows, n: int) -> list:
+    """Exact basis of ``{v : row . v = 0 for every row}`` (rows and vectors of ``n`` Fractions).
+
+    Reduced row echelon form; the basis vectors have a 1 at their free column and 0 at the
+    other free columns, so the basis is unique (a function of the row space only).
+    """
+    A = [list(r) for r in rows]
+    piv_cols = []
+    i = 0
+    for c in range(n):
+        k = next((j for j in range(i, len(A)) if A[j][c] != 0), None)
+        if k is None:
+            continue
+        A[i], A[k] = A[k], A[i]
+        inv = 1 / A[i][c]
+        A[i] = [v * inv for v in A[i]]
+        for j in range(len(A)):
+            if j != i and A[j][c] != 0:
+                f = A[j][c]
+                A[j] = [a - f * b for a, b in zip(A[j], A[i])]
+        piv_cols.append(c)
+        i += 1
+    basis = []
+    for fc in (c for c in range(n) if c not in piv_cols):
+        v = [_ZERO] * n
+        v[fc] = Fraction(1)
+        for r, pc in enumerate(piv_cols):
+            v[pc] = -A[r][fc]
+        basis.append(tuple(v))
+    return basis
+
+
+def _point_row(kind, x_rel, coeffs) -> tuple:
+    """Row on the rigid coordinates of ``coeffs . (displacement components)`` at ``x_rel``."""
+    c = [Fraction(v) for v in coeffs]
+    if kind == "transverse":
+        return (c[0], c[0] * x_rel + c[1])
+    return (c[0],)
+
+
+@dataclass(frozen=True)
+class RigidMotions:
+    """The rigid motions of a chain (:func:`rigid_motions`).
+
+    Attributes
+    ----------
+    kind : str
+    x_ref : Fraction
+        Reference position [m] of the rotation coordinate ``b`` (mid-length).
+    free : tuple of coordinate vectors
+        Basis of the motions allowed by the boundaries and supports, ordered ``soft``
+        (stretching some ground spring) first, then ``rigid``.
+    n_free, n_rigid : int
+        Dimensions; ``free[n_free - n_rigid:]`` are the rigid-body modes (no ground spring
+        stretched), each carrying inertia.
+    """
+
+    kind: str
+    x_ref: Fraction
+    free: tuple
+    n_free: int
+    n_rigid: int
+
+    @property
+    def rigid(self) -> tuple:
+        """Basis vectors of the rigid-body modes (coordinates ``(a, b)`` or ``(a,)``)."""
+        return self.free[self.n_free - self.n_rigid:]
+
+    def displacement(self, vec, x) -> float:
+        """Displacement ``a + b (x - x_ref)`` (or ``a``) of motion ``vec`` at exact position ``x``."""
+        if self.kind == "transverse":
+            return float(vec[0] + vec[1] * (Fraction(x) - self.x_ref))
+        return float(vec[0])
+
+    def values(self, vec, x, comp: int) -> float:
+        """Component ``comp`` (0 displacement, 1 rotation) of motion ``vec`` at exact ``x``."""
+        return self.displacement(vec, x) if comp == 0 else float(vec[1])
+
+    def states(self, vec, positions, s: int) -> np.ndarray:
+        """States ``[Y, Theta, 0, 0]`` (or ``[X, 0]``) at exact ``positions``: a rigid motion
+        at omega = 0 carries no force or moment anywhere."""
+        out = np.zeros((len(positions), s))
+        for i, x in enumerate(positions):
+            out[i, 0] = self.displacement(vec, x)
+            if s == 4:
+                out[i, 1] = float(vec[1])
+        return out
+
+
+def positions(chain) -> list:
+    """Exact positions (Fractions) of the connection points of a chain."""
+    out = [_ZERO]
+    for e in chain.elements:
+        out.append(out[-1] + Fraction(e.length))
+    return out
+
+
+def rigid_motions(chain) -> RigidMotions:
+    """The rigid-body motions of ``chain``, from its structure alone (module docstring).
+
+    Raises
+    ------
+    ModelError
+        If a rigid motion carries no inertia (its frequency is undefined).
+    """
+    kind = chain.kind
+    nc = 2 if kind == "transverse" else 1
+    X = positions(chain)
+    x_ref = X[-1] / 2
+    hard, elastic, inertia = [], [], []
+    for side, x in ((chain.left, X[0]), (chain.right, X[-1])):
+        for comp in _FIXED[kind][side]:
+            hard.append(_point_row(kind, x - x_ref, (1.0, 0.0)[:nc] if comp == 0 else (0.0, 1.0)))
+    for j, e in enumerate(chain.elements):
+        x = X[j] - x_ref
+        if e.grounding is not None:
+            row = _point_row(kind, x, (1.0, 0.0)[:nc])
+            (hard if e.grounding == "rigid" else elastic).append(row)
+        for off, coeffs in e.inertia_directions(kind):
+            inertia.append(_point_row(kind, x + Fraction(off), coeffs))
+    free = null_space(hard, nc)
+    # rigid: free motions that stretch no ground spring; soft: a complement of them in free
+    def coords(rows):
+        return [tuple(sum((r[i] * v[i] for i in range(nc)), _ZERO) for v in free) for r in rows]
+    sub = null_space(coords(elastic), len(free))
+    rigid = [tuple(sum((c[i] * free[i][k] for i in range(len(free))), _ZERO) for k in range(nc))
+             for c in sub]
+    soft = []
+    for v in free:
+        if exact_rank([dict(enumerate(u)) for u in rigid + soft + [v]]) > len(rigid) + len(soft):
+            soft.append(v)
+        if len(soft) + len(rigid) == len(free):
+            break
+    # each rigid motion must carry inertia: the inertia rows restricted to them have full rank
+    if rigid:
+        on_rigid = [tuple(sum((r[i] * v[i] for i in range(nc)), _ZERO) for v in rigid) for r in inertia]
+        massless = null_space(on_rigid, len(rigid))
+        if massless:
+            c = massless[0]
+            v = [sum((c[i] * rigid[i][k] for i in range(len(rigid))), _ZERO) for k in range(nc)]
+            if nc == 1:
+                what = "the whole chain moving as one (X = const)" if kind == "longitudinal" \
+                    else "the whole chain turning as one (Theta_x = const)"
+            elif v[1] == 0:
+                what = "a translation of the whole chain (Y = const)"
+            else:
+                what = (f"a rotation of the whole chain about x = "
+                        f"{float(x_ref - v[0] / v[1]):.6g} m (Y = b (x - x0))")
+            raise ModelError(
+                f"the {kind} chain has a rigid motion with neither stiffness nor inertia: {what}; "
+                "its natural frequencies are undefined (det(K - omega^2 M) = 0 for every "
+                "omega).  Give a mass there inertia (e.g. LumpedMass J > 0 for a rotation), or "
+                "restrain the motion with a spring, a support or another boundary")
+    return RigidMotions(kind, x_ref, tuple(soft) + tuple(rigid), len(free), len(rigid))

@@ -1,0 +1,125 @@
+"""Polishing isolated natural frequencies of an MSTMM chain (internal to :func:`~vibkit.mstmm.modes`).
+
+* :func:`illinois` -- the Illinois (modified regula falsi) method on the scaled
+  multiple-shooting determinant (:class:`~vibkit.mstmm.frequency_equation.ShootingSystem`),
+  vectorised over brackets, each accepted only where the determinant changes sign across
+  ``omega (1 -+ VERIFY_RTOL)``;
+* :func:`tighten` / :func:`bisect_count` -- bisection on the exact Wittrick-Williams count.
+
+All tolerances are relative to the frequency (no absolute frequency enters).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["POLISH_RTOL", "STEP_RTOL", "VERIFY_RTOL", "TIGHTEN_RTOL", "NOISE_RTOL",
+           "illinois", "tighten", "bisect_count"]
+
+#: Relative bracket width at which polishing stops.
+POLISH_RTOL = 4 * np.finfo(float).eps
+#: Relative secant step below which a polished root is accepted (superlinear convergence).
+STEP_RTOL = 1e-11
+#: Half-width of the sign check that accepts a polished root.
+VERIFY_RTOL = 4e-15
+#: Relative bracket width reached by count bisection before polishing.
+TIGHTEN_RTOL = 1e-3
+#: Relative widening of a bracket whose ends show no sign change (count rounding window).
+NOISE_RTOL = 1e-6
+_MAX_ROUNDS = 200
+
+
+def illinois(sysm, a, b):
+    """Polish roots bracketed in [a, b) (one sign change each), vectorised."""
+    sa, la = sysm.slogdet(a)
+    sb, lb = sysm.slogdet(b)
+    a, b = a.copy(), b.copy()
+    root = np.full(a.shape, np.nan)
+    root[sa == 0] = a[sa == 0]
+    bad = (sa * sb > 0)
+    active = np.isnan(root) & ~bad
+    side = np.zeros(a.shape, int)
+    prev = np.full(a.shape, np.nan)            # previous iterate and its (sign, log|F|)
+    sprev = np.zeros(a.shape)
+    lprev = np.zeros(a.shape)
+    for _ in range(_MAX_ROUNDS):
+        if not active.any():
+            break
+        idx = np.flatnonzero(active)
+        A, B = a[idx], b[idx]
+        t = 1.0 / (1.0 + np.exp(np.clip(lb[idx] - la[idx], -700, 700)))
+        x = A + (B - A) * t
+        mid = 0.5 * (A + B)
+        x = np.where((x <= A) | (x >= B) | ~np.isfinite(x), mid, x)
+        sx, lx = sysm.slogdet(x)
+        hit = sx == 0
+        root[idx[hit]] = x[hit]
+        left = (sx == sa[idx]) & ~hit           # root in [x, b)
+        right = ~left & ~hit
+        il, ir = idx[left], idx[right]
+        a[il], la[il] = x[left], lx[left]
+        b[ir], lb[ir] = x[right], lx[right]
+        # Illinois: halve the retained end's value when the same side moves twice
+        lb[il[side[il] == 1]] -= np.log(2.0)
+        la[ir[side[ir] == -1]] -= np.log(2.0)
+        side[il], side[ir] = 1, -1
+        # converged: the bracket is at rounding level, or the iterates agree to STEP_RTOL;
+        # then one plain secant step through the last two iterates (no extra evaluation)
+        # squares the remaining error
+        xp, sp, lp = prev[idx], sprev[idx], lprev[idx]
+        step = np.abs(x - xp)
+        width = (b[idx] - a[idx]) <= POLISH_RTOL * np.abs(b[idx])
+        done = width | (step <= STEP_RTOL * np.abs(b[idx]))
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            r = sp * sx * np.exp(np.clip(lp - lx, -700, 700))        # F(xp) / F(x)
+            xs = x - (x - xp) / (1.0 - r)
+        ok = np.isfinite(xs) & (xs >= a[idx]) & (xs <= b[idx]) & ~width
+        final = np.where(ok, xs, x)
+        prev[idx], sprev[idx], lprev[idx] = x, sx, lx
+        root[idx[width & ~hit]] = final[width & ~hit]
+        # a small step alone is no proof (regula falsi can creep from one side): accept the
+        # candidate only if F changes sign across final * (1 -+ VERIFY_RTOL); those two
+        # evaluations also tighten the bracket when the check fails
+        cand = done & ~hit & ~width
+        if cand.any():
+            ic = idx[cand]
+            xc = final[cand]
+            lo_, hi_ = xc * (1 - VERIFY_RTOL), xc * (1 + VERIFY_RTOL)
+            sv, lv = sysm.slogdet(np.concatenate([lo_, hi_]))
+            k = ic.size
+            s_lo, s_hi, l_lo, l_hi = sv[:k], sv[k:], lv[:k], lv[k:]
+            good = (s_lo != 0) & (s_hi != 0) & (s_lo != s_hi)
+            good |= (s_lo == 0) | (s_hi == 0)
+            root[ic[good]] = np.where(s_lo[good] == 0, lo_[good], np.where(s_hi[good] == 0, hi_[good], xc[good]))
+            for pts, sg, lg in ((lo_, s_lo, l_lo), (hi_, s_hi, l_hi)):
+                inside = ~good & (pts > a[ic]) & (pts < b[ic]) & (sg != 0)
+                to_a = inside & (sg == sa[ic])
+                to_b = inside & (sg != sa[ic])
+                a[ic[to_a]], la[ic[to_a]] = pts[to_a], lg[to_a]
+                b[ic[to_b]], lb[ic[to_b]] = pts[to_b], lg[to_b]
+        active = np.isnan(root) & ~bad
+    return root, bad
+
+
+def tighten(model, a, b, ca, rtol):
+    """Bisection on the count: shrink [a, b) to relative width rtol keeping one root inside."""
+    a, b = a.copy(), b.copy()
+    for _ in range(_MAX_ROUNDS):
+        open_ = (b - a) > rtol * b
+        if not open_.any():
+            break
+        idx = np.flatnonzero(open_)
+        m = 0.5 * (a[idx] + b[idx])
+        cm = model.count(m)
+        lo = cm <= ca[idx]
+        a[idx[lo]] = m[lo]
+        b[idx[~lo]] = m[~lo]
+    return a, b
+
+
+def bisect_count(model, a, b, ca, rtol):
+    """Bisection on the count alone (fallback): the midpoint of the bracket tightened to rtol."""
+    a, b = tighten(model, a, b, ca, rtol)
+    return 0.5 * (a + b)
+
+
