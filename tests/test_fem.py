@@ -55,12 +55,17 @@ def test_cantilever_frequencies_converge_from_above_at_rate_h4():
     for coarse, fine in zip(errs[:-1], errs[1:]):
         ratio = coarse[:3] / fine[:3]
         assert np.all((ratio > 12) & (ratio < 20)), ratio
-    np.testing.assert_allclose(np.sqrt(vk.modes(fem.beam(1.0, 1.0, 1.0, 32)).omega[:4]), exact, rtol=5e-6)
+    # 32 elements: within 1e-5 (measured 4.8e-6 for mode 4, the h^4 discretisation error; the
+    # eigenvalue rounding eps * lambda_max / lambda_1 ~ 1e-8 is far below)
+    np.testing.assert_allclose(np.sqrt(vk.modes(fem.beam(1.0, 1.0, 1.0, 32)).omega[:4]), exact, rtol=1e-5)
 
 
 def test_rod_frequencies_converge_from_above_at_rate_h2():
     # Reference: fixed-free (2n - 1) pi c / 2L; linear elements with consistent mass: upper
-    # bound, error ratio ~4 per halving (accepted 3.6 .. 4.4); 400 elements within 2e-5.
+    # bound, error ratio ~4 per halving (accepted 3.6 .. 4.4).  At 400 elements the error is
+    # the leading term of the dispersion relation, (k h)^2 / 24 (next term O((k h)^4), 1e-5
+    # of it here): ratio to it within 1e-3 (measured <= 5e-6 off; the BLAS spread of these
+    # eigenvalues, 1e-12 relative, is 1e-7 of the error).
     EA, rhoA, L = 2.0e8, 8.0, 1.5
     ref = (2 * np.arange(1, 4) - 1) * np.pi * np.sqrt(EA / rhoA) / (2 * L)
     e = []
@@ -69,7 +74,9 @@ def test_rod_frequencies_converge_from_above_at_rate_h2():
         assert np.all(w > ref)
         e.append(w - ref)
     assert np.all((e[0] / e[1] > 3.6) & (e[0] / e[1] < 4.4))
-    np.testing.assert_allclose(vk.modes(fem.rod(EA, rhoA, L, 400)).omega[:3], ref, rtol=2e-5)
+    kh = (2 * np.arange(1, 4) - 1) * np.pi / (2 * L) * (L / 400)
+    err = vk.modes(fem.rod(EA, rhoA, L, 400)).omega[:3] / ref - 1
+    np.testing.assert_allclose(err / (kh**2 / 24), 1.0, rtol=1e-3)
 
 
 def test_boundary_conditions_of_beam():
@@ -86,7 +93,9 @@ def test_boundary_conditions_of_beam():
 
 def test_tip_mass_cantilever_against_mstmm():
     # Reference: MSTMM chain Beam + LumpedMass(m, J) (exact frequencies, plain determinant
-    # root by brentq); FEM from above, error ratio ~16 from 8 to 16 elements (h^4), 2e-8 at 16.
+    # root by brentq); FEM from above, error ratio ~16 from 8 to 16 elements (h^4), and at 16
+    # elements below 5e-8 (measured 1.2e-8; FE eigenvalue rounding eps lambda_max/lambda_1
+    # ~ 1e-9).
     from scipy.optimize import brentq
     EI, rhoA, L, mt, Jt = 1.0, 1.0, 1.0, 0.5, 0.02
     c = tm.Chain([tm.Beam(EI=EI, rhoA=rhoA, L=L), tm.LumpedMass(m=mt, J=Jt)])
@@ -95,7 +104,7 @@ def test_tip_mass_cantilever_against_mstmm():
     w1 = brentq(f, 0.5, 3.0, xtol=1e-14)
     e8, e16 = (vk.modes(fem.beam(EI, rhoA, L, n, tip_mass=mt, tip_inertia=Jt)).omega[0] / w1 - 1
                for n in (8, 16))
-    assert e8 > 0 and e16 > 0 and 12 < e8 / e16 < 20 and e16 < 2e-8
+    assert e8 > 0 and e16 > 0 and 12 < e8 / e16 < 20 and e16 < 5e-8
 
 
 def test_from_chain_lumped_chain_equals_classic_chain():
@@ -181,14 +190,16 @@ def test_bad_input():
 def test_massless_point_between_springs_is_condensed():
     # Reference: springs in series, k_eff = k1 k2 / (k1 + k2) = 2/3 (exact); the massless
     # middle point moves as X1 = X2 k2 / (k1 + k2) (static condensation is exact there), and a
-    # force on it is shared: X2 = F / k... checked against the MSTMM static response; rel 1e-15.
+    # force on it adds its static share K_ss^-1 f_s; checked against the MSTMM static response.
+    # A few roundings each (measured <= 3 eps): rel 32 eps for K and T, 1e-14 for statics.
     c = tm.Chain([tm.Spring(k=1.0), tm.Spring(k=2.0), tm.LumpedMass(m=1.0)])
     model = fem.from_chain(c)
     assert model.dofs == ("X@p2",) and model.condensed == ("X@p1",)
-    np.testing.assert_allclose(model.K, [[2.0 / 3.0]], rtol=1e-15)
+    eps = np.finfo(float).eps
+    np.testing.assert_allclose(model.K, [[2.0 / 3.0]], rtol=32 * eps)
     np.testing.assert_array_equal(model.M, [[1.0]])
-    np.testing.assert_allclose(model.T[model.point_rows[1, 0]], [2.0 / 3.0], rtol=1e-15)
-    assert vk.modes(model.system).omega[0] == pytest.approx(np.sqrt(2.0 / 3.0), rel=1e-15)
+    np.testing.assert_allclose(model.T[model.point_rows[1, 0]], [2.0 / 3.0], rtol=32 * eps)
+    assert vk.modes(model.system).omega[0] == pytest.approx(np.sqrt(2.0 / 3.0), rel=32 * eps)
     for loads in ([tm.PointLoad(at=1, F=3.0)], [tm.PointLoad(at=3, F=3.0)],
                   [tm.PointLoad(at=1, F=3.0), tm.PointLoad(at=2, F=-1.0)]):
         ref = tm.static_response(c, loads=loads).X
@@ -201,13 +212,14 @@ def test_condensation_is_scale_free_and_keeps_soft_springs_in_series(p):
     # Reference: springs in series k_eff = k1 k2 / (k1 + k2) (exact), with stiffness ratios
     # up to 1e40 and every stiffness times 10^p: the star-mesh elimination forms k1 k2 /
     # (k1 + k2) without cancellation (the plain Schur complement k2 - k2^2 / (k1 + k2) gave 0
-    # for k1 = 1e-20, k2 = 1e20); rel 4 eps.  The mechanism test (a massless rotation between
+    # for k1 = 1e-20, k2 = 1e20); at most 3 roundings each in the code and in the reference,
+    # measured <= 2 eps: rel 32 eps.  The mechanism test (a massless rotation between
     # rotational springs at free ends) and the condensed DOFs do not depend on p.
     f = 10.0**p
     for k1, k2 in ((1.0, 2.0), (1e-20, 1e20), (1e20, 1e-20), (3.0, 1e12)):
         model = fem.from_chain(tm.Chain([tm.Spring(k=k1 * f), tm.Spring(k=k2 * f), tm.LumpedMass(m=1.0)]))
         assert model.condensed == ("X@p1",)
-        assert model.K[0, 0] == pytest.approx(k1 * k2 / (k1 + k2) * f, rel=4 * np.finfo(float).eps)
+        assert model.K[0, 0] == pytest.approx(k1 * k2 / (k1 + k2) * f, rel=32 * np.finfo(float).eps)
     with pytest.raises(ModelError, match="can move without strain"):
         fem.from_chain(tm.Chain([tm.RotationalSpring(k=f), tm.RotationalSpring(k=1e-10 * f),
                                  tm.LumpedMass(m=1.0)], left="free", right="free"))

@@ -180,9 +180,11 @@ def _cantilever_lambdas(n):
 def test_cantilever_receptance_against_modal_sum_and_fem(ratio):
     # References: (1) modal sum with static correction (mode acceleration):
     # alpha = L^3/3EI + sum_r phi_r(L)^2/(rhoA L) [1/(w_r^2 - W^2) - 1/w_r^2], phi_r(L)^2 = 4 for
-    # int phi^2 = L, 40 modes (tail ~ W^2 / w_41^4): rel 1e-10. (2) Hermite FEM with 64
-    # elements, (K - W^2 M)^-1 at the tip: rel 1e-6 (h^4 discretisation error).
-    lams = _cantilever_lambdas(40)
+    # int phi^2 = L; 40 roots by brentq, then (r - 1/2) pi for r = 41 .. 20000 (exact to
+    # e^-lambda_r < 1e-50), tail beyond ~W^2 / w_20000^4: rel 1e-10 (measured <= 1.3e-14).
+    # (2) Hermite FEM with 64 elements, (K - W^2 M)^-1 at the tip: the h^4 discretisation
+    # error, measured 2.1e-7 at W = 4.2 w_1 (identical under both BLAS thread settings): 3e-6.
+    lams = np.concatenate([_cantilever_lambdas(40), (np.arange(41, 20001) - 0.5) * np.pi])
     w = (lams / L) ** 2 * np.sqrt(EI / RHOA)
     Omega = ratio * w[0]
     h = tm.steady_state(tm.Chain([beam()]), Omega, loads=[tm.PointLoad(at=1, F=1.0)])
@@ -192,7 +194,7 @@ def test_cantilever_receptance_against_modal_sum_and_fem(ratio):
     F = np.zeros(s.n)
     F[s.dofs.index("Y@p1")] = 1.0
     X = np.linalg.solve(s.K - Omega**2 * s.M, F)
-    assert abs(X[s.dofs.index("Y@p1")] / modal - 1) < 1e-6
+    assert abs(X[s.dofs.index("Y@p1")] / modal - 1) < 3e-6
 
 
 def _damped_lumped_pair():

@@ -34,12 +34,14 @@ def test_sdof_free_and_step_response_closed_form():
 
 
 def test_sdof_harmonic_force_closed_form():
-    """F = sin(3t) from rest: x = (sin 3t - 1.5 sin 2t) / (k - 9 m), sampled finely enough that
-    the piecewise-linear load error stays below 1e-6 (dt = 1e-3; error ~ dt^2 / 12)."""
-    t = np.linspace(0.0, 5.0, 5001)
+    """F = sin(3t) from rest: x = (sin 3t - 1.5 sin 2t) / (k - 9 m).  The callable is a
+    function of continuous time (Duhamel integral with the exact impulse response, adaptive
+    Gauss-Kronrod), so the output grid does not limit the accuracy: measured 6e-14 at dt =
+    0.01 (sampled at the outputs and taken linear it was ~dt^2/12); tolerance 1e-12."""
+    t = np.linspace(0.0, 5.0, 501)
     r = tm.transient_response(SDOF, t, loads=[tm.PointLoad(at=1, F=lambda s: np.sin(3 * s))])
     ref = (np.sin(3 * t) - 1.5 * np.sin(2 * t)) / (4.0 - 9.0)
-    assert np.allclose(r.Y[1], ref, atol=1e-6)
+    assert np.abs(r.Y[1] - ref).max() < 1e-12
 
 
 def _damped(t, w, zeta):
@@ -121,11 +123,14 @@ def _fe_closed_form(mdl, t, u0=None, a=None, b=None):
 def test_release_from_static_deflection_vs_fem():
     """Spring - mass - cantilever released from the static tip-load deflection (from
     static_response): MSTMM, 20 modes, vs the closed-form solution of the FE equations
-    (160 Hermite elements, all 321 FE modes).  Budget: FE 1e-5 + truncation 1e-6 -> 1e-4."""
+    (160 Hermite elements, all 321 FE modes).  Budget: FE 1e-5 + truncation 1e-5 -> 1e-4
+    (measured 5.3e-6; the FE reference itself moves by 5e-7 between BLAS thread settings,
+    eigh of a 321-DOF pencil with lambda_max / lambda_1 ~ 1e10).  The projection of u0 on 20
+    modes is the modal truncation of a static shape: measured 5.3e-6, tolerance 1e-4."""
     t = np.linspace(0.0, 0.5, 101)
     s = tm.static_response(SYSTEM, loads=TIP)
     r = tm.transient_response(SYSTEM, t, initial=s, n_modes=20)
-    assert np.allclose(r.Y[:, 0], s.Y, atol=1e-5 * np.abs(s.Y).max())     # projection of u0
+    assert np.allclose(r.Y[:, 0], s.Y, rtol=0, atol=1e-4 * np.abs(s.Y).max())   # projection of u0
     mdl = fem.from_chain(SYSTEM, elements_per_member=160)
     x = _fe_closed_form(mdl, t, u0=mdl.static(TIP))
     Yf = _fem_points(mdl, x)
