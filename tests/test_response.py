@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from matplotlib.figure import Figure
 
 import vibkit as vk
 from vibkit.builders import chain_matrix
@@ -433,11 +434,21 @@ def test_response_object_helpers():
         r.at("nope")
 
 
-def test_response_plot_delegates():
-    pytest.importorskip("matplotlib")
+def test_response_plot_draws_the_response_data():
+    # Response.plot delegates to plot_response: one line per DOF (or per requested DOF) on the
+    # given axes, x data the times, y data that DOF's displacement, labelled by the DOF name
     r = free_response(vk.chain([1.0, 1.0], [1.0, 1.0]), np.linspace(0, 1, 5), [1.0, 0.0])
-    out = r.plot()
-    assert out is not None
+    ax = Figure().add_subplot()
+    lines = r.plot(ax=ax)
+    assert lines == ax.get_lines() and len(lines) == 2
+    for i, line in enumerate(lines):
+        np.testing.assert_array_equal(line.get_xdata(), r.t)
+        np.testing.assert_array_equal(line.get_ydata(), r.x[i])
+        assert line.get_label() == r.system.dofs[i]
+    ax2 = Figure().add_subplot()
+    (only,) = r.plot(ax=ax2, dofs=["x2"])
+    np.testing.assert_array_equal(only.get_ydata(), r.x[1])
+    assert ax2.get_xlabel() == "time t [s]"
 
 
 def test_single_sample_grid():
@@ -534,11 +545,13 @@ def test_frf_modal_undamped_and_nearly_defective_block():
 
 
 def test_resonance_window_is_relative_on_stiff_fem_models():
-    """Regression: on a 400-element FEM cantilever (lambda_max / lambda_1 ~ 1e12) a drive 1 %
+    """Regression: on a 400-element FEM cantilever (lambda_max / lambda_1 = 7.4e12) a drive 1 %
     above omega_1 is not a resonance.  Reference: closed-form tip receptance of a uniform
-    cantilever (sin l cosh l - cos l sinh l) / (EI beta^3 (1 + cos l cosh l)); tolerance 1e-3
-    because a fine FEM mesh in double precision is rounding-limited near resonance (measured
-    1e-4 at 1.01 omega_1, 4e-6 at 0.5 omega_1)."""
+    cantilever (sin l cosh l - cos l sinh l) / (EI beta^3 (1 + cos l cosh l)).  A fine mesh
+    in double precision is rounding-limited (the mesh error itself is < 1e-9): the normwise
+    bound eps lambda_max / |lambda_1 - W²| is 2e-3, 8e-2, 2e-4 at W / omega_1 = 0.5, 1.01, 3;
+    measured 4.6e-6, 2.3e-4, 1.3e-7 (both BLAS thread settings alike); tolerances 10-20x
+    above the measured errors."""
     from vibkit import fem
 
     EI, rhoA, L = 2e5, 7.8, 3.0
@@ -546,13 +559,13 @@ def test_resonance_window_is_relative_on_stiff_fem_models():
     w1 = vk.modes(s).omega[0]
     F = np.zeros(s.n)
     F[s.dofs.index("Y@p1")] = 1.0
-    for ratio in (0.5, 1.01, 3.0):
+    for ratio, rtol in ((0.5, 1e-4), (1.01, 3e-3), (3.0, 2e-6)):
         W = ratio * w1
         beta = (rhoA * W**2 / EI) ** 0.25
         lam = beta * L
         exact = (np.sin(lam) * np.cosh(lam) - np.cos(lam) * np.sinh(lam)) / (
             EI * beta**3 * (1 + np.cos(lam) * np.cosh(lam)))
         X = vk.harmonic_response(s, F, W)
-        np.testing.assert_allclose(X[s.dofs.index("Y@p1")].real, exact, rtol=1e-3)
+        np.testing.assert_allclose(X[s.dofs.index("Y@p1")].real, exact, rtol=rtol)
     with pytest.raises(ParameterError, match=r"equals \(to rounding\) the natural frequency omega\[0\]"):
         vk.harmonic_response(s, F, w1)

@@ -37,8 +37,8 @@ def load_function(name: str, force, n: int):
 
     The wrapper returns a float array of shape (n,) or raises a :mod:`vibkit.errors`
     exception naming ``name`` and the time: ``ParameterError`` (chained to the original
-    exception) if the callable raises, ``ShapeError`` for a wrong shape or non-real values,
-    ``NotFiniteError`` for NaN or infinity.
+    exception) if the callable raises or returns complex values (a non-zero imaginary part),
+    ``ShapeError`` for a wrong shape, text or objects, ``NotFiniteError`` for NaN or infinity.
     """
 
     def f(tau):
@@ -58,9 +58,11 @@ def load_value(name: str, raw, tau: float, n: int) -> np.ndarray:
         fk = np.asarray(raw)
     except (TypeError, ValueError) as exc:
         raise ShapeError(f"{name}(t) must return {n} real numbers; {name}({tau!r}) returned {raw!r}") from exc
-    if fk.dtype.kind == "c":
-        raise ShapeError(f"{name}(t) must return real numbers (a load in time is real; write a "
-                         f"harmonic load as its real part); {name}({tau!r}) returned {raw!r}")
+    if fk.dtype.kind == "c":   # as vibkit._checks: a zero imaginary part is a real number
+        if np.any(fk.imag != 0):
+            raise ParameterError(f"{name}(t) must return real numbers (a load in time is real; write "
+                                 f"a harmonic load as its real part); {name}({tau!r}) returned {raw!r}")
+        fk = fk.real
     if fk.dtype.kind not in "iuf":
         raise ShapeError(f"{name}(t) must return {n} real numbers (not text, booleans or objects); "
                          f"{name}({tau!r}) returned {raw!r}")

@@ -165,10 +165,16 @@ class RayleighCoefficients:
     zeta2: float
 
     def zeta(self, omega):
-        """Damping ratio alpha / (2 omega) + beta omega / 2 at ``omega`` > 0 [rad/s]."""
+        """Damping ratio alpha / (2 omega) + beta omega / 2 at ``omega`` > 0 [rad/s].
+
+        ``omega`` is a real scalar or a non-empty 1-D array (like the frequencies of
+        :func:`vibkit.frf`); complex, empty, zero or negative frequencies are refused.
+        """
         from ._checks import positive_vector
 
         w = positive_vector("omega", omega)
+        if w.size == 0:
+            raise ShapeError("omega must hold at least one frequency [rad/s]; got an empty array")
         out = self.alpha / (2 * w) + self.beta * w / 2
         return float(out[0]) if np.ndim(omega) == 0 else out
 

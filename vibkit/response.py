@@ -417,9 +417,12 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
         the state-space equations over a piecewise-linear force (first-order hold), which is
         the complex-mode solution computed without diagonalising.  For a callable force the
         modal equations (coupled through XᵀCX only where the damping is non-proportional) are
-        integrated in continuous time by DOP853 (see Notes), to ~1e-9 of the response's size.
+        integrated in continuous time by DOP853 (see Notes).
         ``"direct"``: the physical equations M x'' + C x' + K x = f integrated by DOP853
-        (rtol 1e-11, atol scaled to the solution), the independent reference (~1e-9).
+        (rtol 1e-11, atol scaled to the solution), the independent reference.
+        Both integrations are accurate to ~1e-9 of the response's size for smooth loads;
+        jumps cost some of it (measured on rectangular pulses: <= 3e-9 where the error
+        control has to find the jumps, <= 2e-10 with them given as ``breakpoints``).
     n_modes : int, optional
         Number of lowest modes kept by the modal method (undamped or proportional only).
     breakpoints : array_like, optional
