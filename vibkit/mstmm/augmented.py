@@ -338,6 +338,41 @@ def _ritz(vecs, omegas):
     return out
 
 
+def _refined(vecs, free, omega: float):
+    """Rayleigh-Ritz of the null vectors ``vecs`` at ``omega`` in ``span(vecs + free)``.
+
+    ``free`` are the chain's free rigid motions (at omega = 0).  The shooting matrix at a
+    low frequency is near-singular along them too (residual ~ omega^2), so a null vector is
+    fixed only modulo their span; the augmented operators are exact on rigid motions (no
+    bending, springs stretched only by the motion itself), so Rayleigh-Ritz in the enlarged
+    span fixes the combination.  An exact eigenvector in the span is reproduced exactly.
+    Returns the ``len(vecs)`` Ritz vectors whose values are nearest ``omega^2``.
+    """
+    from scipy.linalg import eigh
+
+    basis = list(vecs) + list(free)
+    mrows = [_mass_rows(v) for v in basis]
+    krows = [_stiff_rows(v) for v in basis]
+    Xm = np.stack([r[1] for r in mrows], 1)
+    G = Xm.T @ (mrows[0][0][:, None] * Xm)
+    H = np.zeros_like(G)
+    if krows[0][1].size:
+        Xk = np.stack([r[1] for r in krows], 1)
+        H = Xk.T @ (krows[0][0][:, None] * Xk)
+    lam, Q = eigh(0.5 * (G + G.T))
+    # directions of zero M-norm to rounding carry no information (numerical rank of a basis)
+    keep = lam > len(basis) * np.finfo(float).eps * lam.max()
+    T = Q[:, keep] / np.sqrt(lam[keep])
+    theta, Y = eigh(T.T @ (0.5 * (H + H.T)) @ T)
+    pick = np.sort(np.argsort(np.abs(theta - omega**2), kind="stable")[:len(vecs)])
+    C = T @ Y[:, pick]
+    out = []
+    for jn in range(len(vecs)):
+        Z = sum(C[i, jn] * basis[i].stations for i in range(len(basis)))
+        out.append(AugmentedEigenvector(vecs[0].chain, float(omega), Z, vecs[0].system))
+    return out
+
+
 def _normalized(v, how: str):
     """Unit modal mass (or max |displacement| = 1), largest displacement positive."""
     lay = _layout(v.system)

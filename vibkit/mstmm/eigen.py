@@ -129,7 +129,8 @@ class ChainModes:
     verification: str
     normalization: str = "mass"
     _system: object = field(default=None, repr=False)
-    _rigid: tuple = field(default=(), repr=False)
+    _free: tuple = field(default=(), repr=False)
+    _n_rigid: int = 0
 
     def __len__(self) -> int:
         return self.omega.size
@@ -154,15 +155,19 @@ class ChainModes:
         matrix at that frequency alone, so nearly equal frequencies keep their own shapes.
         An ``m``-fold frequency (equal to rounding, :data:`CLUSTER_RTOL`): an ``m``-dimensional
         null space, M-orthonormal and K-diagonal (Rayleigh-Ritz) -- only there is a basis a
-        choice.
+        choice.  When the chain has free rigid motions (rigid-body modes, or motions held only
+        by ground springs), each null vector is refined by Rayleigh-Ritz together with them
+        (:func:`~vibkit.mstmm.augmented._refined`): at low frequencies the shooting matrix
+        cannot tell a mode from a rigid motion, the augmented operators can.
         """
-        from .augmented import AugmentedEigenvector, _m_orthonormal, _normalized, _ritz
+        from .augmented import AugmentedEigenvector, _m_orthonormal, _normalized, _refined
 
         sysm = self._system
         n = self.omega.size
+        free = [AugmentedEigenvector(self.chain, 0.0, Z, sysm) for Z in self._free]
         out = []
-        if self._rigid:
-            vecs = _m_orthonormal([AugmentedEigenvector(self.chain, 0.0, Z, sysm) for Z in self._rigid])
+        if self._n_rigid:
+            vecs = _m_orthonormal(free[len(free) - self._n_rigid:])
             out += [_normalized(v, self.normalization) for v in vecs[:n]]
         k = len(out)
         while k < n:
@@ -170,8 +175,8 @@ class ChainModes:
             w = float(self.omega[k])
             Z = sysm.null_states(w, m)
             vecs = [AugmentedEigenvector(self.chain, w, Z[i], sysm) for i in range(m)]
-            if m > 1:
-                vecs = _ritz(vecs, np.full(m, w))
+            if m > 1 or free:
+                vecs = _refined(vecs, free, w)
             out += [_normalized(v, self.normalization) for v in vecs[:n - k]]
             k += m
         return tuple(out)
@@ -199,7 +204,8 @@ class ChainModes:
 
         option("normalize", how, ("mass", "max"))
         return ChainModes(self.chain, self.omega, self.rigid, self.multiplicity, self.omega_top,
-                          self.count_at_top, self.verification, how, self._system, self._rigid)
+                          self.count_at_top, self.verification, how, self._system, self._free,
+                          self._n_rigid)
 
     def __repr__(self) -> str:
         lines = [(f"ChainModes: {len(self)} modes of a {self.chain.kind} chain "
@@ -311,15 +317,16 @@ def _finite_verification(model, omega, r, note, log_s):
     return float(grid[-1]), int(cs[-1]), text + note, bool(np.all(cs == n))
 
 
-def _rigid_states(chain, sysm, motions):
-    """Station states of the rigid-body modes (exact motions), one array (n_st, s) each."""
+def _free_states(chain, sysm, motions):
+    """Station states of the free rigid motions (soft ones first, the rigid-body modes last),
+    one array (n_st, s) each: exact, no force anywhere."""
     from fractions import Fraction
 
     from .rigid import positions
 
     X = positions(chain)
     st = [X[j] + Fraction(x0) for (j, x0, _, _) in (step[0] for step in sysm.steps)] + [X[-1]]
-    return tuple(motions.states(v, st, sysm.s) for v in motions.rigid)
+    return tuple(motions.states(v, st, sysm.s) for v in motions.free)
 
 
 def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainModes:
@@ -424,7 +431,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
         raise ModelError(f"internal inconsistency in the mode count ({verification})")
     return ChainModes(chain, readonly(omega), readonly(rigid), readonly(multiplicity),
                       float(omega_top), c_top, verification, "mass", sysm,
-                      _rigid_states(chain, sysm, coarse.motions))
+                      _free_states(chain, sysm, coarse.motions), r)
 
 
 def _elastic_roots(fine, sysm, omega_top, r, target):
@@ -462,23 +469,30 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
         rt, bad = illinois(sysm, aa, bb)
         if bad.any():
             # no sign change of the characteristic function in the bracket: a bracket end
-            # sat within the count's rounding window of the root.  Widen by NOISE_RTOL (not
-            # into the neighbouring brackets) and retry; if that fails too, fall back to
-            # bisection on the count alone.
+            # sat within the count's rounding window of the root (the count's rounding is
+            # relative to the largest stiffness at a node, the characteristic function's is
+            # not: a soft spring beside stiff ones widens the window).  Widen by NOISE_RTOL,
+            # then 100 and 10^4 times more (never into a neighbouring bracket), and accept
+            # the first widened bracket whose ends the count separates by exactly one root
+            # and across which the characteristic function changes sign; if none, fall back
+            # to bisection on the count alone (said in the verification record).
             idx = np.flatnonzero(bad)
             pos = np.flatnonzero(simple)[idx]                 # index among all brackets
             prev_end = np.where(pos > 0, b[np.maximum(pos - 1, 0)], 0.0)
             next_start = np.where(pos < a.size - 1, a[np.minimum(pos + 1, a.size - 1)], np.inf)
-            wa = np.maximum(aa[idx] * (1 - NOISE_RTOL), prev_end)
-            wb = np.minimum(bb[idx] * (1 + NOISE_RTOL), next_start)
-            ok = fine.count(wb) - fine.count(wa) == 1
-            rt2, bad2 = illinois(sysm, wa, wb)
-            bad2 |= ~ok
-            rt[idx[~bad2]] = rt2[~bad2]
-            left = idx[bad2]
-            if left.size:
-                rt[left] = bisect_count(fine, sa[left], sb[left], sca[left], POLISH_RTOL)
-                note = f"; {left.size} root(s) polished by count bisection only"
+            for widen in (NOISE_RTOL, 100 * NOISE_RTOL, 1e4 * NOISE_RTOL):
+                wa = np.maximum(aa[idx] * (1 - widen), prev_end)
+                wb = np.minimum(bb[idx] * (1 + widen), next_start)
+                ok = fine.count(wb) - fine.count(wa) == 1
+                rt2, bad2 = illinois(sysm, wa, wb)
+                good = ok & ~bad2
+                rt[idx[good]] = rt2[good]
+                idx, prev_end, next_start = idx[~good], prev_end[~good], next_start[~good]
+                if not idx.size:
+                    break
+            if idx.size:
+                rt[idx] = bisect_count(fine, sa[idx], sb[idx], sca[idx], POLISH_RTOL)
+                note = f"; {idx.size} root(s) polished by count bisection only"
         roots[simple] = rt
     roots[~simple] = 0.5 * (a[~simple] + b[~simple])
     # a multiple root must have a null space of that dimension: the count's jump is checked
