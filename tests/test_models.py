@@ -4,6 +4,13 @@ Each numeric model is checked (a) against its own sympy Lagrangian linearised wi
 ``vs.lagrange`` and numbers substituted (1e-12 relative; two independent code paths: numpy
 formulas vs symbolic differentiation of the exact nonlinear energies), and (b) against
 closed-form or textbook frequencies written out in the tests.
+
+Tolerances: eigh gives omega_r² to ~n eps omega_max² / omega_r² relative (at most 1e-13 for
+the systems below unless stated; measured <= 2e-14 under both BLAS thread settings and with
+other LAPACK eigen drivers), so closed forms are compared at 1e-10 (1e-12 where the spread
+of the spectrum is small); values quoted to d decimals at half a unit of the last digit
+(they are far from their rounding boundaries, and vary by ~1e-16 between machines);
+``np.allclose`` is given ``atol=0`` (``rtol=0``) so that the stated tolerance is the one applied.
 """
 
 from __future__ import annotations
@@ -90,8 +97,8 @@ def test_three_dof_chain_against_the_lecture_cubic():
     m, k = 2.5, 40.0
     w = vk.modes(models.three_dof_chain(m, k)).omega
     lam = np.sort(np.roots([1, -5, 6, -1]).real)
-    assert np.allclose(m * w**2 / k, lam, rtol=1e-10)
-    assert np.allclose(lam, [0.19806, 1.55496, 3.24698], atol=5e-6)
+    assert np.allclose(m * w**2 / k, lam, rtol=1e-10, atol=0)
+    assert np.allclose(lam, [0.19806, 1.55496, 3.24698], rtol=0, atol=5e-6)
 
 
 def test_freight_cars_example_frequencies():
@@ -111,7 +118,7 @@ def test_compressor_turbine_generator_matrices_and_special_case():
     assert np.array_equal(s.K, [[3e6, -2e6, 0], [-2e6, 5e6, -3e6], [0, -3e6, 3e6]])
     assert np.array_equal(s.M, np.diag(J)) and s.dofs == ("theta1", "theta2", "theta3")
     w = vk.modes(models.compressor_turbine_generator((5.0,) * 3, (7.0e5,) * 3)).omega
-    assert np.allclose(w**2 * 5.0 / 7.0e5, np.sort(np.roots([1, -5, 6, -1]).real), rtol=1e-10)
+    assert np.allclose(w**2 * 5.0 / 7.0e5, np.sort(np.roots([1, -5, 6, -1]).real), rtol=1e-10, atol=0)
 
 
 def test_free_free_rotor_closed_form():
@@ -123,13 +130,13 @@ def test_free_free_rotor_closed_form():
     c = k1 * k2 * (J1 + J2 + J3) / (J1 * J2 * J3)
     lam = np.array([(b - np.sqrt(b * b - 4 * c)) / 2, (b + np.sqrt(b * b - 4 * c)) / 2])
     assert md.rigid.tolist() == [True, False, False]
-    assert np.allclose(md.omega[1:] ** 2, lam, rtol=1e-10)
+    assert np.allclose(md.omega[1:] ** 2, lam, rtol=1e-10, atol=0)
 
 
 def test_compressor_bad_input():
     with pytest.raises(ParameterError, match=r"J must have 3 entries.*got 2"):
         models.compressor_turbine_generator(J=(1.0, 2.0))
-    with pytest.raises(ParameterError, match=r"stiffnesses must have 2 entries"):
+    with pytest.raises(ParameterError, match=r"kt must have 2 entries with left=.free."):
         models.compressor_turbine_generator(left="free")
     with pytest.raises(ParameterError, match=r"every entry of J must be > 0; J\[1\]=-2.0"):
         models.compressor_turbine_generator(J=(1.0, -2.0, 3.0))
@@ -162,7 +169,7 @@ def test_rigid_bar_frequencies_do_not_depend_on_coordinates(coords):
     ref = models.rigid_bar(**p)
     lam = two_dof_closed_form(ref.M, ref.K)
     md = vk.modes(models.rigid_bar(**p, coordinates=coords))
-    assert np.allclose(md.omega**2, lam, rtol=1e-10)
+    assert np.allclose(md.omega**2, lam, rtol=1e-10, atol=0)
     e = {"cg": 0.0, "end": -p["l1"],
          "elastic_center": (p["k2"] * p["l2"] - p["k1"] * p["l1"]) / (p["k1"] + p["k2"])}[coords]
     Tr = np.array([[1.0, e], [0.0, 1.0]])
@@ -170,7 +177,7 @@ def test_rigid_bar_frequencies_do_not_depend_on_coordinates(coords):
     got = md.shapes
     for r in range(2):
         ratio = got[:, r] / X[:, r]
-        assert np.allclose(ratio, ratio[0], rtol=1e-9)
+        assert np.allclose(ratio, ratio[0], rtol=1e-9, atol=0)
 
 
 @settings(max_examples=25, deadline=None)
@@ -178,11 +185,14 @@ def test_rigid_bar_frequencies_do_not_depend_on_coordinates(coords):
        st.floats(1e2, 1e6), st.floats(1e2, 1e6))
 def test_rigid_bar_invariance_property(m, rg, l1, l2, k1, k2):
     """Property: for any valid bar, the three coordinate choices give the same frequencies
-    (a change of coordinates is a congruence T^T M T, T^T K T); tolerance 1e-8 relative."""
+    (a change of coordinates is a congruence T^T M T, T^T K T); tolerance 1e-8 relative.
+    Bound: eps times the componentwise condition of each mode in K and M plus
+    omega_max²/omega_r²; over the corners of the sampled box it is <= 3e4 eps = 6e-12
+    (measured <= 2e-12 there, <= 5.5e-13 on these examples, any LAPACK driver)."""
     J = m * rg**2
     w = [vk.modes(models.rigid_bar(m, J, l1, l2, k1, k2, coordinates=c)).omega
          for c in models.BAR_COORDINATES]
-    assert np.allclose(w[1], w[0], rtol=1e-8) and np.allclose(w[2], w[0], rtol=1e-8)
+    assert np.allclose(w[1], w[0], rtol=1e-8, atol=0) and np.allclose(w[2], w[0], rtol=1e-8, atol=0)
     assert not vk.coupling(models.rigid_bar(m, J, l1, l2, k1, k2, coordinates="elastic_center")).static
 
 
@@ -219,15 +229,16 @@ def test_rigid_bar_bad_input():
 # --- trailer with compound pendulum ----------------------------------------------------------
 def test_trailer_pendulum_closed_forms():
     """(1) 2x2 quadratic formula with the hand matrices M = [[M+m, ml/2], [ml/2, ml^2/3]],
-    K = diag(k1+k2, mgl/2) (1e-10); (2) very heavy trailer: pendulum alone,
+    K = diag(k1+k2, mgl/2) (entries: a few roundings, 1e-14; frequencies 1e-10); (2) very
+    heavy trailer: pendulum alone,
     omega^2 = (mgl/2)/(ml^2/3) = 3g/(2l) (rel. error ~ m/M = 1e-7, tolerance 1e-6);
     (3) no springs: rigid trailer mode and omega^2 = (mgl/2)(M+m)/((M+m) ml^2/3 - (ml/2)^2)."""
     M, m, l, k1, k2, g = 300.0, 30.0, 0.9, 2.0e3, 3.0e3, 9.81
     s = models.trailer_pendulum(M, m, l, k1, k2, g=g)
     Mh = np.array([[M + m, m * l / 2], [m * l / 2, m * l**2 / 3]])
     Kh = np.diag([k1 + k2, m * g * l / 2])
-    assert np.allclose(s.M, Mh, rtol=1e-15) and np.allclose(s.K, Kh, rtol=1e-15)
-    assert np.allclose(vk.modes(s).omega ** 2, two_dof_closed_form(Mh, Kh), rtol=1e-10)
+    assert np.allclose(s.M, Mh, rtol=1e-14, atol=0) and np.allclose(s.K, Kh, rtol=1e-14, atol=0)
+    assert np.allclose(vk.modes(s).omega ** 2, two_dof_closed_form(Mh, Kh), rtol=1e-10, atol=0)
     heavy = vk.modes(models.trailer_pendulum(M=3e8, m=30.0, l=l, k1=1.0, k2=1.0, g=g)).omega
     assert abs(heavy[1] ** 2 / (3 * g / (2 * l)) - 1) < 1e-6
     free = vk.modes(models.trailer_pendulum(M, m, l, 0.0, 0.0, g=g))
@@ -257,15 +268,17 @@ def test_trailer_equations_of_motion_have_the_textbook_form():
 
 # --- mass on disk ----------------------------------------------------------------------------
 def test_mass_on_disk_closed_forms():
-    """Quadratic formula on diag(m, J), K = [[k1+k2, -k2 r], [-k2 r, k2 r^2 + kt]] (1e-10);
+    """Quadratic formula on diag(m, J), K = [[k1+k2, -k2 r], [-k2 r, k2 r^2 + kt]] (entries
+    1e-14, frequencies 1e-10);
     k2 = 0 decouples: sqrt(k1/m) and sqrt(kt/J) exactly (1e-12)."""
     p = dict(m=4.0, J=0.08, r=0.15, k1=1500.0, k2=2500.0, kt=60.0)
     s = models.mass_on_disk(**p)
     Kh = np.array([[p["k1"] + p["k2"], -p["k2"] * p["r"]], [-p["k2"] * p["r"], p["k2"] * p["r"] ** 2 + p["kt"]]])
-    assert np.allclose(s.K, Kh, rtol=1e-15)
-    assert np.allclose(vk.modes(s).omega ** 2, two_dof_closed_form(s.M, Kh), rtol=1e-10)
+    assert np.allclose(s.K, Kh, rtol=1e-14, atol=0)
+    assert np.allclose(vk.modes(s).omega ** 2, two_dof_closed_form(s.M, Kh), rtol=1e-10, atol=0)
     dec = vk.modes(models.mass_on_disk(**{**p, "k2": 0.0})).omega
-    assert np.allclose(np.sort(dec), np.sort([np.sqrt(p["k1"] / p["m"]), np.sqrt(p["kt"] / p["J"])]), rtol=1e-12)
+    assert np.allclose(np.sort(dec), np.sort([np.sqrt(p["k1"] / p["m"]), np.sqrt(p["kt"] / p["J"])]),
+                       rtol=1e-12, atol=0)
     assert vk.coupling(s).static and not vk.coupling(s).inertia
 
 
@@ -277,18 +290,21 @@ def test_milling_machine_symmetric_case_closed_form():
     md = vk.modes(models.milling_machine(m, J, a, a, k, k, m_f, k_f))
     pitch = k * 2 * a**2 / J
     bounce = two_dof_closed_form(np.diag([m, m_f]), np.array([[2 * k, -2 * k], [-2 * k, 2 * k + k_f]]))
-    assert np.allclose(md.omega**2, np.sort(np.r_[pitch, bounce]), rtol=1e-10)
+    assert np.allclose(md.omega**2, np.sort(np.r_[pitch, bounce]), rtol=1e-10, atol=0)
     i = int(np.argmin(abs(md.omega**2 - pitch)))
-    assert abs(md.shapes[0, i]) < 1e-12 * abs(md.shapes[1, i])     # pure pitch mode
+    # pure pitch mode: eigh's eigenvector error ~ eps omega_max² / gap ~ 1e-14 (measured 1.6e-16)
+    assert abs(md.shapes[0, i]) < 1e-12 * abs(md.shapes[1, i])
 
 
 def test_milling_machine_rigid_floor_limit():
     """A very stiff floor (k_f -> 1e15) reduces to the machine on its mounts: the 2x2 rigid
-    bar on springs with l1 = a, l2 = b (quadratic formula); error ~ k/k_f = 1e-9, tol 1e-7."""
+    bar on springs with l1 = a, l2 = b (quadratic formula): the limit's error ~ k/k_f
+    (measured 5e-9) plus eigh's n eps omega_max²/omega_1² = 5e-8 (omega_max/omega_1 = 8700);
+    tolerance 1e-6."""
     p = dict(m=1500.0, J=600.0, a=0.6, b=0.9, k1=3.0e6, k2=2.0e6)
     w = vk.modes(models.milling_machine(**p, m_f=4000.0, k_f=1e15)).omega
     bar = models.rigid_bar(p["m"], p["J"], p["a"], p["b"], p["k1"], p["k2"])
-    assert np.allclose(w[:2] ** 2, two_dof_closed_form(bar.M, bar.K), rtol=1e-7)
+    assert np.allclose(w[:2] ** 2, two_dof_closed_form(bar.M, bar.K), rtol=1e-6, atol=0)
 
 
 # --- shared bad input ------------------------------------------------------------------------

@@ -12,7 +12,7 @@ import matplotlib
 import matplotlib.pyplot as plt
 
 import vibkit as vk  # noqa: E402
-from _references import contrast_ratio  # noqa: E402
+from _references import assert_shows, contrast_ratio  # noqa: E402
 from vibkit import plotting as vp  # noqa: E402
 from vibkit.errors import OptionError, ParameterError, ShapeError  # noqa: E402
 
@@ -28,6 +28,7 @@ def test_plot_modes_lines_are_the_mode_shapes(three):
     for r, line in enumerate(lines):
         np.testing.assert_array_equal(line.get_xdata(), [1, 2, 3])
         np.testing.assert_array_equal(line.get_ydata(), three.shapes[:, r])
+        # the label formats this very float with this format: equal digits by construction
         assert f"{three.omega[r]:.4g} rad/s" in line.get_label()
     ax = lines[0].axes
     assert [t.get_text() for t in ax.get_xticklabels()] == ["x1", "x2", "x3"]
@@ -111,6 +112,7 @@ def test_plot_response_of_a_real_response():
     r = vk.free_response(vk.chain([1.0], [4.0]), t, [1.0])
     (line,) = r.plot()
     np.testing.assert_array_equal(line.get_ydata(), r.x[0])
+    # omega = sqrt(4) exactly; cos(omega t), omega t <= 6: error ~ eps omega t ~ 1e-15 (measured 0)
     np.testing.assert_allclose(line.get_ydata(), np.cos(2 * t), atol=1e-12)
 
 
@@ -121,10 +123,13 @@ def test_plot_orthogonality_image_is_the_normalised_matrix(three):
     im = vp.plot_orthogonality(o)
     A = X.T @ three.system.M @ X
     d = np.sqrt(np.diag(A))
-    np.testing.assert_allclose(im.get_array(), A / np.outer(d, d), rtol=1e-15)
+    # recomputed here, possibly in another order or with other (FMA) kernels: all entries of
+    # A are sums of positive terms, so A and its normalisation carry <= ~6 roundings each
+    # (6 eps = 1.3e-15 relative; measured 0 under both BLAS thread settings): rtol 1e-14
+    np.testing.assert_allclose(im.get_array(), A / np.outer(d, d), rtol=1e-14)
     assert im.get_clim() == (-1.0, 1.0)
     assert len(im.texts) == 9
-    assert im.texts[1].get_text() == f"{A[0, 1] / (d[0] * d[1]):.2f}"
+    assert_shows(im.texts[1].get_text(), A[0, 1] / (d[0] * d[1]), decimals=2, noise=1e-14)   # 0.4385
     raw = vp.plot_orthogonality(o, which="stiffness", normalized=False, annotate=False)
     np.testing.assert_array_equal(raw.get_array(), o.stiffness)
     assert raw.texts == []
@@ -137,6 +142,8 @@ def test_plot_frf_magnitude_log_scale():
     w = np.linspace(0.0, 3.0, 61)
     H = 1.0 / (1.0 - w**2 + 0.1j * w)
     (line,) = vp.plot_frf(w, H, omega_n=[1.0])
+    # |H| by hypot, here and in plot_frf: within 1 ulp of each other on any libm (2 ulps,
+    # 4.4e-16, for |2H| against 2|H| below); measured 0: rtol 1e-15
     np.testing.assert_allclose(line.get_ydata(), np.abs(H), rtol=1e-15)
     assert line.axes.get_yscale() == "log"
     lines = vp.plot_frf(w, np.vstack([H, 2 * H]), labels=["a", "b"])
@@ -166,6 +173,9 @@ def test_truncated_expansion_against_hand_formula(three):
     c = X.T @ M @ x
     for k in (1, 2, 3):
         e = vp.truncated_expansion(three, x, k)
+        # same formulas, other evaluation order at most: |X|ᵀ|M||x| / |c| <= 4 here, so a few
+        # roundings give <= ~1e-15 relative (measured 2.1e-15 with the Cholesky + MRRR eigen
+        # solver, 0 with LAPACK's own drivers); rtol 1e-13, 1e-14 on the error (<= 1)
         np.testing.assert_allclose(e.coefficients, c, rtol=1e-13)
         np.testing.assert_allclose(e.reconstruction, X[:, :k] @ c[:k], rtol=1e-13, atol=1e-15)
         assert e.error == pytest.approx(np.sqrt(np.sum(c[k:] ** 2) / (x @ M @ x)), abs=1e-14)
@@ -180,9 +190,12 @@ def test_plot_expansion_lines(three):
     p = vp.plot_expansion(three, x, n_modes=1)
     np.testing.assert_array_equal(p.vector.get_ydata(), x)
     np.testing.assert_array_equal(p.reconstruction.get_ydata(), p.expansion.reconstruction)
-    # error with one mode: sqrt(1 - c_1²), c_1 = X[0, 0] = 1/sqrt(1 + 1.8019² + 2.2470²) (seed)
+    # error with one mode: sqrt(1 - c_1²), c_1 = X[0, 0] = 1/sqrt(1 + 1.8019² + 2.2470²) (the
+    # lecture's shape to 4 decimals: their rounding moves the error by <= 3e-6; tolerance 1e-4)
     assert p.expansion.error == pytest.approx(np.sqrt(1 - 1 / (1 + 1.8019**2 + 2.2470**2)), abs=1e-4)
     full = vp.plot_expansion(three, x)
+    # all modes: X Xᵀ M x = x up to eigh's M-orthonormality error, ~n eps = 7e-16 (measured
+    # 1.1e-16 with every LAPACK driver and thread setting); atol 1e-14
     np.testing.assert_allclose(full.reconstruction.get_ydata(), x, atol=1e-14)
 
 
@@ -241,7 +254,8 @@ def _cantilever_shape(beta, x, L=1.0):
 
 def test_deflection_line_of_a_cantilever_mode_matches_closed_form():
     # cantilever EI = rhoA = L = 1: beta_k = 1.8751041, 4.6940911 (omega = beta²); shapes in
-    # closed form, compared after scaling to the tip value, to 1e-9
+    # closed form, compared after scaling to the tip value, to 1e-9 (bound: the roots are
+    # exact to ~eps and cosh/sinh cancel ~e^(beta L) = 110: ~3e-14; measured 2.8e-14)
     from vibkit import mstmm as tm
 
     m = tm.modes(tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0)]), n=2)
@@ -268,6 +282,7 @@ def test_deflection_line_of_a_static_response_with_a_spring_step():
     np.testing.assert_array_equal(d.x_points, [0.0, 1.0, 1.0, 1.0])
     beam = d.x < 1.0
     ref = d.x[beam] ** 2 * (3 - d.x[beam]) / 6
+    # transfer matrices of one well-conditioned 4x4 problem: ~10 eps (measured 2.9e-16); 1e-12
     np.testing.assert_allclose(np.abs(d.y[beam]), ref, rtol=1e-12, atol=1e-15)
     assert abs(d.y_points[1]) == pytest.approx(1 / 3, rel=1e-12)
     assert abs(d.y_points[2] - d.y_points[1]) == pytest.approx(0.25, rel=1e-12)
@@ -366,6 +381,7 @@ def test_orthogonality_cell_numbers_contrast_with_their_cells(three, which):
     a = im.get_array()
     assert len(im.texts) == 9            # both maps are annotated for small matrices
     for t, v in zip(im.texts, np.ravel(a)):
+        # the cell's own float with the documented format (no "-0.00"): equal by construction
         assert t.get_text() == f"{np.round(v, 2) + 0.0:.2f}"
         assert _contrast_ratio(t.get_color(), im.cmap(im.norm(v))) >= 4.5
     assert {t.get_color() for t in im.texts} == {"white", "black"}
@@ -375,13 +391,16 @@ def test_orthogonality_cell_numbers_contrast_with_their_cells(three, which):
 def test_normalized_matrix_ignores_the_zero_stiffness_of_a_rigid_mode():
     # freight cars: the rigid mode has X_1ᵀ K X_1 = 0 and X_1ᵀ K X_j = 0 (exact, K 1 = 0); to
     # rounding both are ~1e-16, and dividing by sqrt(B_11) would show O(1) noise
+    # elastic off-diagonals: eigh's K-orthogonality error ~ n eps lambda_max / sqrt(lambda_i
+    # lambda_j) ~ 2e-15 (measured 2.8e-16 with every driver): 1e-6 would catch O(1) noise
     m = vk.modes(vk.freight_cars([1.0, 2.0, 1.5], [1.0, 3.0]))
     B = vk.orthogonality(m).stiffness
     N = vp.normalized_matrix(B)
     assert np.max(np.abs(N - np.diag(np.diag(N)))) < 1e-6
     np.testing.assert_allclose(np.diag(N)[1:], 1.0, rtol=1e-12)
     assert vp.max_off_diagonal(B) < 1e-6
-    assert vp.max_off_diagonal([[2.0, 1.0], [1.0, 2.0]]) == pytest.approx(0.5, rel=1e-15)  # 1/sqrt(2*2)
+    # 1/sqrt(2*2) = 0.5 up to ~3 roundings (measured 1 ulp = 2.2e-16): 1e-14
+    assert vp.max_off_diagonal([[2.0, 1.0], [1.0, 2.0]]) == pytest.approx(0.5, rel=1e-14, abs=0)
 
 
 def test_symlog_characteristic_has_few_ticks_that_do_not_overlap():
@@ -405,11 +424,13 @@ def test_symlog_characteristic_has_few_ticks_that_do_not_overlap():
 
 def test_symlog_linthresh_and_ticks_by_hand():
     # 10th percentile of the non-zero |v| (numpy's linear interpolation: 1e-30 + 0.9 (1e-3 -
-    # 1e-30) = 9e-4 here), floored at 1e-24 max|v| (20 samples of 1e-40 and one 1: the floor)
+    # 1e-30) = 9e-4 here), floored at 1e-24 max|v| (20 samples of 1e-40 and one 1: the floor);
+    # a few roundings each (measured <= 1.2e-16 relative); abs=0, else pytest's default
+    # absolute 1e-12 would accept anything below 1e-12 for 1e-24
     v = np.array([1e-30, 1e-3, 1e-2, 1e-1, 1.0, 10.0, -100.0, 1e3, 1e4, 1e5])
-    assert vp.symlog_linthresh(v) == pytest.approx(9e-4, rel=1e-12)
-    assert vp.symlog_linthresh([0.0, 2.0, -4.0]) == pytest.approx(2.2, rel=1e-12)
-    assert vp.symlog_linthresh([1e-40] * 20 + [1.0]) == pytest.approx(1e-24, rel=1e-15)
+    assert vp.symlog_linthresh(v) == pytest.approx(9e-4, rel=1e-12, abs=0)
+    assert vp.symlog_linthresh([0.0, 2.0, -4.0]) == pytest.approx(2.2, rel=1e-12, abs=0)
+    assert vp.symlog_linthresh([1e-40] * 20 + [1.0]) == pytest.approx(1e-24, rel=1e-14, abs=0)
     ticks = vp.symlog_ticks(1.0, 1e15)       # 15 decades: a tick every 5, the lowest kept
     assert ticks == [-1e15, -1e10, -1e5, 0.0, 1e5, 1e10, 1e15]
 
@@ -429,3 +450,19 @@ def test_axis_labels_carry_units():
     with pytest.raises(OptionError, match="kind must be one of 'receptance', 'mobility', 'accelerance'"):
         vp.plot_frf(w, np.ones(5), kind="inertance")
     assert vp.plot_deflection(t, t).line.axes.get_ylabel() == "deflection Y [m]"
+
+
+def test_assert_shows_reference_accepts_only_the_rounding_of_the_value():
+    # the printed-number reference of these tests: half a unit of the last digit + noise
+    assert_shows("0.44", 0.4385, decimals=2, noise=0.0)
+    assert_shows("6.2e-04", 6.226e-4, significant=2, noise=0.0)
+    for text in ("0.43", "0.45", "0.440", "4.4e-01"):
+        with pytest.raises(AssertionError):
+            assert_shows(text, 0.4385, decimals=2, noise=0.0)
+    with pytest.raises(AssertionError):
+        assert_shows("6.3e-04", 6.226e-4, significant=2, noise=0.0)
+    # on a rounding boundary (within its noise) either neighbour is right, nothing else
+    for text in ("0.12", "0.13"):
+        assert_shows(text, 0.125 + 1e-15, decimals=2, noise=1e-14)
+    with pytest.raises(AssertionError):
+        assert_shows("0.14", 0.125, decimals=2, noise=1e-14)

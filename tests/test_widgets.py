@@ -3,7 +3,10 @@ gives for the new parameters.
 
 References and tolerances
 -------------------------
-* Uniform chains of n masses m and springs k (closed forms, to 1e-12 relative):
+* Uniform chains of n masses m and springs k (closed forms, to 1e-12 relative; the eigh bound
+  is n eps omega_max² / omega_r² <= 2e-14 for these chains, measured <= 2.6e-14 with a
+  Cholesky + MRRR solver standing in for another LAPACK, <= 2.1e-15 with LAPACK's drivers
+  and either BLAS thread setting):
   fixed-free  omega_r = 2 sqrt(k/m) sin((2r - 1) pi / (2 (2n + 1))),
   fixed-fixed omega_r = 2 sqrt(k/m) sin(r pi / (2 (n + 1))),
   free-free   omega_r = 2 sqrt(k/m) sin((r - 1) pi / (2 n))  (freight cars; rigid mode r = 1).
@@ -14,7 +17,11 @@ References and tolerances
   = cos theta for M-orthonormal X_a, X_b (exact), to 1e-12.
 * Expansion with mass-normalised modes: c = Xᵀ M x, error² = sum_{r >= k} c_r² / xᵀMx
   (Parseval), to 1e-12.  Static tip deflection of a fixed-free uniform chain: x_i = i F / k.
+* Numbers shown as text (readouts, cell labels) are compared as numbers: within half a unit
+  of the last printed digit plus the value's error bound (``_references.assert_shows``).
 """
+
+import re
 
 import numpy as np
 import pytest
@@ -24,7 +31,7 @@ import matplotlib.pyplot as plt
 from scipy.optimize import brentq  # noqa: E402
 
 import vibkit as vk  # noqa: E402
-from _references import contrast_ratio  # noqa: E402
+from _references import assert_shows, contrast_ratio  # noqa: E402
 from vibkit.errors import OptionError, ParameterError, ShapeError  # noqa: E402
 from vibkit.widgets import (expansion_explorer, modes_explorer, mstmm_explorer,  # noqa: E402
                             orthogonality_explorer, response_explorer)
@@ -74,9 +81,13 @@ def test_modes_explorer_sliders_update_frequencies_and_shapes():
     np.testing.assert_allclose(_stem_tops(ex.freq_stems), w, rtol=1e-12)
     ex.mode.value = 4
     ref = vk.modes(vk.chain([2.0] * 5, [8.0] * 6, left="fixed", right="fixed"), normalize="max")
+    # the explorer calls vk.modes on the same matrices (measured 0 apart); were the order of
+    # operations to differ, eigh's bound eps omega_max² / gap ~ 1e-15 on entries <= 1 applies
     np.testing.assert_allclose(ex.shape_line.get_ydata(), ref.shapes[:, 3], rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(ex.freq_marker.get_xdata(), [w[3]], rtol=1e-12)
-    assert f"{w[3]:.4f} rad/s" in ex.readout.value and "mode 4 of 5" in ex.readout.value
+    shown = re.search(r"ω = ([0-9.]+) rad/s", ex.readout.value).group(1)
+    assert_shows(shown, w[3], decimals=4, noise=1e-12 * w[3])
+    assert "mode 4 of 5" in ex.readout.value
     assert ex.view.value != png
     # walls drawn at both fixed ends
     np.testing.assert_array_equal(ex.walls.get_xdata(), [0.0, 6.0])
@@ -101,15 +112,18 @@ def test_modes_explorer_animation_phase():
     ex.mode.value = 2
     X = ex.modes.shapes[:, 1]
     ex.phase.value = 8
+    # recomputed here: the angle pi/3 to an ulp, cos to (1 + |tan| angle) eps = 3 eps, one
+    # product (measured 0 apart): rtol 1e-14
     np.testing.assert_allclose(ex.motion_line.get_ydata(), X * np.cos(2 * np.pi * 8 / PHASE_STEPS),
-                               rtol=1e-15)
-    # the Play control drives the phase: a quarter period is zero displacement
+                               rtol=1e-14)
+    # the Play control drives the phase: a quarter period is zero displacement, i.e.
+    # |X| cos(fl(pi/2)) <= 6.1e-17 (|X| <= 1, measured 6.1e-17): atol 1e-15
     ex.play.value = PHASE_STEPS // 4
     assert ex.phase.value == PHASE_STEPS // 4
     np.testing.assert_allclose(ex.motion_line.get_ydata(), 0 * X, atol=1e-15)
-    # masses sit at their equilibrium positions 1..n plus the scaled displacement
+    # masses sit at their equilibrium positions 1..n plus the scaled displacement (2 roundings)
     ex.phase.value = 0
-    np.testing.assert_allclose(ex.masses.get_xdata(), np.arange(1, 4) + 0.35 * X, rtol=1e-15)
+    np.testing.assert_allclose(ex.masses.get_xdata(), np.arange(1, 4) + 0.35 * X, rtol=1e-14)
 
 
 def test_modes_explorer_bad_input():
@@ -149,6 +163,7 @@ def test_star_system_has_a_repeated_frequency():
 
 def test_orthogonality_explorer_true_modes_then_mixed_basis():
     ex = orthogonality_explorer("star")
+    # eigh's orthogonality error ~ n eps = 1e-15 (measured <= 1.9e-16 with every driver)
     assert ex.result.error < 1e-12 and "orthogonal (to rounding)" in ex.readout.value
     np.testing.assert_allclose(ex.mass_image.get_array(), np.eye(4), atol=1e-12)
     a, b = ex.modes.clusters[0]
@@ -157,7 +172,7 @@ def test_orthogonality_explorer_true_modes_then_mixed_basis():
     np.testing.assert_allclose(ex.mass_image.get_array()[a, b], 0.5, rtol=1e-12)
     assert ex.result.mass_error == pytest.approx(0.5, rel=1e-12)
     assert "still a mode" in ex.readout.value
-    assert ex.mass_image.texts[a * 4 + b].get_text() == "0.50"
+    assert_shows(ex.mass_image.texts[a * 4 + b].get_text(), 0.5, decimals=2, noise=1e-12)
     X = ex.vectors
     np.testing.assert_allclose(ex.system.K @ X[:, b], 1.0 * ex.system.M @ X[:, b], atol=1e-12)
 
@@ -212,6 +227,7 @@ def test_expansion_explorer_reconstruction_and_error():
         assert f"k = {k} of 6" in ex.readout.value
         np.testing.assert_allclose(ex.coef_kept.get_ydata()[1::3], np.abs(c[:k]), rtol=1e-12)
         assert ex.coef_dropped.get_ydata()[1::3].size == n - k
+    # all 6 modes: eigh's M-orthonormality error, ~n eps = 1.3e-15 (measured <= 1.7e-15)
     assert ex.expansion.error < 1e-13
 
 
@@ -279,7 +295,10 @@ def test_response_explorer_frf_single_dof_closed_form():
     ref = 1.0 / np.sqrt((1 - w**2) ** 2 + (0.2 * w) ** 2)
     np.testing.assert_allclose(ex.frf_line.get_ydata(), ref, rtol=1e-12)
     ex.Omega.value = 0.8
-    np.testing.assert_allclose(ex.omega_marker.get_ydata(), [1 / np.sqrt(0.36**2 + 0.16**2)], rtol=1e-4)
+    # the marker sits on the drawn curve: linear interpolation of the closed form between the
+    # grid points around 0.8 (exact up to rounding, 1e-12; it is 1.1e-5 from the closed form
+    # 1 / sqrt(0.36² + 0.16²) itself, inside the interpolation bound h²/8 max|H''| = 1.5e-5)
+    np.testing.assert_allclose(ex.omega_marker.get_ydata(), [np.interp(0.8, w, ref)], rtol=1e-12)
 
 
 def test_response_helpers_bad_input():
@@ -294,7 +313,8 @@ def test_response_helpers_bad_input():
 
 # -- MSTMM explorer ----------------------------------------------------------------------------
 
-CANTILEVER_BETA_L = [1.87510407, 4.69409113, 7.85475744, 10.99554073]   # textbook, 9 digits
+# textbook, 8 decimals: each is within 5e-9 (2.7e-9 relative) of the root, so rtol 1e-8
+CANTILEVER_BETA_L = [1.87510407, 4.69409113, 7.85475744, 10.99554073]
 
 
 def _tip_roots(mu, kappa, n):
@@ -352,7 +372,7 @@ def test_mstmm_explorer_tip_mass_and_spring_sliders():
     ex.n_modes.value = 5
     assert ex.mode.max == 5 and ex.orth_image.get_array().shape == (5, 5)
     np.testing.assert_allclose(np.sqrt(ex.root_markers.get_xdata()), _tip_roots(0.0, 10.0, 5), rtol=1e-9)
-    assert ex.orthogonality.error < 1e-10
+    assert ex.orthogonality.error < 1e-10          # augmented eigenvectors: measured 5.2e-15
 
 
 def test_mstmm_explorer_naive_determinant_toggle():
@@ -440,8 +460,9 @@ def test_mstmm_response_explorer_cantilever_closed_form():
     assert float(ex.static.Y[-1]) == pytest.approx(1 / 3, rel=1e-12)
     ref = (4 / beta[:, None] ** 4 * np.cos(beta[:, None] ** 2 * ex.t[None, :])).sum(0)
     np.testing.assert_allclose(ex.tip_line.get_ydata(), ref, atol=1e-9)
-    err = abs(ref[0] - 1 / 3) / (1 / 3)
-    assert f"error {err:.1e}" in ex.readout.value
+    err = abs(ref[0] - 1 / 3) / (1 / 3)                     # 6.2e-4; noise: the 1e-9 above, x 3
+    assert_shows(re.search(r"error ([0-9.]+e[-+]\d+)", ex.readout.value).group(1), err, significant=2,
+                 noise=3e-9)
     # the snapshot is the deflection line of the response at that time
     draws = []
     ex.figure.canvas.mpl_connect("draw_event", lambda event: draws.append(1))
@@ -502,8 +523,6 @@ def test_explorer_layout_is_reused_for_the_same_margins_and_matches_a_fresh_one(
 
 
 def _readout_numbers(ex, names=("XᵀMX", "XᵀKX")):
-    import re
-
     return [float(re.search(rf"{n} ([0-9.e+-]+)", ex.readout.value).group(1)) for n in names]
 
 
@@ -516,8 +535,9 @@ def test_orthogonality_readout_and_maps_use_one_normalisation():
     for im in (ex.mass_image, ex.stiffness_image):
         A = im.get_array()
         assert A[a, b] == pytest.approx(np.sqrt(0.5), rel=1e-12)
-        assert im.texts[a * 4 + b].get_text() == "0.71"
+        assert_shows(im.texts[a * 4 + b].get_text(), np.sqrt(0.5), decimals=2, noise=1e-12)
     m_err, k_err = _readout_numbers(ex)
+    # the readout has 3 significant digits: within half a unit, <= 5e-3 relative (measured 1.5e-4)
     off = ~np.eye(4, dtype=bool)
     for im, shown in ((ex.mass_image, m_err), (ex.stiffness_image, k_err)):
         assert shown == pytest.approx(np.max(np.abs(im.get_array()[off])), rel=5e-3)
