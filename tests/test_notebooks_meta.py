@@ -1,11 +1,15 @@
-"""Structure checks of the lecture notebooks in ``notebooks/``.
+"""Structure checks of the lecture notebooks in ``notebooks/`` (and of the stored format of the
+solved exercises in ``exercises/``).
 
 These tests read the committed ``.ipynb`` files as JSON (no kernel is started); the
 notebooks' outputs and their final ``assert`` cells are checked separately by strict nbval::
 
     pytest --nbval --nbval-current-env --nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 
-What is enforced here (DESIGN.md "Notebooks and exercises", STYLE.md habit 13):
+and ``make portability`` (``tools/portability.py``) checks that every stored output, tagged
+cells included, is what the code computes with one BLAS thread and with the default.  What is
+enforced here (CONTRIBUTING.md, "Notebooks and widgets"; "the notebooks are tested for
+mathematics, not digits"):
 
 * the template: a title, a "Learning goals" cell, a "Try changing" prompt, a "Summary" and a
   last cell that is code containing ``assert`` (after a "Checks" heading that states the
@@ -16,8 +20,16 @@ What is enforced here (DESIGN.md "Notebooks and exercises", STYLE.md habit 13):
   escapes (``!pip``);
 * committed executed, in order, without errors, with small outputs, no SVG (it embeds a date)
   and no run-dependent text (memory addresses, ``np.float64(...)`` reprs);
+* stored by ``make notebooks`` (``tools/execute_notebooks.py``), in notebooks/ and exercises/:
+  no execution timestamps, no widget state, widget model ids derived from the notebook, the
+  ``python3`` kernelspec, consecutive pieces of one stream joined;
+* compared outputs (cells without ``nbval-ignore-output``) print no rounding noise as digits:
+  no negative zero (``-0.``: the sign of a rounding error) and no number like ``2.2e-16``
+  (decimals and an exponent of -13 or below) unless it is a bound (``< 1e-13``, see
+  ``vk.format_bound``); ``machine-dependent`` (a cell whose text depends on the machine by
+  nature) is only allowed together with ``nbval-ignore-output``;
 * widgets only through ipympl (``%matplotlib widget``), never ``interact``/``Output``
-  (they fail strict nbval, see JUPYTER.md).
+  (they fail strict nbval: the figure stored in the widget counts as an extra output).
 * figures made in a notebook use a layout engine (``layout="constrained"``), never
   ``tight_layout`` (ipympl snapshots would clip labels; mixing engines warns).
 """
@@ -31,11 +43,21 @@ from pathlib import Path
 
 import pytest
 
-NB_DIR = Path(__file__).resolve().parents[1] / "notebooks"
+ROOT = Path(__file__).resolve().parents[1]
+NB_DIR = ROOT / "notebooks"
 NOTEBOOKS = sorted(NB_DIR.glob("*.ipynb"))
+#: every executed notebook of the repository: the lecture notebooks and the solved exercises
+STORED = NOTEBOOKS + sorted((ROOT / "exercises").glob("*.ipynb"))
+MACHINE_DEPENDENT = "machine-dependent"
+#: a negative zero (``-0.``, ``-0.000``, ``-0``): the sign of a rounding error
+NEGATIVE_ZERO = re.compile(r"(?<![\w.])-0(?:\.0*)?(?:e[+-]?\d+)?(?![\d.])")
+#: digits of a number of size 1e-13 or below (rounding noise of O(1) quantities)
+TINY_DIGITS = re.compile(r"(?<![\w.])[-+]?\d\.\d+e-(?:1[3-9]|[2-9]\d|\d{3})\b")
 NAME_RE = re.compile(r"^(\d{2})_[a-z0-9_]+\.ipynb$")
 
-#: the lecture notebooks that must exist: MDOF lecture (seed 001), then MSTMM (seed 000)
+#: the lecture notebooks that must exist: the classic MDOF lecture (S. Patel's MDOF lecture
+#: notes), then the transfer matrix method for multibody systems (Rui Xiaoting et al.,
+#: *Transfer Matrix Method for Multibody Systems*, chapter 3)
 REQUIRED = [
     "01_equations_of_motion.ipynb",
     "02_lagrange.ipynb",
@@ -229,3 +251,85 @@ def test_figures_use_a_layout_engine(path):
             if ast.unparse(node.func.value) == "plt" and node.func.attr in ("subplots", "figure"):
                 assert any(k.arg == "layout" for k in node.keywords), \
                     f"code cell {i}: plt.{node.func.attr}(...) without layout='constrained'"
+
+
+def _stored_ids():
+    return [f"{p.parent.name}/{p.name}" for p in STORED]
+
+
+def _executor():
+    """tools/execute_notebooks.py, loaded by path (tools/ is not a package)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("execute_notebooks", ROOT / "tools" / "execute_notebooks.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("path", STORED, ids=_stored_ids())
+def test_stored_by_make_notebooks(path):
+    """The format ``tools/execute_notebooks.py`` writes: no timestamps, no widget state,
+    model ids from the notebook name, joined streams, the python3 kernelspec.  An execution
+    by hand (JupyterLab, nbconvert) leaves run-dependent data behind and fails here."""
+    import nbformat
+
+    text = path.read_text(encoding="utf-8")
+    nb = nbformat.reads(text, as_version=4)
+    assert nb.metadata.get("kernelspec", {}).get("name") == "python3"
+    assert "widgets" not in nb.metadata, "widget state stored: re-execute with `make notebooks`"
+    for i, cell in enumerate(nb.cells):
+        assert "execution" not in cell.metadata, f"cell {i} stores execution timestamps: `make notebooks`"
+    expected = nbformat.reads(text, as_version=4)
+    _executor().normalise(expected, path.name)
+    assert nbformat.writes(expected) + "\n" == text, \
+        f"{path.name} is not in the stored format (model ids, split streams): run `make notebooks`"
+
+
+@pytest.mark.parametrize("path", STORED, ids=_stored_ids())
+def test_compared_outputs_print_no_rounding_noise(path):
+    """A compared output prints no digits of rounding noise (notebook policy)."""
+    nb = _load(path)
+    for i, cell in enumerate(_code_cells(nb)):
+        tags = cell.get("metadata", {}).get("tags", [])
+        if MACHINE_DEPENDENT in tags:
+            assert "nbval-ignore-output" in tags, \
+                f"code cell {i}: '{MACHINE_DEPENDENT}' needs 'nbval-ignore-output' as well"
+        if "nbval-ignore-output" in tags:
+            continue
+        for text in _output_texts(cell):
+            m = NEGATIVE_ZERO.search(text)
+            assert not m, (f"code cell {i} prints a negative zero {m.group()!r} (the sign of a rounding "
+                           f"error): add 0.0 after rounding, or print a bound")
+            for m in TINY_DIGITS.finditer(text):
+                assert text[:m.start()].rstrip().endswith("<"), \
+                    (f"code cell {i} prints {m.group()!r}: digits of rounding noise; print a bound "
+                     f"with vk.format_bound(value, noise)")
+
+
+@pytest.mark.parametrize("text, bad", [
+    ("[ 0. -0.  1.]", True), ("x = -0.000 m", True), ("-0", True), ("[-0.5 0.25]", False),
+    ("-0.05", False), ("1e-07", False), ("a-0.", False),
+])
+def test_negative_zero_pattern(text, bad):
+    assert bool(NEGATIVE_ZERO.search(text)) is bad
+
+
+@pytest.mark.parametrize("text, bad", [
+    ("error 2.2e-16", True), ("error 1.3e-07", False), ("below 1e-14", False),
+    ("err -4.4e-17 m", True), ("< 1.0e-14", True), ("x 5.0e-130", True),
+])
+def test_tiny_digits_pattern(text, bad):
+    # "< 1.0e-14" is matched by the pattern; the test above accepts it because of the "<"
+    assert bool(TINY_DIGITS.search(text)) is bad
+
+
+def test_developer_commands_exist():
+    """The README's developer commands are Makefile targets that run the tools."""
+    makefile = (ROOT / "Makefile").read_text(encoding="utf-8")
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    for target, tool in (("notebooks", "tools/execute_notebooks.py"), ("portability", "tools/portability.py")):
+        assert f"make {target}" in readme
+        rule = re.search(rf"^{target}:.*\n((?:\t.*\n)+)", makefile, re.M)
+        assert rule and tool in rule.group(1), f"make {target} must run {tool}"
+        assert (ROOT / tool).is_file()

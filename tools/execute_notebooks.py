@@ -14,8 +14,9 @@ used), with the notebook's folder as working directory and no ``MPLBACKEND`` inh
 notebooks choose their backend in the first cell).  The stored file keeps the committed format,
 so strict nbval and ``tests/test_notebooks_meta.py`` accept it: cell ids, tags and the
 ``python3`` kernelspec are kept; execution counts run 1, 2, ...; no timestamps
-(``metadata.execution``) and no widget state (``metadata.widgets``) are stored, so executing
-twice gives the same file unless a computed output changed.  A notebook is written only if its
+(``metadata.execution``) and no widget state (``metadata.widgets``) are stored, and widget
+model ids are derived from the notebook and cell, so executing twice gives the same file
+unless a computed output (or a figure) changed.  A notebook is written only if its
 text changed, and never when a cell fails (the error is printed and the exit status is 1).
 
 ``--check`` executes without writing and prints, per notebook, the code cells whose text
@@ -28,6 +29,7 @@ from __future__ import annotations
 import argparse
 import concurrent.futures
 import difflib
+import hashlib
 import os
 import re
 import sys
@@ -63,17 +65,22 @@ def _kernel_manager():
     return KernelManager(kernel_name="python3", kernel_spec_manager=ThisPythonSpecs())
 
 
-def normalise(nb) -> None:
-    """Remove run-dependent metadata in place (cell timings, widget state) and join the pieces
-    of a stream that the kernel happened to flush in several messages: consecutive outputs of
-    the same stream become one (a stream after a figure stays after it)."""
+def normalise(nb, name: str) -> None:
+    """Remove run-dependent data in place: cell timings, widget state, and the random widget
+    model ids (no widget state is stored, so an id refers to nothing; it becomes a hash of the
+    notebook name, cell id and output number).  Join the pieces of a stream that the kernel
+    happened to flush in several messages: consecutive outputs of the same stream become one (a
+    stream after a figure stays after it)."""
     nb.metadata.pop("widgets", None)
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
         if cell.cell_type != "code":
             continue
         joined = []
-        for out in cell.outputs:
+        for k, out in enumerate(cell.outputs):
+            view = out.get("data", {}).get("application/vnd.jupyter.widget-view+json")
+            if isinstance(view, dict) and "model_id" in view:
+                view["model_id"] = hashlib.sha256(f"{name}:{cell.get('id')}:{k}".encode()).hexdigest()[:32]
             if out.output_type == "execute_result":
                 out.execution_count = cell.execution_count
             prev = joined[-1] if joined else None
@@ -99,8 +106,8 @@ def text_outputs(cell) -> list[str]:
             data = out.get("data", {})
             widget = "application/vnd.jupyter.widget-view+json" in data
             for mime in sorted(data):
-                if mime in NOT_TEXT or (widget and mime == "text/html"):
-                    continue      # an ipympl snapshot embeds its PNG in the HTML
+                if mime in NOT_TEXT or (widget and mime in ("text/html", "text/plain")):
+                    continue      # a widget: its HTML snapshot embeds a PNG, text/plain is its repr
                 value = data[mime]
                 texts.append(f"[{mime}]\n{''.join(value) if isinstance(value, list) else value}")
     return texts
@@ -134,7 +141,7 @@ def execute(path: Path, *, kernel_args: tuple[str, ...] = (), allow_errors: bool
     here = ".".join(map(str, sys.version_info[:3]))
     if version != here:
         raise SystemExit(f"{path}: the kernel runs Python {version}, this script {here}")
-    normalise(nb)
+    normalise(nb, path.name)
     return nb, seconds
 
 

@@ -8,8 +8,9 @@ Loaded with ``-p nbval_record`` (``tools/`` on ``PYTHONPATH``) and active only w
   phase: setup, call or teardown), written by the controlling process;
 * ``outputs/<folder>__<notebook>.json``: for every code cell nbval executed, whether nbval
   compares its output (not tagged ``nbval-ignore-output``), the computed and the stored output
-  as nbval sees them (sanitised with ``--nbval-sanitize-with``, streams joined, images and
-  widget model ids left out), written by the process that ran the notebook.
+  as nbval sees them (sanitised with ``--nbval-sanitize-with``, streams joined; images, widget
+  model ids and the HTML/text stand-ins of a displayed widget left out), and whether the cell
+  is tagged ``machine-dependent``; written by the process that ran the notebook.
 
 Nothing is recorded, and nothing changes, without ``VIBKIT_PROBE_DIR``.
 """
@@ -23,6 +24,9 @@ from pathlib import Path
 import pytest
 
 _DIR = os.environ.get("VIBKIT_PROBE_DIR")
+#: tag of an ignored cell whose text depends on the machine by nature (e.g. the basis chosen in
+#: a repeated eigenspace): the probe reports its differences as notes, never as failures
+MACHINE_DEPENDENT = "machine-dependent"
 _RANK = {"passed": 0, "skipped": 1, "failed": 2}
 _outcomes: dict[str, str] = {}
 _cells: dict[str, dict[str, dict]] = {}
@@ -40,7 +44,8 @@ def _view(item, outputs) -> list[str]:
         for key in sorted(out):
             if key == "data":
                 for mime in sorted(data):
-                    if mime not in skip and not (widget and mime == "text/html"):
+                    # a widget's HTML snapshot embeds a PNG; its text/plain is the widget's repr
+                    if mime not in skip and not (widget and mime in ("text/html", "text/plain")):
                         lines.append(f"{mime}: {item.sanitize(_text(data[mime]))}")
             elif key not in skip:
                 lines.append(f"{key}: {item.sanitize(_text(out[key]))}")
@@ -62,6 +67,7 @@ def pytest_runtest_makereport(item, call):
     computed = item.test_outputs or []
     _cells.setdefault(str(item.path), {})[str(item.cell_num)] = {
         "compared": bool(item.options["check"]),
+        "machine_dependent": MACHINE_DEPENDENT in item.cell.metadata.get("tags", []),
         "outcome": report.outcome,
         "computed": _view(item, computed),
         "stored": _view(item, item.cell.outputs),

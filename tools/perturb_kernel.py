@@ -3,7 +3,7 @@
 Wraps numpy's and scipy's dense linear-algebra entry points so that every floating-point
 array argument is multiplied entry by entry by ``1 + delta * u`` with ``u`` uniform in
 [-1, 1] (symmetric and Hermitian matrices stay so; zeros stay zeros).  ``delta`` comes from
-``VIBKIT_PERTURB`` (e.g. ``1e-13``, about 450 units of rounding), the random stream from
+``VIBKIT_PERTURB`` (e.g. ``2e-14``, about 90 units of rounding), the random stream from
 ``VIBKIT_PERTURB_SEED``.  This models the inputs arriving rounded differently, as on another
 machine; a printed digit that does not move under it is at least ``delta / eps`` times above
 that source of noise.  It does not model the normwise backward error of the algorithms

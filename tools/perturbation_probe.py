@@ -2,15 +2,15 @@
 
 Usage::
 
-    .venv/bin/python tools/perturbation_probe.py [--delta 1e-13] [--seeds 2] [NOTEBOOK ...]
+    .venv/bin/python tools/perturbation_probe.py [--delta 2e-14] [--seeds 2] [NOTEBOOK ...]
 
 Each notebook (default: all of ``notebooks/`` and ``exercises/``) is executed once plainly and
 once per seed with ``tools/perturb_kernel.py`` loaded in the kernel: every floating-point
 array passed to numpy's or scipy's dense linear algebra is multiplied entry by entry by
 ``1 + delta * u``, ``u`` uniform in [-1, 1].  Every code cell whose text output changes is
 listed with a diff, compared cells (those nbval checks) marked ``FAIL``; exit status 1 if a
-compared cell changed.  With ``delta = 1e-13`` (about 450 rounding units) an unchanged output
-is at least that far above the rounding of its inputs.
+compared cell changed.  With the default ``delta = 2e-14`` (about 90 rounding units, the
+notebook policy's 100x) an unchanged output is that far above the rounding of its inputs.
 
 This is a heuristic, not a proof: it does not model the algorithms' own normwise backward
 error (see ``tools/perturb_kernel.py``), and a digit can be fragile yet not move in a few
@@ -62,7 +62,7 @@ def probe(path: Path, delta: float, seeds: int) -> tuple[int, list[str]]:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("paths", nargs="*", type=Path)
-    parser.add_argument("--delta", type=float, default=1e-13, help="relative perturbation (default 1e-13)")
+    parser.add_argument("--delta", type=float, default=2e-14, help="relative perturbation (default 2e-14, about 90 rounding units)")
     parser.add_argument("--seeds", type=int, default=2, help="perturbed executions per notebook (default 2)")
     args = parser.parse_args(argv)
     paths = [p.resolve() for p in args.paths] or ex.default_paths()

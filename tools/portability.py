@@ -24,7 +24,9 @@ Reported, and each makes the exit status 1:
   stored notebook is stale (``make notebooks`` re-executes it).
 
 A tagged cell whose output differs between the two runs is listed as a note (that is why it
-is tagged), not as a failure.  Exit status 0 means: the same results with both thread counts
+is tagged), not as a failure; so is a stale cell tagged ``machine-dependent`` as well (its text
+depends on the machine by nature, e.g. the basis returned for a repeated eigenvalue).  Images
+and displayed widgets are not compared.  Exit status 0 means: the same results with both thread counts
 and the stored outputs are what the code computes.  Logs and records stay in DIR (a new
 temporary folder unless ``--dir`` is given).
 """
@@ -121,7 +123,9 @@ def compare(recs: list[Path]) -> tuple[list[str], list[str]]:
             elif ca["computed"] != ca["stored"]:
                 kind = "differs from the stored output" if ca["compared"] else \
                     "stored output is stale (the same in both runs, not what is stored)"
-                problems += [f"{where}: {kind}  [{first}]", *_diff(ca["stored"], ca["computed"], "stored", "computed")]
+                lines = [f"{where}: {kind}  [{first}]", *_diff(ca["stored"], ca["computed"], "stored", "computed")]
+                machine = not ca["compared"] and ca.get("machine_dependent")
+                (notes if machine else problems).extend(lines)
     return problems, notes
 
 
