@@ -184,8 +184,9 @@ def rayleigh_coefficients(omega1: float, omega2: float, zeta1: float, zeta2: flo
 
     Raises
     ------
-    ParameterError
-        If a frequency is not > 0, a ratio is negative, or omega1 == omega2.
+    ParameterError, NotFiniteError
+        If an argument is not a finite real number (complex refused), a frequency is not
+        > 0, a ratio is negative, or omega1 == omega2.
 
     Notes
     -----
@@ -227,7 +228,7 @@ def modal_damping(system: System, zeta) -> System:
     Raises
     ------
     ParameterError, ShapeError, NotFiniteError
-        Negative ratios, wrong length, non-zero ratio for a rigid-body mode.
+        Negative or complex ratios, wrong length, non-zero ratio for a rigid-body mode.
 
     Notes
     -----

@@ -284,7 +284,8 @@ def modal_constants(modes: Modes, x0, v0=None) -> ModalConstants:
     Raises
     ------
     ParameterError
-        If ``modes`` belongs to a damped system (use :func:`free_response`).
+        If ``modes`` belongs to a damped system (use :func:`free_response`); complex
+        ``x0`` or ``v0``.
     ShapeError, NotFiniteError
 
     Notes
@@ -348,7 +349,8 @@ def free_response(system: System, t, x0, v0=None, *, n_modes: int | None = None)
     TimeGridError, ShapeError, NotFiniteError
         Bad ``t``, ``x0`` or ``v0``.
     ParameterError
-        ``n_modes`` < 1, > n, or truncation of non-proportionally damped modes.
+        ``n_modes`` < 1, > n, or truncation of non-proportionally damped modes; complex
+        ``t``, ``x0`` or ``v0`` (times and initial states are real: nothing is dropped).
 
     Notes
     -----
@@ -440,12 +442,14 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
     ------
     TimeGridError, ShapeError, NotFiniteError
         Bad ``t``, ``x0``, ``v0`` or ``breakpoints``; a force array of the wrong shape; a
-        callable that returns the wrong shape, non-real or non-finite values (at any time).
+        callable that returns the wrong shape or non-finite values (at any time).
     OptionError
         Unknown ``method``.
     ParameterError
         Bad ``n_modes``, ``n_modes`` with ``method="direct"``, ``breakpoints`` with an array
-        force, or a callable force that raises (chained to its exception, time named).
+        force, a callable force that raises (chained to its exception, time named); complex
+        times, initial states or forces (a load in time is real: write a harmonic load as
+        its real part, or use :func:`vibkit.harmonic_response` with complex amplitudes).
 
     Notes
     -----

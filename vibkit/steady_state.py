@@ -140,9 +140,11 @@ def harmonic_response(system: System, F, Omega):
     ----------
     system : System
     F : array_like, shape (n,)
-        Complex (or real) force amplitudes [N]; the phase of F_j is the phase of force j.
+        Force amplitudes [N], complex where the forces have phases: F_j = |F_j| e^{i phi_j}
+        is the force f_j(t) = |F_j| cos(Omega t + phi_j).  Real F: all forces in phase.
     Omega : float or array_like, shape (nW,)
-        Forcing frequencies >= 0 [rad/s].
+        Forcing frequencies >= 0 [rad/s], real (a complex Omega is refused: it is not a
+        forcing frequency), non-empty.
 
     Returns
     -------
@@ -152,13 +154,18 @@ def harmonic_response(system: System, F, Omega):
     Raises
     ------
     ParameterError
-        At resonance of an undamped mode, or Omega = 0 with a rigid-body mode: the dynamic
-        stiffness is singular and there is no steady state.
+        At resonance of an undamped mode, or Omega = 0 (or too small to be told from 0)
+        with a rigid-body mode: the dynamic stiffness is singular and there is no steady
+        state; an amplitude beyond the float range; a complex Omega.
     ShapeError, NotFiniteError
+        Wrong shapes, an empty Omega, NaN or infinity.
 
     Notes
     -----
-    X = (K - Omega² M + i Omega C)⁻¹ F.
+    X = (K - Omega² M + i Omega C)⁻¹ F, linear in F: X(Fr + i Fi) = X(Fr) + i X(Fi).
+    Solved as (K / s² - (Omega / s)² M + i (Omega / s) C / s) X = F / s² with s the power of
+    two just above Omega (s = 1 for Omega <= 1): exact scaling, so any finite Omega works
+    (Omega = 1e300 gives X ~ -M⁻¹ F / Omega², which underflows to 0 below ~1e-308).
 
     Examples
     --------
@@ -187,7 +194,7 @@ def frf(system: System, omega, *, kind: str = "receptance", method: str = "direc
     ----------
     system : System
     omega : float or array_like, shape (nW,)
-        Frequencies >= 0 [rad/s].
+        Frequencies >= 0 [rad/s], real and non-empty.
     kind : {"receptance", "mobility", "accelerance"}
         Displacement [m/N], velocity (i omega H) [m/(N s)] or acceleration (-omega² H)
         [m/(N s²)] per unit force.
@@ -197,7 +204,8 @@ def frf(system: System, omega, *, kind: str = "receptance", method: str = "direc
         couple, plus, for coupled modes, the complex-mode sum
         sum_j psi_j psi_jᵀ / (a_j (i omega - s_j)) with a_j = psi_jᵀ (2 s_j I + C_m) psi_j
         (if the coupled block is nearly defective, condition number of its eigenvectors
-        > 1e5, its modal dynamic stiffness is inverted instead).
+        > 1e5, or omega > 1e3 max |s_j|, where the sum cancels to eps omega / |s|, the
+        block's modal dynamic stiffness is inverted instead).
 
     Returns
     -------
@@ -207,13 +215,16 @@ def frf(system: System, omega, *, kind: str = "receptance", method: str = "direc
     Raises
     ------
     OptionError, ShapeError, NotFiniteError
+        Unknown option; empty, multi-dimensional, NaN or infinite omega.
     ParameterError
-        At an undamped resonance or omega = 0 with a rigid-body mode.
+        At an undamped resonance or omega = 0 with a rigid-body mode; a complex omega.
 
     Notes
     -----
     Receptance H(omega) = (K - omega² M + i omega C)⁻¹; x = H F for a force F e^{i omega t}.
-    Z is symmetric, so H = Hᵀ (Maxwell-Betti reciprocity).
+    Z is symmetric, so H = Hᵀ (Maxwell-Betti reciprocity).  Scaled by the power of two
+    just above omega as in :func:`harmonic_response` and multiplied per kind, so nothing
+    overflows: at omega = 1e300 the accelerance is M⁻¹ to rounding.
 
     Examples
     --------
@@ -398,8 +409,8 @@ def periodic_response(system: System, t, force, *, period: float, n_harmonics: i
         (the system drifts: there is no periodic steady state); too many harmonics; a
         callable force that raises (chained to its exception, time named).
     ShapeError, NotFiniteError, TimeGridError
-        Bad ``t``, samples or ``breakpoints``; a callable returning the wrong shape,
-        non-real or non-finite values.
+        Bad ``t``, samples or ``breakpoints``; a callable returning the wrong shape or
+        non-finite values (complex values: ParameterError, the force is real).
 
     Notes
     -----
