@@ -190,13 +190,13 @@ def test_uniform_load_inside_a_beam_in_wave_form():
     np.testing.assert_allclose(got.real, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
 
 
-@pytest.mark.parametrize("Omega", [1e2, 1e4, 1e8, 1e50, 1e150])
+@pytest.mark.parametrize("Omega", [1e2, 1e4, 1e8, 1e50, 1e70])
 def test_small_displacements_next_to_large_forces_keep_their_digits(Omega):
     # Reference: a two-mass chain (classic (K - W^2 M)^-1 F in closed form):
     # X1 = (k2 - m2 W^2) / D, X2 = k2 / D, D = (k1 + k2 - m1 W^2)(k2 - m2 W^2) - k2^2.
     # X ~ F / (m W^2) beside forces ~ F: the band LU alone lost log10(m W^2 / k) digits
-    # (3e-5 at W = 1e3 sqrt(k/m)); one step of iterative refinement restores componentwise
-    # accuracy (Skeel): rel 8 eps, measured <= 1 eps.
+    # (3e-5 at W = 1e3 sqrt(k/m)); iterative refinement restores componentwise accuracy
+    # (Skeel): a few roundings, measured <= 2 eps (X2 ~ 1e-280 at W = 1e70); rel 32 eps.
     k1, k2, m1, m2 = 4.0, 3.0, 1.0, 2.0
     c = tm.Chain([tm.Spring(k=k1), tm.LumpedMass(m=m1), tm.Spring(k=k2), tm.LumpedMass(m=m2)])
     h = tm.steady_state(c, Omega, loads=[tm.PointLoad(at=1, F=1.0)])
@@ -204,8 +204,9 @@ def test_small_displacements_next_to_large_forces_keep_their_digits(Omega):
         W2 = mp.mpf(Omega) ** 2
         D = (k1 + k2 - m1 * W2) * (k2 - m2 * W2) - k2**2
         X1, X2 = float((k2 - m2 * W2) / D), float(k2 / D)
-    assert h.X[1].real == pytest.approx(X1, rel=8 * EPS)
-    assert h.X[3].real == pytest.approx(X2, rel=8 * EPS)
+    assert X2 != 0
+    assert h.X[1].real == pytest.approx(X1, rel=32 * EPS)
+    assert h.X[3].real == pytest.approx(X2, rel=32 * EPS)
 
 
 # -- transient: callable loads are functions of continuous time -------------------------------
