@@ -198,7 +198,7 @@ def chain3(mm, kk):
 
 
 def test_characteristic_polynomial_of_the_lecture_chain():
-    """Seed 001: with lambda = m omega^2/k, lambda^3 - 5 lambda^2 + 6 lambda - 1 = 0.
+    """MDOF lecture notes: with lambda = m omega^2/k, lambda^3 - 5 lambda^2 + 6 lambda - 1 = 0.
     det(K - w2 M) = k^3 det(K^ - Lambda I) = -k^3 (Lambda^3 - 5 Lambda^2 + 6 Lambda - 1)."""
     M, K = chain3(m, k)
     w2, L = sp.symbols("omega2 Lambda")
@@ -212,26 +212,29 @@ def test_characteristic_polynomial_of_the_lecture_chain():
 
 
 def test_exact_eigenvalues_of_the_chain_equal_numeric_modes():
-    """Exact (trigonometric-form) roots vs vk.modes of vk.chain: 1e-12 relative."""
+    """Exact (trigonometric-form) roots vs vk.modes of vk.chain: 1e-12 relative (eigh's bound
+    n eps omega_max²/omega_1² = 1.1e-14; measured <= 1.9e-14 with any LAPACK driver and BLAS
+    thread setting); the lecture's 5 decimals at half a unit, 5e-6."""
     M, K = chain3(1, 1)
     lam = vs.eigenvalues(M, K)
     assert all(not sp.sympify(v).has(sp.I) for v in lam)
     num = vk.modes(vk.chain([1.0] * 3, [1.0] * 3)).omega ** 2
-    assert np.allclose([float(v) for v in lam], num, rtol=1e-12)
-    assert np.allclose([float(v) for v in lam], [0.19806, 1.55496, 3.24698], atol=5e-6)
+    assert np.allclose([float(v) for v in lam], num, rtol=1e-12, atol=0)
+    assert np.allclose([float(v) for v in lam], [0.19806, 1.55496, 3.24698], rtol=0, atol=5e-6)
 
 
 def test_exact_modes_of_the_chain_satisfy_the_eigenproblem_and_match_the_lecture():
     """Residual (K - lambda M) X evaluated with 50 digits must be < 1e-40; first-normalised
     shapes as printed in the lecture to 4 decimals: [1, 1.8019, 2.2470], [1, 0.4450, -0.8019],
-    [1, -1.2470, 0.5550] (tolerance 5e-5)."""
+    [1, -1.2470, 0.5550] (half a unit of the 4th decimal, 5e-5; the exact values are >= 8e-6
+    from their rounding boundaries, so the rounding of the float evaluation cannot matter)."""
     M, K = chain3(1, 1)
     r = vs.exact_modes(M, K)
     for j, lam in enumerate(r.eigenvalues):
         res = ((K - lam * M) * r.shapes[:, j]).evalf(50)
         assert max(abs(v) for v in res) < 1e-40
-    seed = np.array([[1, 1.8019, 2.2470], [1, 0.4450, -0.8019], [1, -1.2470, 0.5550]]).T
-    assert np.allclose(np.array(r.shapes.evalf(20), dtype=float), seed, atol=5e-5)
+    lecture = np.array([[1, 1.8019, 2.2470], [1, 0.4450, -0.8019], [1, -1.2470, 0.5550]]).T
+    assert np.allclose(np.array(r.shapes.evalf(20), dtype=float), lecture, rtol=0, atol=5e-5)
     assert r.multiplicity == (1, 1, 1) and r.normalization == "first"
 
 
@@ -240,11 +243,11 @@ def test_symbolic_chain_eigenvalues_are_sorted():
     numerically (m = k = 1) 0.19806 < 1.55496 < 3.24698 (lecture, atol 5e-6)."""
     lam = vs.eigenvalues(*chain3(m, k))
     vals = [float(v.subs({m: 1, k: 1})) for v in lam]
-    assert np.allclose(vals, [0.19806, 1.55496, 3.24698], atol=5e-6)
+    assert np.allclose(vals, [0.19806, 1.55496, 3.24698], rtol=0, atol=5e-6)
 
 
 def test_freight_cars_exact_frequencies():
-    """Seed 001: omega = 0, sqrt(k/m), sqrt(3k/m) exactly; shapes [1,1,1], [1,0,-1], [1,-2,1]."""
+    """MDOF lecture notes: omega = 0, sqrt(k/m), sqrt(3k/m) exactly; shapes [1,1,1], [1,0,-1], [1,-2,1]."""
     M = sp.diag(m, m, m)
     K = k * sp.Matrix([[1, -1, 0], [-1, 2, -1], [0, -1, 1]])
     r = vs.exact_modes(M, K)
@@ -255,7 +258,7 @@ def test_freight_cars_exact_frequencies():
 
 
 def test_repeated_eigenvalue_example():
-    """Seed 001 repeated eigenvalues: M = diag(1, 2, 1), K = v v^T with v = [1, -2, 1]
+    """MDOF lecture notes, repeated eigenvalues: M = diag(1, 2, 1), K = v v^T with v = [1, -2, 1]
     (rank 1, PSD): lambda = 0, 0 and lambda3 = v^T M^-1 v = 4, eigenvector M^-1 v = [1, -1, 1].
     Every vector with x1 - 2 x2 + x3 = 0 is a mode of lambda = 0: any combination works."""
     M = sp.diag(1, 2, 1)
@@ -272,9 +275,10 @@ def test_repeated_eigenvalue_example():
     assert sp.expand(K * (p * X1 + X2)) == sp.zeros(3, 1)
     raw = vs.exact_modes(M, K, orthogonalize=False, normalize="none")
     assert all(K * raw.shapes[:, j] == sp.zeros(3, 1) for j in (0, 1))
-    # numerically the same cluster: vk.modes flags the two rigid modes and finds 4
+    # numerically the same cluster: vk.modes flags the two rigid modes and finds 4 (eigh: eps
+    # lambda_max ~ 1e-15 absolute, measured 8.9e-16; the rigid ones are set to 0)
     num = vk.modes(vk.System(np.diag([1.0, 2, 1]), np.array(K, dtype=float)))
-    assert np.allclose(num.omega**2, [0, 0, 4], atol=1e-12) and num.rigid.tolist() == [True, True, False]
+    assert np.allclose(num.omega**2, [0, 0, 4], rtol=0, atol=1e-12) and num.rigid.tolist() == [True, True, False]
 
 
 def test_mass_normalised_exact_modes():
@@ -305,7 +309,8 @@ def test_eigen_bad_input():
 @pytest.mark.parametrize("n", [1, 2, 4])
 def test_chain_matrices_equal_vibkit_chain(n, left, right):
     """Same layout as vk.chain (springs left to right, one per gap plus one per fixed end):
-    numbers substituted must reproduce vk.chain exactly (same floating-point sums)."""
+    numbers substituted must reproduce vk.chain (sums of two springs, each correctly rounded
+    in sympy's 53-bit Floats and in numpy: equal, measured 0; 1e-14 allows another order)."""
     sym = vs.chain_matrices(n, left, right, damped=True)
     nk = n - 1 + (left == "fixed") + (right == "fixed")
     rng = np.random.default_rng(n)
