@@ -77,7 +77,7 @@ def test_text_and_booleans_are_not_numbers():
     # numpy would silently convert "1" to 1.0; vibkit refuses (no silent repair of input)
     from vibkit.errors import ShapeError
 
-    with pytest.raises(ShapeError, match=r"masses must be an array of numbers \(not text or booleans\)"):
+    with pytest.raises(ShapeError, match=r"masses must be an array of numbers \(not text, booleans or None\)"):
         vk.chain(["1", 1.0, 1.0], [1.0, 1.0, 1.0])
     with pytest.raises(ShapeError, match="springs must be an array of numbers"):
         vk.chain([1.0, 1.0], [True, True])

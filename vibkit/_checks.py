@@ -2,6 +2,13 @@
 
 Each check either returns a clean value or raises a :mod:`vibkit.errors` exception whose
 message names the argument.  Nothing here repairs input.
+
+Real and complex values: a check asked for real values (the default ``dtype=float``) refuses
+a complex number with a non-zero imaginary part (:class:`~vibkit.errors.ParameterError`
+naming the first such entry) instead of dropping the imaginary part, which is what
+``np.array(z, dtype=float)`` does (with only a ``ComplexWarning``).  A complex number whose
+imaginary part is exactly zero is a real number and is accepted: nothing is lost.  Arguments
+where complex values make sense (phasor amplitudes) ask for ``dtype=complex``.
 """
 
 from __future__ import annotations
@@ -23,35 +30,75 @@ def option(name: str, value, choices: Iterable[str]) -> str:
     return value
 
 
+def _where(arr: np.ndarray, bad: np.ndarray) -> tuple[str, tuple]:
+    """Index text ``[i, j]`` (empty for a 0-d array) of the first True entry of ``bad``."""
+    idx = tuple(int(i) for i in np.argwhere(bad)[0]) if arr.ndim else ()
+    return (f"[{', '.join(str(i) for i in idx)}]" if arr.ndim else ""), idx
+
+
+def _not_numbers(name: str, value) -> ShapeError:
+    return ShapeError(f"{name} must be an array of numbers; got {value!r}")
+
+
 def finite_array(name: str, value, *, ndim: int | None = None, dtype=float) -> np.ndarray:
-    """Copy ``value`` to a float (or complex) array, check its dimension and finiteness."""
+    """Copy ``value`` to a float (or complex) array, check its dimension and finiteness.
+
+    With a real ``dtype`` a non-zero imaginary part is refused (see the module docstring).
+    """
     raw = value if isinstance(value, np.ndarray) else None
     if raw is None:
         try:
             raw = np.asarray(value)
         except (TypeError, ValueError) as exc:  # ragged nesting
-            raise ShapeError(f"{name} must be an array of numbers; got {value!r}") from exc
+            raise _not_numbers(name, value) from exc
     if raw.dtype.kind in "USb" or (raw.dtype.kind == "O" and any(
-            isinstance(v, (str, bytes, bool, np.bool_)) for v in raw.ravel())):
-        raise ShapeError(f"{name} must be an array of numbers (not text or booleans); got {value!r}")
+            v is None or isinstance(v, (str, bytes, bool, np.bool_)) for v in raw.ravel())):
+        raise ShapeError(f"{name} must be an array of numbers (not text, booleans or None); "
+                         f"got {value!r}")
+    real = np.dtype(dtype).kind != "c"
     try:
-        arr = np.array(raw, dtype=dtype)
+        # decide on the complex form first, so that no imaginary part is dropped silently
+        arr = np.array(raw, dtype=complex if real and raw.dtype.kind in "cO" else dtype)
+    except OverflowError as exc:  # a Python int beyond the float range
+        raise NotFiniteError(f"{name} must be finite; an entry is beyond the float range "
+                             f"(|x| > {np.finfo(float).max:.3g})") from exc
     except (TypeError, ValueError) as exc:
-        raise ShapeError(f"{name} must be an array of numbers; got {value!r}") from exc
+        raise _not_numbers(name, value) from exc
     if ndim is not None and arr.ndim != ndim:
         raise ShapeError(f"{name} must be {ndim}-dimensional; got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        bad = np.argwhere(~np.isfinite(arr))[0]
-        where = f"[{', '.join(str(int(i)) for i in bad)}]" if arr.ndim else ""
-        raise NotFiniteError(f"{name} must be finite; {name}{where}={arr[tuple(bad)].item()!r}")
+        where, idx = _where(arr, ~np.isfinite(arr))
+        raise NotFiniteError(f"{name} must be finite; {name}{where}={arr[idx].item()!r}")
+    if real and arr.dtype.kind == "c":
+        if np.any(arr.imag != 0):
+            where, idx = _where(arr, arr.imag != 0)
+            raise ParameterError(f"{name} must be real; {name}{where}={arr[idx].item()!r}")
+        arr = np.array(arr.real, dtype=dtype)
     return arr
 
 
 def scalar(name: str, value, *, positive: bool = False, nonnegative: bool = False) -> float:
-    """Check a finite real scalar, optionally > 0 or >= 0."""
-    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
+    """Check a finite real scalar, optionally > 0 or >= 0.
+
+    A 0-d array counts as its value; a complex number is refused unless its imaginary part
+    is exactly zero (see the module docstring).
+    """
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if isinstance(value, (complex, np.complexfloating)):
+        z = complex(value)
+        if not (np.isfinite(z.real) and np.isfinite(z.imag)):
+            raise NotFiniteError(f"{name} must be finite; got {value!r}")
+        if z.imag != 0:
+            raise ParameterError(f"{name} must be real; got {value!r}")
+        value = z.real
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (Real, np.floating, np.integer)):
         raise ParameterError(f"{name} must be a real number; got {value!r}")
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:  # a Python int beyond the float range
+        raise NotFiniteError(f"{name} must be finite; got an integer beyond the float range "
+                             f"(|x| > {np.finfo(float).max:.3g})") from None
     if not np.isfinite(v):
         raise NotFiniteError(f"{name} must be finite; got {v!r}")
     if positive and not v > 0:

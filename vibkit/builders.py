@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._checks import option, positive_vector
+from ._checks import option, positive_int, positive_vector
 from .errors import ParameterError
 from .system import System
 
@@ -28,7 +28,8 @@ def _count(n: int, left: str, right: str) -> int:
     return n - 1 + (left == "fixed") + (right == "fixed")
 
 
-def chain_matrix(values, n: int, *, left: str = "fixed", right: str = "free") -> np.ndarray:
+def chain_matrix(values, n: int, *, left: str = "fixed", right: str = "free",
+                 name: str = "springs") -> np.ndarray:
     """Tridiagonal matrix of springs (or dampers) ``values`` joining ``n`` masses in a line.
 
     Parameters
@@ -36,9 +37,11 @@ def chain_matrix(values, n: int, *, left: str = "fixed", right: str = "free") ->
     values : sequence of float, length ``n - 1 + (left == "fixed") + (right == "fixed")``
         Spring stiffnesses (or damping coefficients) from left to right, all >= 0.
     n : int
-        Number of masses.
+        Number of masses, >= 1.
     left, right : {"fixed", "free"}
         End conditions.
+    name : str
+        The argument's name in error messages (``"springs"``, ``"dampers"``, ...).
 
     Examples
     --------
@@ -48,11 +51,12 @@ def chain_matrix(values, n: int, *, left: str = "fixed", right: str = "free") ->
     """
     option("left", left, _ENDS)
     option("right", right, _ENDS)
-    k = positive_vector("springs", values, allow_zero=True)
+    n = positive_int("n (number of masses)", n)
+    k = positive_vector(name, values, allow_zero=True)
     need = _count(n, left, right)
     if k.size != need:
         raise ParameterError(
-            f"springs must have {need} entries for {n} masses with left={left!r}, right={right!r} "
+            f"{name} must have {need} entries for {n} masses with left={left!r}, right={right!r} "
             f"(one per gap, plus one per fixed end); got {k.size}"
         )
     # pad to n + 1 springs: k_full[i] sits left of mass i, k_full[i + 1] right of it
@@ -67,19 +71,11 @@ def chain_matrix(values, n: int, *, left: str = "fixed", right: str = "free") ->
 
 def _build(masses, springs, dampers, left, right, prefix, mass_name, spring_name):
     m = positive_vector(mass_name, masses)
+    if m.size == 0:
+        raise ParameterError(f"{mass_name} must have at least one entry (one per mass); got none")
     n = m.size
-    option("left", left, _ENDS)
-    option("right", right, _ENDS)
-    try:
-        K = chain_matrix(springs, n, left=left, right=right)
-    except ParameterError as exc:
-        raise ParameterError(str(exc).replace("springs", spring_name, 1)) from None
-    C = None
-    if dampers is not None:
-        try:
-            C = chain_matrix(dampers, n, left=left, right=right)
-        except ParameterError as exc:
-            raise ParameterError(str(exc).replace("springs", "dampers")) from None
+    K = chain_matrix(springs, n, left=left, right=right, name=spring_name)
+    C = None if dampers is None else chain_matrix(dampers, n, left=left, right=right, name="dampers")
     return System(np.diag(m), K, C, dofs=[f"{prefix}{i + 1}" for i in range(n)])
 
 

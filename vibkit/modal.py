@@ -9,12 +9,19 @@ Teaching form through the dynamical matrix (flexibility form, needs K invertible
     D = K^-1 M,   D X = lambda X,   lambda = 1 / omega^2
 
 Rigid-body modes (unrestrained systems, singular K) get ``omega == 0.0`` exactly and are
-flagged in :attr:`Modes.rigid`.  The test is scale-aware: an eigenvalue counts as zero when
-it is below ``RIGID_RTOL`` (= 100 machine epsilons) times the largest eigenvalue, i.e. at the
-rounding level of ``eigh`` (whose eigenvalue errors are a few eps times the largest
-eigenvalue), never against an absolute threshold.  Measured: computed zero eigenvalues of
-free-free systems sit near 1e-17 of the largest, while the first flexible mode of a
-400-element free-free FEM beam sits at 5e-12, so both sides have a margin of over 100.
+flagged in :attr:`Modes.rigid`.  A rigid-body mode is a property of the structure, a motion
+x with K x = 0, not of an eigenvalue being small: it is decided on K alone by an exact
+cancellation of the spring forces (strain energy at the rounding level of its terms, see
+:mod:`vibkit._structure`), which no change of units or scale alters.  The rigid subspace is
+then the null space of K, M-orthonormalised, and the elastic modes are M-orthogonal to it.
+A restrained system whose lowest eigenvalues are tiny compared with the largest (a very soft
+spring, a very stiff joint) keeps its computed frequencies, never 0.0: these are refined by a
+Rayleigh-Ritz step on the low eigenvectors (quadratic forms of K and M, whose rounding is
+relative to the energies of the motion rather than to the largest eigenvalue).
+
+Repeated eigenvalues: only eigenvalues equal within the rounding of the eigensolver
+(``CLUSTER_EPS`` machine epsilons of the largest eigenvalue) form a repeated cluster whose
+vectors may be rotated; distinct eigenvalues, however close, keep their own eigenvectors.
 """
 
 from __future__ import annotations
@@ -24,19 +31,22 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._checks import finite_array, option, readonly
+from ._structure import EPS, pow2_exponents, rigid_basis, unit_diagonal
 from .errors import NormalizationError, ParameterError, ShapeError, SingularStiffnessError
 from .system import System
 
 __all__ = ["Modes", "Orthogonality", "modes", "orthogonality", "expand", "dynamical_matrix",
-           "flexibility_matrix", "Expansion", "truncated_expansion", "NORMALIZATIONS", "RIGID_RTOL", "CLUSTER_RTOL"]
+           "flexibility_matrix", "Expansion", "truncated_expansion", "NORMALIZATIONS", "CLUSTER_EPS"]
 
 NORMALIZATIONS = ("mass", "first", "max")
-#: Relative size (vs the largest eigenvalue) below which an eigenvalue is a rigid-body mode.
-RIGID_RTOL = 100 * np.finfo(float).eps
-#: Relative gap (vs the eigenvalues themselves) below which eigenvalues form a repeated cluster;
-#: an absolute floor of ``_CLUSTER_FLOOR`` times the largest eigenvalue covers rounding.
-CLUSTER_RTOL = 1e-9
-_CLUSTER_FLOOR = 1e3 * np.finfo(float).eps
+#: Eigenvalues closer than CLUSTER_EPS * eps * (largest eigenvalue) are one repeated eigenvalue:
+#: the rounding of the symmetric eigensolver.  Measured gaps of exactly repeated eigenvalues
+#: (random congruences with three repeats, n <= 200; two identical chains in rotated
+#: coordinates; both BLAS thread settings): at most 15 eps; 256 leaves a factor 17.
+CLUSTER_EPS = 256
+#: Eigenvalues below this fraction of the largest are refined by Rayleigh-Ritz (where the
+#: eigensolver's absolute error eps * largest eigenvalue exceeds ~1e-8 of the eigenvalue).
+_RITZ_BELOW = 1e-8
 _FIRST_RTOL = 1e-8
 
 
@@ -46,19 +56,11 @@ def _check_system(system) -> System:
     return system
 
 
-def _rigid_mask(lam: np.ndarray) -> np.ndarray:
-    scale = float(np.max(np.abs(lam))) if lam.size else 0.0
-    if scale == 0.0:
-        return np.ones(lam.shape, bool)
-    return np.abs(lam) <= RIGID_RTOL * scale
-
-
-def _clusters(lam: np.ndarray) -> list[np.ndarray]:
-    """Index groups of eigenvalues equal to a relative tolerance (sorted input)."""
-    floor = _CLUSTER_FLOOR * float(np.max(np.abs(lam))) if lam.size else 0.0
+def _clusters(lam: np.ndarray, tol: float) -> list[np.ndarray]:
+    """Index groups of sorted eigenvalues whose neighbours differ by at most ``tol``."""
     groups, start = [], 0
     for i in range(1, lam.size + 1):
-        if i == lam.size or lam[i] - lam[i - 1] > CLUSTER_RTOL * abs(lam[i]) + floor:
+        if i == lam.size or lam[i] - lam[i - 1] > tol:
             groups.append(np.arange(start, i))
             start = i
     return groups
@@ -177,10 +179,12 @@ class Modes:
         return Modes(self.omega, readonly(X), self.rigid, self.system, how, self.method, self.clusters)
 
     def mode(self, r: int) -> np.ndarray:
-        """Shape of mode ``r`` (a copy)."""
-        if not -self.n <= r < self.n:
-            raise ParameterError(f"r must be in [0, {self.n}); got {r}")
-        return self.shapes[:, r].copy()
+        """Shape of mode ``r`` (a copy); ``r`` an integer in [-n, n), negative from the end."""
+        if isinstance(r, (bool, np.bool_)) or not isinstance(r, (int, np.integer)):
+            raise ParameterError(f"r must be an integer mode index in [-{self.n}, {self.n}); got {r!r}")
+        if not -self.n <= int(r) < self.n:
+            raise ParameterError(f"r must be in [-{self.n}, {self.n}) (there are {self.n} modes); got {int(r)}")
+        return self.shapes[:, int(r)].copy()
 
     def plot(self, ax=None, **kwargs):
         """Plot the mode shapes (see :func:`vibkit.plotting.plot_modes`)."""
@@ -213,24 +217,73 @@ def dynamical_matrix(system: System) -> np.ndarray:
     return flexibility_matrix(_check_system(system)) @ system.M
 
 
+def _singular(K: np.ndarray, rank: int, detail: str = "") -> SingularStiffnessError:
+    return SingularStiffnessError(
+        f"K is singular (rank {rank} of {K.shape[0]}{detail}): the system is "
+        "unrestrained and has a rigid-body mode, so K has no inverse and the dynamical matrix "
+        "D = K^-1 M does not exist; solve the generalised problem K X = omega^2 M X with "
+        "vk.modes(system) instead"
+    )
+
+
+def _inverse(K: np.ndarray) -> np.ndarray:
+    """K^-1 of a restrained K, through the Cholesky factor of its unit-diagonal form.
+
+    The rigid-body test (structural, scale-free) decides singularity; a K that passes it but
+    whose unit-diagonal form has no Cholesky factor is singular to working precision.
+    """
+    N = rigid_basis(K)
+    if N.shape[1]:
+        raise _singular(K, K.shape[0] - N.shape[1])
+    B, e = unit_diagonal(K)
+    try:
+        L = np.linalg.cholesky(B)
+    except np.linalg.LinAlgError:
+        raise _singular(K, K.shape[0] - 1, ", to working precision: a restraint below the "
+                        "rounding of the stiffness it is added to") from None
+    Linv = np.linalg.inv(L)
+    return np.ldexp(Linv.T @ Linv, e[:, None] + e[None, :])
+
+
 def flexibility_matrix(system: System) -> np.ndarray:
     """The flexibility (influence-coefficient) matrix a = K⁻¹.
 
-    Raises :class:`~vibkit.errors.SingularStiffnessError` for an unrestrained system.
+    Raises :class:`~vibkit.errors.SingularStiffnessError` for an unrestrained system (decided
+    by the same structural rigid-body test as :func:`modes`).
     """
-    system = _check_system(system)
-    K = system.K
-    w = np.linalg.eigvalsh(K)
-    scale = float(np.max(np.abs(w)))
-    zero = np.abs(w) <= RIGID_RTOL * scale if scale else np.ones(w.shape, bool)
-    if zero.any():
-        raise SingularStiffnessError(
-            f"K is singular (rank {int((~zero).sum())} of {K.shape[0]}): the system is "
-            "unrestrained and has a rigid-body mode, so K has no inverse and the dynamical matrix "
-            "D = K^-1 M does not exist; solve the generalised problem K X = omega^2 M X with "
-            "vk.modes(system) instead"
-        )
-    return np.linalg.solve(K, np.eye(K.shape[0]))
+    return _inverse(_check_system(system).K)
+
+
+def _scaled_pencil(M: np.ndarray, K: np.ndarray):
+    """Power-of-two scalings ``Ms = S M S`` (unit-size diagonal) and ``Ks = 2**-g S K S``
+    (largest entry below 1, g even).  Exact, overflow-free, and the eigenvectors of the
+    original pencil are ``S Y``, its eigenvalues ``2**g`` times those of (Ks, Ms)."""
+    e = pow2_exponents(np.diag(M))
+    E = e[:, None] + e[None, :]
+    nz = K != 0
+    g = int(np.max(np.frexp(K[nz])[1] + E[nz])) if np.any(nz) else 0
+    g += g % 2
+    return np.ldexp(M, E), np.ldexp(K, E - g), e, g
+
+
+def _m_orthonormal_basis(V: np.ndarray, M: np.ndarray, k: int) -> np.ndarray:
+    """An M-orthonormal basis of the k-dimensional dominant part of span(V)."""
+    G = V.T @ M @ V
+    w, Q = np.linalg.eigh(0.5 * (G + G.T))
+    w, Q = w[::-1][:k], Q[:, ::-1][:, :k]
+    return (V @ Q) / np.sqrt(w)
+
+
+def _low_block(lam: np.ndarray, k0: int) -> int:
+    """Size of the block of lowest eigenvalues refined by Rayleigh-Ritz: those below
+    _RITZ_BELOW of the largest, and at least the k0 rigid ones.
+
+    The block's eigenvectors mix with each mode j outside it by at most eps lam_max / lam_j
+    <= eps / _RITZ_BELOW (2e-8), so the Ritz value of a low mode is off by at most
+    (eps lam_max)^2 / lam_j <= 5e-24 lam_max from that mixing; its own rounding is that of
+    the quadratic forms (relative to the energies of the motion).
+    """
+    return max(k0, int(np.count_nonzero(lam <= _RITZ_BELOW * lam[-1])))
 
 
 def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> Modes:
@@ -251,10 +304,23 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
     -------
     Modes
 
+    Raises
+    ------
+    SingularStiffnessError
+        ``method="dynamical"`` on an unrestrained system.
+    ParameterError
+        A natural frequency whose square is beyond the float range (omega > 1.3e154 rad/s),
+        or a restrained system whose lowest eigenvalue is below the resolution of double
+        precision (its computed value is not positive even after refinement).
+
     Notes
     -----
-    Sign convention: the largest-magnitude component of every mode is positive.  Repeated
-    eigenvalues (clusters within ``CLUSTER_RTOL`` of the largest) get an M-orthonormal basis.
+    Sign convention: the largest-magnitude component of every mode is positive.  Rigid-body
+    modes are the null space of K (a structural test, see the module docstring), with
+    omega = 0.0 exactly.  Repeated eigenvalues (equal within ``CLUSTER_EPS`` eps of the
+    largest, the eigensolver's rounding) get an M-orthonormal basis.  The problem is solved
+    after exact power-of-two scalings, so entries near the ends of the float range (1e-308,
+    1e308) neither overflow nor underflow.
 
     Examples
     --------
@@ -268,28 +334,67 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
     system = _check_system(system)
     option("normalize", normalize, NORMALIZATIONS)
     option("method", method, ("eigh", "dynamical"))
-    M, K = system.M, system.K
+    n = system.n
+    M, K, e, g = _scaled_pencil(system.M, system.K)
     if method == "eigh":
         from scipy.linalg import eigh
 
         lam, X = eigh(K, M)
+        N = rigid_basis(K)
+        k0 = N.shape[1]
+        m = _low_block(lam, k0) if lam[-1] > 0 else n
+        tols = [CLUSTER_EPS * EPS * lam[-1]] * 2
+        if m:
+            # rigid part: the null space of K; elastic part of the low block: Rayleigh-Ritz on
+            # its M-orthogonal complement (quadratic forms, exact M-orthogonality to N)
+            Nm = _m_orthonormal_basis(N, M, k0) if k0 else N
+            V, rest = X[:, :m], X[:, m:]
+            if k0:
+                V = V - Nm @ (Nm.T @ (M @ V))
+                rest = rest - Nm @ (Nm.T @ (M @ rest))
+            lam_b, X_b = np.zeros(0), np.zeros((n, 0))
+            if m > k0:
+                Vb = _m_orthonormal_basis(V, M, m - k0)
+                A, G = Vb.T @ K @ Vb, Vb.T @ M @ Vb
+                lam_b, Z = eigh(0.5 * (A + A.T), 0.5 * (G + G.T))
+                X_b = Vb @ Z
+                # rounding of the projected stiffness: eps times its entries' magnitudes
+                tols[0] = CLUSTER_EPS * EPS * float(np.max(np.sum(
+                    np.abs(Vb).T @ np.abs(K) @ np.abs(Vb), axis=1)))
+            lam = np.concatenate([np.zeros(k0), lam_b, lam[m:]])
+            X = np.concatenate([Nm, X_b, rest], axis=1)
+        blocks = [(k0, m, tols[0]), (m, n, tols[1])]
     else:
-        D = dynamical_matrix(system)
-        mu, X = np.linalg.eig(D)
+        mu, X = np.linalg.eig(_inverse(K) @ M)
         mu, X = mu.real, X.real   # D is similar to a symmetric matrix: real spectrum
         order = np.argsort(-mu)
         mu, X = mu[order], X[:, order]
-        lam = 1.0 / mu
-    rigid = _rigid_mask(lam)
-    lam = np.where(rigid, 0.0, lam)
-    groups = _clusters(lam)
-    repeated = tuple(g for g in groups if len(g) > 1)
-    for g in repeated:
-        X[:, g] = _m_orthonormalize(X[:, g], M)
+        lam, k0 = 1.0 / mu, 0
+        blocks = [(0, n, CLUSTER_EPS * EPS * lam[-1])]
+    rigid = np.arange(n) < k0
+    if np.any(lam[k0:] <= 0):
+        r = int(np.flatnonzero(lam[k0:] <= 0)[0]) + k0
+        raise ParameterError(
+            f"mode {r} of this restrained system has an eigenvalue below the resolution of double "
+            f"precision (computed {np.ldexp(lam[r], g):.3g} rad^2/s^2 against a largest "
+            f"{np.ldexp(lam[-1], g):.3g}): its stiffness is nearly singular, e.g. a spring or "
+            "joint many orders of magnitude softer or stiffer than the rest; model it as rigid "
+            "or as absent instead")
+    groups = [np.arange(k0)] if k0 else []
+    for lo, hi, tol in blocks:
+        groups += [g_ + lo for g_ in _clusters(lam[lo:hi], tol)]
+    repeated = tuple(g_ for g_ in groups if len(g_) > 1)
+    for g_ in repeated:
+        X[:, g_] = _m_orthonormalize(X[:, g_], M)
     if method == "dynamical":
         X = _m_orthonormalize(X, M) if not repeated else X
-    omega = np.sqrt(np.maximum(lam, 0.0))
-    X = _scale(X, M, normalize)
+    w = np.sqrt(lam)
+    if w[-1] * 2.0 ** (g // 2) > np.sqrt(np.finfo(float).max):
+        raise ParameterError(
+            f"the largest natural frequency {w[-1] * 2.0 ** (g // 2):.3g} rad/s has omega^2 beyond "
+            "the float range (1.8e308): choose units with smaller stiffness-to-mass ratios")
+    omega = np.ldexp(w, g // 2)
+    X = _scale(np.ldexp(X, e[:, None]), system.M, normalize)
     return Modes(readonly(omega), readonly(X), readonly(rigid), system, normalize, method, repeated)
 
 
@@ -344,8 +449,8 @@ def orthogonality(modes_or_system, shapes=None) -> Orthogonality:
         X = finite_array("shapes", shapes)
         if X.ndim == 1:
             X = X[:, None]
-        if X.ndim != 2 or X.shape[0] != system.n:
-            raise ShapeError(f"shapes must have shape ({system.n}, k); got shape {X.shape}")
+        if X.ndim != 2 or X.shape[0] != system.n or X.shape[1] == 0:
+            raise ShapeError(f"shapes must have shape ({system.n}, k) with k >= 1 columns; got shape {X.shape}")
     A = X.T @ system.M @ X
     B = X.T @ system.K @ X
     d = np.sqrt(np.abs(np.diag(A)))

@@ -157,6 +157,11 @@ def compressor_turbine_generator(J=(20.0, 15.0, 40.0), kt=(2.0e6, 3.0e6, 4.0e6),
     J = positive_vector("J", J)
     if J.size != 3:
         raise ParameterError(f"J must have 3 entries (compressor, turbine, generator); got {J.size}")
+    kt = positive_vector("kt", kt, allow_zero=True)
+    need = 3 if left == "fixed" else 2
+    if kt.size != need:
+        raise ParameterError(f"kt must have {need} entries with left={left!r} (one per shaft "
+                             f"segment{', the first to the support' if need == 3 else ''}); got {kt.size}")
     return torsional_chain(J, kt, left=left, right="free")
 
 

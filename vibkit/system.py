@@ -14,18 +14,22 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import finite_array, readonly
+from ._structure import EPS, unit_diagonal
 from .errors import DefinitenessError, ParameterError, ShapeError, SymmetryError
 
 __all__ = ["System", "Coupling", "coupling", "SYMMETRY_RTOL"]
 
-#: Relative tolerance of the symmetry test: ``|A - A.T| <= SYMMETRY_RTOL * max|A|``.
+#: Relative tolerance of the symmetry test, entry by entry:
+#: ``|A_ij - A_ji| <= SYMMETRY_RTOL * max(|A_ij|, |A_ji|, sqrt(|A_ii A_jj|))``.
 SYMMETRY_RTOL = 1e-9
-#: Relative tolerance of the semidefiniteness test on eigenvalues (scale: largest |eigenvalue|).
-_PSD_RTOL = 1e-10
+#: Definiteness tolerance per row of the unit-diagonal form (times n, see ``_definiteness``).
+DEFINITE_NTOL = 16 * EPS
 
 
 def _square(name: str, value, n: int | None) -> np.ndarray:
     arr = finite_array(name, value)
+    if arr.size == 0:
+        raise ShapeError(f"{name} must be a non-empty square matrix; got shape {arr.shape}")
     arr = np.atleast_2d(arr) if arr.ndim < 2 else arr
     if arr.ndim != 2 or arr.shape[0] != arr.shape[1]:
         raise ShapeError(f"{name} must be a square 2-D matrix; got shape {arr.shape}")
@@ -34,54 +38,94 @@ def _square(name: str, value, n: int | None) -> np.ndarray:
     return arr
 
 
-def _symmetric(name: str, A: np.ndarray) -> None:
-    scale = float(np.max(np.abs(A))) if A.size else 0.0
-    diff = np.abs(A - A.T)
-    if scale and np.max(diff) > SYMMETRY_RTOL * scale:
-        i, j = np.unravel_index(int(np.argmax(diff)), diff.shape)
+def _pow2_exponent(A: np.ndarray) -> int:
+    """E with max|A| < 2**E (0 for a zero matrix): A / 2**E is exact and has entries in (-1, 1)."""
+    top = float(np.max(np.abs(A))) if A.size else 0.0
+    return int(np.frexp(top)[1]) if top > 0 else 0
+
+
+def _symmetric(name: str, A: np.ndarray) -> np.ndarray:
+    """Check symmetry entry by entry (scale-free) and return the exactly symmetric matrix."""
+    As = np.ldexp(A, -_pow2_exponent(A))          # overflow-free differences
+    d = np.sqrt(np.abs(np.diag(As)))
+    scale = np.maximum(np.maximum(np.abs(As), np.abs(As.T)), np.outer(d, d))
+    diff = np.abs(As - As.T)
+    bad = diff > SYMMETRY_RTOL * scale
+    if np.any(bad):
+        i, j = (int(v) for v in np.argwhere(bad)[0])
         raise SymmetryError(
             f"{name} must be symmetric; {name}[{i}, {j}]={float(A[i, j])!r} but {name}[{j}, {i}]={float(A[j, i])!r}"
         )
+    # the mean of each unequal pair (a change at rounding level); equal pairs stay exact
+    return np.where(A == A.T, A, 0.5 * A + 0.5 * A.T)
 
 
 def _eigen_extremes(A: np.ndarray) -> tuple[float, float]:
-    w = np.linalg.eigvalsh(0.5 * (A + A.T))
-    return float(w[0]), float(np.max(np.abs(w))) if w.size else 0.0
+    """Smallest and largest-magnitude eigenvalue, computed overflow-free (for messages)."""
+    E = _pow2_exponent(A)
+    w = np.linalg.eigvalsh(np.ldexp(A, -E))
+    with np.errstate(over="ignore"):
+        return float(np.ldexp(w[0], E)), float(np.ldexp(np.max(np.abs(w)), E))
 
 
-def _cholesky_ok(A: np.ndarray, shift: float) -> bool:
-    """True if A + shift*I has a Cholesky factor (i.e. its smallest eigenvalue > -shift)."""
-    try:
-        np.linalg.cholesky(A + shift * np.eye(A.shape[0]))
-    except np.linalg.LinAlgError:
-        return False
-    return True
+def _definiteness(name: str, A: np.ndarray, *, strict: bool) -> None:
+    """Positive (semi)definiteness, decided on the unit-diagonal form (scale-free).
 
+    A positive diagonal is necessary for a positive definite matrix (a non-negative one for a
+    semidefinite matrix, where a zero diagonal entry needs a zero row and column).  The rest
+    is decided on ``B = S A S`` with ``S = diag(2**e)`` making the diagonal of B lie in
+    [0.5, 2) (exact powers of two), which does not change when A is multiplied by a number or
+    a coordinate changes units.  The eigenvalues of B lie in [0, 2n] for a semidefinite A and
+    its entries are stored to rounding ``eps |B|``, so B is accepted as
 
-def _positive_definite(name: str, A: np.ndarray) -> None:
-    # fast path: a Cholesky factor of A - tol*||A|| I exists => smallest eigenvalue > tol*||A||
-    scale = float(np.linalg.norm(A))
-    if scale > 0 and _cholesky_ok(A, -_PSD_RTOL * scale):
+    * positive definite when B - tau I has a Cholesky factor (smallest eigenvalue of B above
+      tau), with tau = DEFINITE_NTOL * n = 16 n eps: positive definite by more than the
+      rounding of its entries.  This is the stated limit for M: a mass matrix whose
+      unit-diagonal form has condition number beyond ~1/(8 n eps) (4e12 for n = 3) is
+      singular to working precision and refused;
+    * positive semidefinite when B + tau I has one (no eigenvalue below -tau).
+    """
+    d = np.diag(A)
+    kind = "definite" if strict else "semidefinite"
+    bad = np.flatnonzero(d <= 0) if strict else np.flatnonzero(d < 0)
+    if bad.size:
+        i = int(bad[0])
+        what = "every mass or inertia must be > 0" if name == "M" else "a diagonal entry must be >= 0"
+        raise DefinitenessError(f"{name} must be positive {kind}; {name}[{i}, {i}]={float(d[i])!r} ({what})")
+    zero = np.flatnonzero(d == 0)
+    for i in zero:
+        j = np.flatnonzero(A[i])
+        if j.size:
+            j = int(j[0])
+            raise DefinitenessError(
+                f"{name} must be positive semidefinite; {name}[{i}, {i}]=0.0 but {name}[{i}, {j}]="
+                f"{float(A[i, j])!r} (a zero diagonal entry needs a zero row)")
+    keep = np.flatnonzero(d > 0)
+    if not keep.size:
         return
-    lo, scale = _eigen_extremes(A)
-    diag = np.diag(A)
-    hint = ""
-    if np.any(diag <= 0):
-        i = int(np.flatnonzero(diag <= 0)[0])
-        hint = f"; {name}[{i}, {i}]={float(diag[i])!r} (every mass or inertia must be > 0)"
+    B, _ = unit_diagonal(A[np.ix_(keep, keep)])
+    tau = DEFINITE_NTOL * keep.size
+    if np.all(np.isfinite(B)):
+        try:
+            np.linalg.cholesky(B + (-tau if strict else tau) * np.eye(keep.size))
+            return
+        except np.linalg.LinAlgError:
+            pass
+    bd = np.diag(B)
+    with np.errstate(over="ignore", invalid="ignore"):
+        minor = (B * B > np.outer(bd, bd) * (1 + 1e-12)) | ~np.isfinite(B)   # a 2x2 minor < 0
+    witness = ""
+    if np.any(minor):
+        i, j = (int(keep[v]) for v in np.argwhere(minor)[0])
+        witness = (f"; {name}[{i}, {j}]={float(A[i, j])!r} exceeds sqrt({name}[{i}, {i}] {name}[{j}, {j}])"
+                   f"={float(np.sqrt(d[i]) * np.sqrt(d[j]))!r}")
+    lo, hi = _eigen_extremes(A)
+    blo = float(np.linalg.eigvalsh(B)[0]) if np.all(np.isfinite(B)) else -np.inf
     raise DefinitenessError(
-        f"{name} must be positive definite; its smallest eigenvalue is {lo:.6g}{hint}"
-    )
-
-
-def _positive_semidefinite(name: str, A: np.ndarray) -> None:
-    scale = float(np.linalg.norm(A))
-    if scale == 0 or _cholesky_ok(A, _PSD_RTOL * scale):
-        return
-    lo, scale = _eigen_extremes(A)
-    raise DefinitenessError(
-        f"{name} must be positive semidefinite; its smallest eigenvalue is {lo:.6g} "
-        f"(largest magnitude {scale:.6g})"
+        f"{name} must be positive {kind}; its smallest eigenvalue is {lo:.6g} (largest magnitude "
+        f"{hi:.6g}), {blo:.3g} for its unit-diagonal form D^-1/2 {name} D^-1/2 (D = diag {name}), "
+        f"{'not above' if strict else 'below'} the rounding tolerance "
+        f"{'' if strict else '-'}{tau:.2g}{witness}"
     )
 
 
@@ -125,16 +169,13 @@ class System:
     def __post_init__(self) -> None:
         M = _square("M", self.M, None)
         n = M.shape[0]
-        if n == 0:
-            raise ShapeError("M must have at least one row; got shape (0, 0)")
         K = _square("K", self.K, n)
         C = np.zeros((n, n)) if self.C is None else _square("C", self.C, n)
-        for name, A in (("M", M), ("K", K), ("C", C)):
-            _symmetric(name, A)
-        _positive_definite("M", M)
-        _positive_semidefinite("K", K)
+        M, K, C = (_symmetric(name, A) for name, A in (("M", M), ("K", K), ("C", C)))
+        _definiteness("M", M, strict=True)
+        _definiteness("K", K, strict=False)
         if np.any(C):
-            _positive_semidefinite("C", C)
+            _definiteness("C", C, strict=False)
         if self.dofs is None:
             dofs = tuple(f"x{i + 1}" for i in range(n))
         else:
@@ -145,10 +186,9 @@ class System:
                 raise ParameterError(f"dofs must have {n} names (one per row of M); got {len(dofs)}")
             if len(set(dofs)) != n:
                 raise ParameterError(f"dofs must be distinct names; got {dofs}")
-        # symmetrise exactly (the test above guarantees the change is at rounding level)
-        object.__setattr__(self, "M", readonly(0.5 * (M + M.T)))
-        object.__setattr__(self, "K", readonly(0.5 * (K + K.T)))
-        object.__setattr__(self, "C", readonly(0.5 * (C + C.T)))
+        object.__setattr__(self, "M", readonly(M))
+        object.__setattr__(self, "K", readonly(K))
+        object.__setattr__(self, "C", readonly(C))
         object.__setattr__(self, "dofs", dofs)
 
     # -- basic properties -------------------------------------------------------------
@@ -235,13 +275,19 @@ class Coupling:
 
 
 def _offdiag(A: np.ndarray, rtol: float = 1e-12) -> bool:
-    scale = float(np.max(np.abs(A))) if A.size else 0.0
-    off = A - np.diag(np.diag(A))
-    return bool(scale and np.max(np.abs(off)) > rtol * scale)
+    """True if some |A_ij| (i != j) exceeds rtol * sqrt(A_ii A_jj) (scale-free; a zero diagonal
+    entry of a semidefinite matrix has a zero row, so such rows never couple)."""
+    d = np.sqrt(np.abs(np.diag(A)))
+    off = np.abs(A - np.diag(np.diag(A)))
+    return bool(np.any(off > rtol * np.outer(d, d)))
 
 
 def coupling(system: System) -> Coupling:
-    """Classify the coupling of a system (off-diagonal entries relative to the largest entry).
+    """Classify the coupling of a system.
+
+    An off-diagonal entry couples coordinates i and j when |A_ij| > 1e-12 sqrt(A_ii A_jj): the
+    coupling relative to the two diagonal entries it joins, which no choice of units changes
+    (for a semidefinite matrix the ratio lies in [0, 1]).
 
     Examples
     --------
