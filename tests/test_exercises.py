@@ -147,7 +147,8 @@ def test_ex02_printed_values_are_accepted():
     g = vx.given("ex02")
     s = np.sqrt(g["k"] / g["m"])
     lam = np.sort(np.roots([1.0, -5.0, 6.0, -1.0]).real)
-    assert np.allclose(np.sqrt(lam), [0.44504, 1.24698, 1.80194], atol=5e-6)   # quoted digits
+    # quoted digits: half a unit of the 5th decimal (the roots are >= 2.7e-6 from a boundary)
+    assert np.allclose(np.sqrt(lam), [0.44504, 1.24698, 1.80194], rtol=0, atol=5e-6)
     _status(vx.check("ex02.omega", s * np.array([0.44504, 1.24698, 1.80194])), "correct")
     _status(vx.check("ex02.omega", s * np.array([0.4450, 1.2470, 1.8019])), "correct")
     _status(vx.check("ex02.omega", s * np.array([0.44504, 1.2471, 1.8025])), "correct")
@@ -216,6 +217,7 @@ def test_ex03_textbook_and_direct_integration():
     _status(vx.check("ex03.phi_b", phi_b + 2 * np.pi), "correct")      # angles modulo 2 pi
     # x(t1): direct numerical integration of M x'' + K x = 0 (DOP853, rtol 1e-11), compared
     # with the checker at its 2e-3; the integration itself agrees with the modal sum to 1e-8
+    # (DOP853 at rtol 1e-11 over 1.4 periods of the fastest mode: measured 5e-12 relative)
     M, K = _chain3_matrices(g["m"], g["k"])
     A = np.block([[np.zeros((3, 3)), np.eye(3)], [-np.linalg.solve(M, K), np.zeros((3, 3))]])
     y0 = np.concatenate([[g["x10"], 0, g["x30"]], [0, 0, g["v30"]]])
@@ -348,7 +350,9 @@ def test_ex03_case_b_catches_the_arctan_slip():
     assert c[0] < 0 < c[1] and c[2] > 0                   # the data make the quadrant matter
     phi_atan = np.arctan(s / c)
     A_b, phi_b = ref["b"]
-    assert abs(abs(phi_atan[0] - phi_b[0]) - np.pi) < 1e-12 and np.allclose(phi_atan[1:], phi_b[1:])
+    # arctan and arctan2 of the same s, c: a few ulps of pi apart (~1e-15; measured 0)
+    assert abs(abs(phi_atan[0] - phi_b[0]) - np.pi) < 1e-12
+    assert np.allclose(phi_atan[1:], phi_b[1:], rtol=1e-12, atol=1e-15)
     _status(vx.check("ex03.phi_b", phi_b), "correct")
     _status(vx.check("ex03.phi_b", phi_atan), "incorrect", r"np\.arctan\(s / c\) loses the quadrant: "
             r"for mode\(s\) 1 .*np\.arctan2\(s, c\)")
@@ -358,7 +362,7 @@ def test_ex03_case_b_catches_the_arctan_slip():
     _status(vx.check("ex03.x_t1", x_atan), "incorrect", r"arctan instead of np\.arctan2")
     # signed amplitudes with the arctan phases reproduce the motion, but A must be >= 0
     A_signed = c / np.cos(phi_atan)
-    assert A_signed[0] < 0 and np.allclose(np.abs(A_signed), A_b, rtol=1e-12)
+    assert A_signed[0] < 0 and np.allclose(np.abs(A_signed), A_b, rtol=1e-12, atol=0)   # ulps apart
     _status(vx.check("ex03.A_b", A_signed), "incorrect", r"A >= 0; put the sign into phi")
     _status(vx.check("ex03.x_t1", X @ (A_signed * np.cos(omega * g["t1"] - phi_atan))), "correct")
 
@@ -527,7 +531,7 @@ def test_ex07_frequencies_against_classic_matrices_and_textbook():
     # w^2 = 250 and 1000 exactly (m1 m2 w^4 - (m1 k2 + m2 (k1 + k2)) w^2 + k1 k2 = 0)
     a, b, c = g["m1"] * g["m2"], -(g["m1"] * g["k2"] + g["m2"] * (g["k1"] + g["k2"])), g["k1"] * g["k2"]
     w2 = np.sort(np.roots([a, b, c]))
-    assert np.allclose(w2, [250.0, 1000.0], rtol=1e-12)
+    assert np.allclose(w2, [250.0, 1000.0], rtol=1e-12, atol=0)   # np.roots: a few ulps (measured 0)
     _status(vx.check("ex07.omega", np.sqrt(w2)), "correct")
     _status(vx.check("ex07.omega", [np.sqrt((g["k1"] + g["k2"]) / g["m1"])]), "incorrect", r"U_all\[1, 1\]")
     _status(vx.check("ex07.omega", np.sqrt(w2) / (2 * np.pi)), "incorrect", "Hz")
