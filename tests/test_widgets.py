@@ -225,7 +225,9 @@ def test_expansion_explorer_reconstruction_and_error():
         err = np.sqrt(np.sum(c[k:] ** 2) / (x @ M @ x))
         assert ex.expansion.error == pytest.approx(err, abs=1e-12)
         assert f"k = {k} of 6" in ex.readout.value
-        np.testing.assert_allclose(ex.coef_kept.get_ydata()[1::3], np.abs(c[:k]), rtol=1e-12)
+        # small coefficients carry n eps (|X|ᵀ M |x|) / |c_r| <= 6 eps 214 = 2.9e-13 relative
+        # if summed in another order (measured 9.5e-15): rtol 1e-11
+        np.testing.assert_allclose(ex.coef_kept.get_ydata()[1::3], np.abs(c[:k]), rtol=1e-11)
         assert ex.coef_dropped.get_ydata()[1::3].size == n - k
     # all 6 modes: eigh's M-orthonormality error, ~n eps = 1.3e-15 (measured <= 1.7e-15)
     assert ex.expansion.error < 1e-13
