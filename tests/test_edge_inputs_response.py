@@ -160,6 +160,16 @@ def test_free_free_pair_drifts_after_a_pulse(method, breaks):
     np.testing.assert_allclose(1.0 * r.v[0, after] + 2.0 * r.v[1, after], P * (b - a), rtol=tol)
 
 
+@pytest.mark.parametrize("method", ["modal", "direct"])
+def test_free_mass_pulse_on_one_long_output_interval(method):
+    # a free mass has no period: the step bound is the output spacing (100), the probes are
+    # 33 apart and miss a pulse on (40, 41); the integrator meets it and restarts with its
+    # size.  Reference: momentum theorem, x(100) = I (100 - 40.5), v = I with I = 1; TOL_FREE
+    s = vk.System([[1.0]], [[0.0]])
+    r = forced_response(s, [0.0, 100.0], lambda tau: [1.0 * (40.0 < tau < 41.0)], method=method)
+    np.testing.assert_allclose([r.x[0, -1], r.v[0, -1]], [59.5, 1.0], rtol=TOL_FREE)
+
+
 def test_damped_sdof_pulse_and_non_proportional_chain():
     # damped SDOF: x = F/k [S(t-a) - S(t-b)], S the closed-form step response
     # 1 - e^{-z w tau} (cos wd tau + z / sqrt(1 - z²) sin wd tau) (Rao, ch. 4), TOL_FREE.
@@ -262,6 +272,14 @@ def test_periodic_zero_force_costs_few_evaluations():
 
     r = periodic_response(chain3(), [0.0, 0.5], f, period=2.0, n_harmonics=5)
     assert np.all(r.x == 0) and len(calls) == 1920
+
+
+def test_periodic_force_that_is_not_piecewise_smooth_is_refused_quickly():
+    # an integrand that no panel resolves (sin(1e9 t)): every panel stays pending, so the
+    # quadrature stops after a few levels with a clear error instead of refining for minutes
+    with pytest.raises(ParameterError, match="did not converge.*breakpoints="):
+        periodic_response(vk.chain([1.0], [1.0], [0.1]), [0.0], lambda tau: [np.sin(1e9 * tau)],
+                          period=1.0, n_harmonics=3)
 
 
 # -- 2. complex numbers: refused where they mean nothing, handled where they carry phase ------

@@ -182,9 +182,9 @@ def integrate(accel, t: np.ndarray, y0: np.ndarray, *, omega_max: float, breakpo
     bounded by the period only) measures the peaks of positions and velocities; pass 2, the
     result, uses rtol 1e-11, atol 1e-12 x those peaks (which makes it accurate to ~1e-9 of
     its own size whatever the units) and the full step bound.  Both passes restart at
-    ``breakpoints``.  If nothing was seen (zero state, zero load at every probe and pass-1
-    time), pass 2 runs with pure relative control: it returns zeros, or, if it meets a load
-    that the probes missed, fails with a clear error that asks for breakpoints.
+    ``breakpoints``.  If the probes see no load and the state is zero, pass 1 starts with
+    pure relative control; if it then meets a load (one the probes missed), it restarts
+    with that load's size.  If nothing is seen at all, the result is zero.
     """
     p = y0.size // 2
     if t.size == 1:
@@ -196,18 +196,34 @@ def integrate(accel, t: np.ndarray, y0: np.ndarray, *, omega_max: float, breakpo
     edges = _edges(t, np.asarray(breakpoints, float))
     hmax = max_step_rule(t, omega_max, follow_spacing)
     zero = np.zeros(p)
-    A = np.array([accel(tau, zero, zero) for tau in _probe_times(t, edges, hmax)])
+    amax = max(float(np.max(np.abs(accel(tau, zero, zero)))) for tau in _probe_times(t, edges, hmax))
     T = float(t[-1] - t[0])
     x0, v0 = y0[:p], y0[p:]
-    amax = float(np.max(np.abs(A)))
     xm, vm = float(np.max(np.abs(x0))), float(np.max(np.abs(v0)))
-    # a rigid body bounds the motion by |x0| + |v0| T + |A| T²/2; omega_max turns x0 into a speed
-    sx = xm + vm * T + amax * T * T / 2
-    sv = vm + amax * T + xm * omega_max
     tiny = np.finfo(float).tiny
-    # pass 1 only measures the size of the solution: the period bound is enough for it
-    atol = np.r_[np.full(p, max(1e-8 * sx, tiny)), np.full(p, max(1e-8 * sv, tiny))]
-    y = _run(rhs, t, y0, edges, _RTOL_PROBE, atol, max_step_rule(t, omega_max, False))
+    seen = [0.0]     # largest |x''| met by pass 1
+
+    def rhs1(tau, y):
+        dy = rhs(tau, y)
+        seen[0] = max(seen[0], float(np.max(np.abs(dy[p:]))))
+        return dy
+
+    def pass1(a):
+        # a rigid body bounds the motion by |x0| + |v0| T + a T²/2; omega_max turns x0 into a speed
+        sx = xm + vm * T + a * T * T / 2
+        sv = vm + a * T + xm * omega_max
+        atol = np.r_[np.full(p, max(1e-8 * sx, tiny)), np.full(p, max(1e-8 * sv, tiny))]
+        # pass 1 only measures the size of the solution: the period bound is enough for it
+        return _run(rhs1, t, y0, edges, _RTOL_PROBE, atol, max_step_rule(t, omega_max, False)), sx, sv
+
+    try:
+        y, sx, sv = pass1(amax)
+    except ParameterError:
+        if xm or vm or amax or not seen[0]:
+            raise
+        # the probes saw no load and pass 1 met one (pure relative control cannot start from
+        # an exact zero): its size is now known
+        y, sx, sv = pass1(seen[0])
     px, pv = float(np.max(np.abs(y[:p]))), float(np.max(np.abs(y[p:])))
     px, pv = (px or pv * T or sx), (pv or px / T or sv)
     atol = np.r_[np.full(p, max(1e-12 * px, tiny)), np.full(p, max(1e-12 * pv, tiny))]

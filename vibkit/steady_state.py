@@ -329,7 +329,9 @@ def _panel_quadrature(f, n: int, edges: np.ndarray, period: float):
         ok = (err <= 1e-12 * float(np.max(total)) * (b - a) / period) | (b - a <= 64 * np.spacing(period))
         out += [tuple(x[ok] for x in left), tuple(x[ok] for x in right)]
         count += 2 * int(np.count_nonzero(ok))
-        if count + 2 * np.count_nonzero(~ok) > 200 * edges.size:
+        # a jump keeps 2 panels pending per level, ~45 levels to 1e-12; noise doubles them
+        pending = 2 * np.count_nonzero(~ok)
+        if pending > edges.size + 200 or count + pending > 4 * edges.size + 10000:
             raise ParameterError("the Fourier coefficients of force(t) did not converge (it is not "
                                  "piecewise smooth); if it jumps, give the jump times as breakpoints=")
         bad = ~ok
