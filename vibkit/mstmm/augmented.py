@@ -82,17 +82,25 @@ class _Layout:
             self.stiff = np.array([e.EI if isinstance(e, Beam) else (e.EA if isinstance(e, Rod) else e.GJ)
                                    for e in e0])
             self.gel = [e for e in e0 for _ in range(N_GAUSS)]
-        # discrete bodies: (point index, 2x2 or 1x1 mass matrix on displacement comps)
+        # discrete bodies: (point index, 2x2 or 1x1 mass matrix on displacement comps), and
+        # its factors (W, C), M = C^T diag(W) C, from the body's own structure (a rigid body
+        # is its mass at the centre, Y + a Theta, plus J on the rotation): no eigen-decomposition
+        # of a matrix mixing kg and kg m^2, so the rows are exact in every unit system
         self.bodies = []
+        self.body_factors = []
         nc = 2 if chain.kind == "transverse" else 1
         for j, e in enumerate(els):
             if isinstance(e, LumpedMass):
                 self.bodies.append((j, np.diag([e.m, e.J]) if nc == 2 else np.array([[e.m]])))
+                self.body_factors.append((np.array([e.m, e.J]), np.eye(2)) if nc == 2 else
+                                         (np.array([e.m]), np.eye(1)))
             elif isinstance(e, Disk):
                 self.bodies.append((j, np.array([[e.J]])))
+                self.body_factors.append((np.array([e.J]), np.eye(1)))
             elif isinstance(e, RigidBody):
                 m, J, a = e.m, e.J, e.a
                 self.bodies.append((j, np.array([[m, m * a], [m * a, m * a * a + J]])))
+                self.body_factors.append((np.array([m, J]), np.array([[1.0, a], [0.0, 1.0]])))
         self.nc = nc
 
 
@@ -265,11 +273,9 @@ def _mass_rows(v):
     w = [(lay.gw * lay.rho[:, None]).ravel()] if lay.P else []
     vals = [y.ravel()] if lay.P else []
     P = v.points
-    for (j, Mb) in lay.bodies:
-        lam, Q = np.linalg.eigh(Mb)
-        c = P[j, :Mb.shape[0]]
-        w.append(lam)
-        vals.append(Q.T @ c)
+    for (j, Mb), (W, C) in zip(lay.bodies, lay.body_factors):
+        w.append(W)
+        vals.append(C @ P[j, :Mb.shape[0]])
     if not w:
         return np.zeros(0), np.zeros(0)
     return np.concatenate(w), np.concatenate(vals)
@@ -339,37 +345,61 @@ def _ritz(vecs, omegas):
 
 
 def _refined(vecs, free, omega: float):
-    """Rayleigh-Ritz of the null vectors ``vecs`` at ``omega`` in ``span(vecs + free)``.
+    """Rayleigh-Ritz of the null vectors ``vecs`` at ``omega`` with the free rigid motions.
 
     ``free`` are the chain's free rigid motions (at omega = 0).  The shooting matrix at a
     low frequency is near-singular along them too (residual ~ omega^2), so a null vector is
     fixed only modulo their span; the augmented operators are exact on rigid motions (no
-    bending, springs stretched only by the motion itself), so Rayleigh-Ritz in the enlarged
-    span fixes the combination.  An exact eigenvector in the span is reproduced exactly.
-    Returns the ``len(vecs)`` Ritz vectors whose values are nearest ``omega^2``.
+    bending, springs stretched only by the motion itself) and resolve the combination.  The
+    basis is M-orthonormal: the free motions, and the parts of the null vectors M-orthogonal
+    to them (the elastic parts, small for a mode carried by soft ground springs, but exact to
+    their own rounding), so nothing cancels.  An exact eigenvector in the span is reproduced
+    exactly.  Returns the ``len(vecs)`` Ritz vectors whose values are nearest ``omega^2``.
     """
     from scipy.linalg import eigh
 
     basis = list(vecs) + list(free)
+    m = len(vecs)
     mrows = [_mass_rows(v) for v in basis]
     krows = [_stiff_rows(v) for v in basis]
-    Xm = np.stack([r[1] for r in mrows], 1)
-    G = Xm.T @ (mrows[0][0][:, None] * Xm)
+    W = mrows[0][0]
+    X = np.stack([r[1] for r in mrows], 1)
+    Xk = np.stack([r[1] for r in krows], 1) if krows[0][1].size else None
+    eps = np.finfo(float).eps
+
+    def orthonormal(C):
+        """M-orthonormal combinations (columns over ``basis``) of the columns C, massless dropped."""
+        V = X @ C
+        G = V.T @ (W[:, None] * V)
+        lam, Q = eigh(0.5 * (G + G.T))
+        keep = lam > C.shape[1] * eps * max(lam.max(), 0.0)
+        return C @ (Q[:, keep] / np.sqrt(lam[keep]))
+
+    E = np.eye(len(basis))
+    F = orthonormal(E[:, m:]) if free else np.zeros((len(basis), 0))
+    Z = E[:, :m]
+    if F.shape[1]:
+        Z = Z - F @ ((X @ F).T @ (W[:, None] * (X @ Z)))        # parts M-orthogonal to F
+    C = np.concatenate([orthonormal(Z), F], 1)
+    V = X @ C
+    G = V.T @ (W[:, None] * V)
     H = np.zeros_like(G)
-    if krows[0][1].size:
-        Xk = np.stack([r[1] for r in krows], 1)
-        H = Xk.T @ (krows[0][0][:, None] * Xk)
-    lam, Q = eigh(0.5 * (G + G.T))
-    # directions of zero M-norm to rounding carry no information (numerical rank of a basis)
-    keep = lam > len(basis) * np.finfo(float).eps * lam.max()
-    T = Q[:, keep] / np.sqrt(lam[keep])
-    theta, Y = eigh(T.T @ (0.5 * (H + H.T)) @ T)
-    pick = np.sort(np.argsort(np.abs(theta - omega**2), kind="stable")[:len(vecs)])
-    C = T @ Y[:, pick]
+    if Xk is not None:
+        Vk = Xk @ C
+        H = Vk.T @ (krows[0][0][:, None] * Vk)
+    # Galerkin condition at the known frequency: the m-dimensional null space of H - w^2 G,
+    # solved after the symmetric scaling by 1/sqrt(H_ii + w^2 G_ii): the blocks are graded
+    # (a soft mode's Ritz values ~1e-14 beside an elastic part's ~1e2), and only relative
+    # to each row's own size are the small values resolved (a plain eigh of H is accurate to
+    # eps * |H| only, and would mix a rigid-body mode with a soft mode)
+    A = 0.5 * (H + H.T) - omega**2 * 0.5 * (G + G.T)
+    d = 1.0 / np.sqrt(np.abs(np.diag(H)) + omega**2 * np.abs(np.diag(G)))
+    _, _, Vt = np.linalg.svd(d[:, None] * A * d)
+    C = C @ (d[:, None] * Vt[-m:].T)
     out = []
-    for jn in range(len(vecs)):
-        Z = sum(C[i, jn] * basis[i].stations for i in range(len(basis)))
-        out.append(AugmentedEigenvector(vecs[0].chain, float(omega), Z, vecs[0].system))
+    for jn in range(m):
+        Zs = sum(C[i, jn] * basis[i].stations for i in range(len(basis)))
+        out.append(AugmentedEigenvector(vecs[0].chain, float(omega), Zs, vecs[0].system))
     return out
 
 

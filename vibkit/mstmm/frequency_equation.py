@@ -33,7 +33,8 @@ import numpy as np
 
 from ..errors import ParameterError
 from .count import _check_chain
-from .elements import Beam, Rod, Shaft, Support, frequencies
+from .elements import (Beam, Disk, GroundSpring, LumpedMass, RigidBody, Rod, RotationalSpring, Shaft,
+                       Spring, Support, frequencies)
 
 __all__ = [
     "GROUP_CAP",
@@ -162,14 +163,7 @@ class ShootingSystem:
                 self.ref.append(chain.elements[j])
             else:
                 self.ref.append(None)
-        ks = [getattr(e, "k", 0.0) for e in chain.elements]
-        ks = [k for k in ks if k > 0]
-        self._kref = float(np.median(ks)) if ks else 1.0
-        ms = [getattr(e, "m", None) or getattr(e, "J", None) for e in chain.elements]
-        ms = [m for m in ms if m]
-        self._mref = float(np.median(ms)) if ms else 1.0
-        ls = [e.L for e in chain.elements if getattr(e, "L", 0.0)]
-        self._lref = float(np.median(ls)) if ls else 1.0
+        self._kref, self._mref, self._lref = _point_references(chain)
         # wavelength scaling floor: 1 / (total member length), i.e. the static wavelength
         self._ltot = float(sum(e.L for e in chain.elements if isinstance(e, (Beam, Rod, Shaft)))) or 1.0
 
@@ -330,6 +324,44 @@ class ShootingSystem:
         sig = self.scales(np.array([float(w)]))[0]        # (n_st, s)
         Z = X.T.reshape(m, self.n_st, self.s) / sig[None]
         return Z
+
+
+def _point_references(chain):
+    """Reference stiffness, inertia and length of stations without a member nearby.
+
+    Dimensionally consistent, so the scaled system is the same in every unit system: the
+    stiffness acts on the displacement (transverse and longitudinal: N/m of springs and ground
+    springs, rotational springs divided by the length squared; torsional: N m/rad), the
+    inertia is a mass (a disk's J in torsion) and the length (transverse) is the median
+    rigid-body length, else a radius of gyration sqrt(J/m), else sqrt(k_theta/k).  Medians
+    of the chain's own values; a missing reference follows from the others (omega = 1 rad/s
+    only when the chain has no stiffness or no inertia at all: then it has no elastic mode).
+    """
+    els = chain.elements
+    transverse = chain.kind == "transverse"
+    med = (lambda v: float(np.median(v)) if v else None)
+    k_tr = med([e.k for e in els if isinstance(e, Spring) or (isinstance(e, GroundSpring) and e.k > 0)]
+               if chain.kind != "torsional" else
+               [e.k for e in els if isinstance(e, (Spring, RotationalSpring)) or
+                (isinstance(e, GroundSpring) and e.k > 0)])
+    k_rot = med([e.k for e in els if isinstance(e, RotationalSpring)]) if transverse else None
+    m = med([e.m for e in els if isinstance(e, (LumpedMass, RigidBody))] if chain.kind != "torsional"
+            else [e.J for e in els if isinstance(e, Disk)])
+    J = med([e.J for e in els if isinstance(e, (LumpedMass, RigidBody)) and e.J > 0]) if transverse else None
+    L = med([e.L for e in els if isinstance(e, RigidBody) and e.L > 0]) if transverse else None
+    if L is None and J is not None and m is not None:
+        L = float(np.sqrt(J / m))
+    if L is None and k_rot is not None and k_tr is not None:
+        L = float(np.sqrt(k_rot / k_tr))
+    if L is None:
+        L = 1.0                       # no length scale at all: Y and Theta never interact
+    if k_tr is None and k_rot is not None:
+        k_tr = k_rot / L**2
+    if k_tr is None:
+        k_tr = m if m is not None else 1.0
+    if m is None:
+        m = k_tr
+    return k_tr, m, L
 
 
 def _piece_transfer(elements, ell, w):

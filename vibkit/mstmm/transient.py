@@ -207,10 +207,9 @@ def _field_rows(chain, lay, field, name):
         for i, (k, q, j, x0, ell) in enumerate(lay.pieces):
             ys[i] = _field_member(field, j, x0 + lay.gx[i], name)
         vals.append(ys.ravel())
-    for (j, Mb) in lay.bodies:
-        _, Q = np.linalg.eigh(Mb)
+    for (j, Mb), (_, C) in zip(lay.bodies, lay.body_factors):
         c = _field_point(field, chain, j, Mb.shape[0], name)
-        vals.append(Q.T @ c)
+        vals.append(C @ c)
     return np.concatenate(vals) if vals else np.zeros(0)
 
 
