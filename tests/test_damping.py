@@ -30,7 +30,7 @@ def test_rayleigh_matrix_and_ratios_match_closed_form():
     s = vk.chain([1.0, 2.0, 1.5], [3.0, 1.0, 2.0])
     a, b = 0.3, 0.02
     sd = rayleigh(s, a, b)
-    np.testing.assert_allclose(sd.C, a * s.M + b * s.K, rtol=1e-15)
+    np.testing.assert_allclose(sd.C, a * s.M + b * s.K, rtol=1e-15)   # same arithmetic: exact (measured 0)
     w = vk.modes(s).omega
     d = damping_ratios(sd)
     np.testing.assert_allclose(d.zeta, a / (2 * w) + b * w / 2, rtol=1e-12)
@@ -123,6 +123,7 @@ def test_seed_example_with_dampers_beside_the_springs_is_proportional():
     # damper layout, tested below with a single damper 2C at the wall.
     # Reference: C = (C/K) K exactly, so Xᵀ C X = (C/K) diag(omega²) (tolerance 1e-12 abs).
     s = seed_3dof(dampers=(2, 1, 2), C=0.1)
+    # C and 0.1 K are built by the same products (measured difference and residual: 0)
     np.testing.assert_allclose(s.C, 0.1 * s.K, rtol=1e-15)
     assert is_proportional(s) and proportionality_residual(s) < 1e-15
     m = vk.modes(s)
