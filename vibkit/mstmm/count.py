@@ -63,9 +63,12 @@ from fractions import Fraction
 import numpy as np
 
 from ..errors import ModelError, ParameterError
-from .dynamic_stiffness import beam_rigid_forces, beam_stiffness_entries, wave_rigid_force
-from .elements import Beam, Disk, GroundSpring, LumpedMass, RigidBody, Rod, RotationalSpring, Shaft, Spring, Support, frequencies
-from .rigid import exact_rank, positions, rigid_motions
+from .dynamic_stiffness import (beam_rigid_forces, beam_stiffness_entries, check_piece_range, design_lambda,
+                                mass_param, member_params, stiff_param, wave_rigid_force)
+from .elements import (Beam, Disk, GroundSpring, LumpedMass, RigidBody, Rod, RotationalSpring, Shaft, Spring,
+                       Support, frequencies)
+from .inertia import bordered_ldl
+from .rigid import exact_rank, mass_rank, positions, rigid_motions
 
 __all__ = ["LAMBDA_CAP", "MAX_PIECE_LAMBDA", "REST_PIVOT_RTOL", "DynamicModel", "count_below"]
 
@@ -121,7 +124,6 @@ class DynamicModel:
             return len(exprs) - 1
 
         X_pts = positions(chain)
-        x_pts = chain.point_positions()
         self.point_node.append(new_node(X_pts[0]))
         els = chain.elements
         j = 0
@@ -131,10 +133,10 @@ class DynamicModel:
             if isinstance(e, (Beam, Rod, Shaft)):
                 # consecutive identical members joined directly are one uniform member
                 run = j + 1
-                while run < len(els) and type(els[run]) is type(e) and _params(els[run]) == _params(e):
+                while run < len(els) and type(els[run]) is type(e) and member_params(els[run]) == member_params(e):
                     run += 1
                 L_run = float(sum(els[i].L for i in range(j, run)))
-                lam = _design_lambda(e, float(omega_design)) * L_run / e.L
+                lam = design_lambda(e, float(omega_design)) * L_run / e.L
                 nsub = max(1, int(np.ceil(lam / LAMBDA_CAP)))
                 ell = L_run / nsub
                 prev = a
@@ -214,7 +216,6 @@ class DynamicModel:
         self.node_X = node_X
         self.node_x = np.array([float(x) for x in node_X])
         self.dof_origin = [origin[d] for d in used]
-        del x_pts
 
         # local blocks: list of (local comps [(node, comp)], ...)
         def dofs_of(locs):
@@ -286,10 +287,10 @@ class DynamicModel:
         self.supports = supports
         if self.pieces:
             el = [chain.elements[p[0]] for p in self.pieces]
-            self._pS = np.array([_stiff_param(e) for e in el])
-            self._pR = np.array([_mass_param(e) for e in el])
+            self._pS = np.array([stiff_param(e) for e in el])
+            self._pR = np.array([mass_param(e) for e in el])
             self._pL = np.array([p[4] for p in self.pieces])
-            _check_piece_range(chain, self.pieces, self._pS, self._pL, nc)
+            check_piece_range(chain, self.pieces, self._pS, self._pL, nc)
         self._deflation()
         self.check_rest()
 
@@ -438,76 +439,19 @@ class DynamicModel:
         return J.sum(-1).astype(np.int64)
 
     def _factor(self, w):
-        """Banded L D L^T of the deflated, bordered K(omega) (no pivoting), vectorised.
+        """Banded L D L^T of the deflated, bordered K(omega) (:func:`~vibkit.mstmm.inertia.bordered_ldl`).
 
         Returns ``(neg, piv, diag)``: negative pivots per frequency, all pivots (the N band
         pivots, the P ones equal to 1, then the r_f border pivots) and the diagonal entries
         they came from, shapes ``(nw,)``, ``(nw, N + r_f)``, ``(nw, N + r_f)``.
         """
         Kb = self.band(w)
-        nw, N, b, rf = Kb.shape[0], self.N, self.b, self.n_free
-        if rf:
-            Kb = Kb * self._keep + self._unit
-            KR = self.rigid_forces(w)
-            A = np.einsum("dc,wde->wce", self._R, KR)
-            S = 0.5 * (A + np.swapaxes(A, 1, 2))
-            Bm = KR * self._nonP[None, :, None]
-            Bw = np.zeros((nw, b + 1, rf))
-            Bw[:, :min(b + 1, N)] = Bm[:, :b + 1]
-        piv = np.zeros((nw, N + rf))
-        diag = np.zeros((nw, N + rf))
-        diag[:, :N] = Kb[:, :, 0]
-        tiny = np.finfo(float).tiny
-        W = np.zeros((nw, b + 1, b + 1))
-        for r in range(min(b + 1, N)):
-            for d in range(min(r, b) + 1):
-                W[:, r, r - d] = W[:, r - d, r] = Kb[:, r, d]
-        for r in range(N, b + 1):
-            W[:, r, r] = 1.0
-        for i in range(N):
-            p = W[:, 0, 0]
-            piv[:, i] = p
-            z = p == 0
-            if z.any():
-                # an exact zero pivot is an eigenvalue at omega itself: count it as positive
-                # (the value just below omega), replaced by a tiny positive relative pivot
-                ref = np.abs(W[:, 0, :]).max(axis=1) + tiny
-                p = np.where(z, np.finfo(float).eps * ref, p)
-            col = W[:, 1:, 0]
-            Wn = np.empty_like(W)
-            Wn[:, :b, :b] = W[:, 1:, 1:] - col[:, :, None] * (col / p[:, None])[:, None, :]
-            r = i + b + 1
-            if r < N:
-                row = Kb[:, r, ::-1]
-            else:
-                row = np.zeros((nw, b + 1))
-                row[:, b] = 1.0
-            Wn[:, b, :] = row
-            Wn[:, :, b] = row
-            W = Wn
-            if rf:
-                bi = Bw[:, 0, :] / p[:, None]
-                S -= Bw[:, 0, :, None] * bi[:, None, :]
-                Bn = np.zeros_like(Bw)
-                Bn[:, :b] = Bw[:, 1:] - col[:, :, None] * bi[:, None, :]
-                if r < N:
-                    Bn[:, b] = Bm[:, r]
-                Bw = Bn
-        if rf:
-            diag[:, N:] = np.diagonal(S, axis1=1, axis2=2)
-            first_rigid = rf - self.n_rigid
-            for k in range(rf):                      # soft directions first, rigid ones last
-                p = S[:, k, k].copy()
-                z = p == 0
-                if z.any():
-                    ref = np.abs(S[:, k, :]).max(axis=1) + tiny
-                    # a rigid pivot is -omega^2 m (1 + O(omega^2)): exactly 0 at omega > 0 only
-                    # when omega^2 underflows, and then it is negative
-                    sign = np.where((k >= first_rigid) & (w > 0), -1.0, 1.0)
-                    p = np.where(z, sign * np.finfo(float).eps * ref, p)
-                piv[:, N + k] = np.where(z & (k >= first_rigid) & (w > 0), p, S[:, k, k])
-                S[:, k + 1:, k + 1:] -= S[:, k + 1:, k, None] * (S[:, k, k + 1:] / p[:, None])[:, None, :]
-        return np.sum(piv < 0, axis=1), piv, diag
+        if not self.n_free:
+            return bordered_ldl(Kb, None, None, 0, w)
+        KR = self.rigid_forces(w)
+        A = np.einsum("dc,wde->wce", self._R, KR)
+        return bordered_ldl(Kb * self._keep + self._unit, KR * self._nonP[None, :, None],
+                            0.5 * (A + np.swapaxes(A, 1, 2)), self.n_rigid, w)
 
     def negative_pivots(self, w):
         """s{K(omega)}: negative pivots of the deflated band L D L^T, shape ``w.shape``."""
@@ -589,58 +533,10 @@ class DynamicModel:
         names = self.chain.state_names
         return f"{names[c]} at x = {self.node_x[n_]:.6g} m"
 
-    # -- mass rank of chains without members -------------------------------------------------------
     def mass_rank(self) -> int:
-        """Rank of the mass matrix, exactly (structural): the number of modes of a chain without
-        beams, rods or shafts.  Each element's inertia rows, expressed in the DOFs."""
-        rows = []
-        kind = self.kind
-        for j, e in enumerate(self.chain.elements):
-            dirs = e.inertia_directions(kind)
-            node = self.point_node[j] if self.point_node[j] is not None else None
-            if not dirs or node is None or isinstance(e, (Beam, Rod, Shaft)):
-                continue
-            for _, coeffs in dirs:
-                row = {}
-                for c, cv in enumerate(coeffs):
-                    if cv:
-                        for d, v in self._exact[node][c].items():
-                            row[d] = row.get(d, 0) + Fraction(cv) * v
-                rows.append(row)
-        return exact_rank(rows)
-
-
-def _check_piece_range(chain, pieces, S, ell, nc):
-    """Member stiffnesses EI/l^3 (EA/l, GJ/l) of the pieces must be normal doubles."""
-    power = 3 if nc == 2 else 1
-    lg = np.log10(S) - power * np.log10(ell)
-    bad = (lg > 300) | (lg < -300)
-    if bad.any():
-        j = pieces[int(np.flatnonzero(bad)[0])][0]
-        e = chain.elements[j]
-        what = "EI/L^3" if nc == 2 else ("EA/L" if isinstance(e, Rod) else "GJ/L")
-        raise ModelError(
-            f"element {j} ({type(e).__name__}): its stiffness {what} = 10^{lg[bad][0]:.0f} is "
-            "outside the range double precision can work with (10^-300 .. 10^300); express "
-            "the chain's lengths, masses and times in other units")
-
-
-def _params(e):
-    return (_stiff_param(e), _mass_param(e))
-
-
-def _stiff_param(e):
-    return e.EI if isinstance(e, Beam) else (e.EA if isinstance(e, Rod) else e.GJ)
-
-
-def _mass_param(e):
-    return e.rhoJ if isinstance(e, Shaft) else e.rhoA
-
-
-def _design_lambda(e, w):
-    if isinstance(e, Beam):
-        return (e.rhoA * w * w / e.EI) ** 0.25 * e.L
-    return w * np.sqrt(_mass_param(e) / _stiff_param(e)) * e.L
+        """Rank of the mass matrix, exactly: the number of modes of a chain without members
+        (:func:`~vibkit.mstmm.rigid.mass_rank`)."""
+        return mass_rank(self)
 
 
 def count_below(chain, omega):

@@ -38,6 +38,9 @@ from math import factorial
 
 import numpy as np
 
+from ..errors import ModelError
+from .elements import Beam, Rod, Shaft
+
 __all__ = ["beam_stiffness_entries", "beam_rigid_forces", "wave_rigid_force"]
 
 #: lambda up to which the beam functions use their power series.
@@ -125,3 +128,40 @@ def wave_rigid_force(theta):
     """``(l / S) K [1, 1]`` of a rod or shaft member: ``-(theta^2/2) sinc^2(theta/2) / sinc(theta)``."""
     theta = np.asarray(theta, dtype=float)
     return -0.5 * theta**2 * np.sinc(theta / (2 * np.pi)) ** 2 / np.sinc(theta / np.pi)
+
+
+def member_params(e):
+    """(stiffness, mass per length) of a Beam, Rod or Shaft."""
+    return (stiff_param(e), mass_param(e))
+
+
+def stiff_param(e):
+    """EI, EA or GJ."""
+    return e.EI if isinstance(e, Beam) else (e.EA if isinstance(e, Rod) else e.GJ)
+
+
+def mass_param(e):
+    """rhoA or rhoJ."""
+    return e.rhoJ if isinstance(e, Shaft) else e.rhoA
+
+
+def design_lambda(e, w):
+    """beta L or kappa L of a member at frequency w."""
+    if isinstance(e, Beam):
+        return (e.rhoA * w * w / e.EI) ** 0.25 * e.L
+    return w * np.sqrt(mass_param(e) / stiff_param(e)) * e.L
+
+
+def check_piece_range(chain, pieces, S, ell, nc):
+    """Member stiffnesses EI/l^3 (EA/l, GJ/l) of the pieces must be normal doubles."""
+    power = 3 if nc == 2 else 1
+    lg = np.log10(S) - power * np.log10(ell)
+    bad = (lg > 300) | (lg < -300)
+    if bad.any():
+        j = pieces[int(np.flatnonzero(bad)[0])][0]
+        e = chain.elements[j]
+        what = "EI/L^3" if nc == 2 else ("EA/L" if isinstance(e, Rod) else "GJ/L")
+        raise ModelError(
+            f"element {j} ({type(e).__name__}): its stiffness {what} = 10^{lg[bad][0]:.0f} is "
+            "outside the range double precision can work with (10^-300 .. 10^300); express "
+            "the chain's lengths, masses and times in other units")

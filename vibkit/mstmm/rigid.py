@@ -43,7 +43,7 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["RigidMotions", "rigid_motions", "exact_rank", "null_space"]
+__all__ = ["RigidMotions", "rigid_motions", "exact_rank", "null_space", "mass_rank"]
 
 _ZERO = Fraction(0)
 # displacement components fixed by each boundary: 0 = Y (X, Theta_x), 1 = Theta
@@ -229,3 +229,25 @@ def rigid_motions(chain) -> RigidMotions:
                 "omega).  Give a mass there inertia (e.g. LumpedMass J > 0 for a rotation), or "
                 "restrain the motion with a spring, a support or another boundary")
     return RigidMotions(kind, x_ref, tuple(soft) + tuple(rigid), len(free), len(rigid))
+
+
+def mass_rank(model) -> int:
+    """Rank of the mass matrix of a chain without members, exactly (structural): its number
+    of modes.  Each point element's inertia rows (:meth:`Element.inertia_directions`),
+    expressed in the degrees of freedom of a :class:`~vibkit.mstmm.count.DynamicModel` through
+    its exact (rational) substitutions."""
+    from .elements import Beam, Rod, Shaft
+
+    rows = []
+    for j, e in enumerate(model.chain.elements):
+        node = model.point_node[j]
+        if node is None or isinstance(e, (Beam, Rod, Shaft)):
+            continue
+        for _, coeffs in e.inertia_directions(model.kind):
+            row = {}
+            for c, cv in enumerate(coeffs):
+                if cv:
+                    for d, v in model._exact[node][c].items():
+                        row[d] = row.get(d, 0) + Fraction(cv) * v
+            rows.append(row)
+    return exact_rank(rows)
