@@ -17,6 +17,8 @@ is integrated on its own open interval (a jump at a breakpoint is taken as a jum
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .errors import NotFiniteError, ParameterError, ShapeError
@@ -54,6 +56,9 @@ def load_function(name: str, force, n: int):
 
 def load_value(name: str, raw, tau: float, n: int) -> np.ndarray:
     """Check one value ``raw`` of a load callable at time ``tau`` (see :func:`load_function`)."""
+    if type(raw) is np.ndarray and raw.dtype == np.float64 and raw.shape == (n,) \
+            and math.isfinite(raw.sum()):       # the common case, fast (a copy: no aliasing)
+        return raw.copy()
     try:
         fk = np.asarray(raw)
     except (TypeError, ValueError) as exc:
