@@ -218,6 +218,23 @@ def test_callable_is_checked_between_samples_and_its_errors_are_chained():
             forced_response(s, t, lambda tau: np.zeros(3) + (0.0 if tau in (0.0, 1.0) else 1j), method=method)
 
 
+def test_callable_reusing_one_output_buffer():
+    # a load written into one array that is returned every time (a common way to avoid
+    # allocations) must give the same answer as fresh arrays: every value is copied.
+    # Reference: the closed-form Duhamel integral, TOL_FREE
+    buf = np.zeros(3)
+
+    def f(tau):
+        buf[0] = 1.0 if 0.2 < tau < 0.8 else 0.0
+        return buf
+
+    t = [0.0, 1.0, 2.0]
+    w, X = chain3_modes()
+    x, _ = rect_pulse(w, X, 0, 0.2, 0.8, 1.0, t)
+    for method in ("modal", "direct"):
+        assert rel(forced_response(chain3(), t, f, method=method).x, x) < TOL_FREE
+
+
 def test_breakpoint_arguments():
     s = chain3()
     t = np.arange(4.0)
