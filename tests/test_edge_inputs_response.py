@@ -233,6 +233,18 @@ def test_callable_reusing_one_output_buffer():
     x, _ = rect_pulse(w, X, 0, 0.2, 0.8, 1.0, t)
     for method in ("modal", "direct"):
         assert rel(forced_response(chain3(), t, f, method=method).x, x) < TOL_FREE
+    # the periodic quadrature collects many values before using them: exact Fourier
+    # coefficients of the pulse train (pulse_train_reference), 1e-10 of the peak
+    one = np.zeros(1)
+
+    def g(tau):
+        one[0] = 1.0 if 0.2 < tau < 0.8 else 0.0
+        return one
+
+    tt = np.linspace(0.0, 2.0, 5)
+    r = periodic_response(vk.chain([1.0], [1.0], [0.1]), tt, g, period=2.0, n_harmonics=20)
+    ref = pulse_train_reference(1.0, 1.0, 0.1, 2.0, 0.2, 0.8, 20, tt)
+    assert np.max(np.abs(r.x[0] - ref)) < 1e-10 * np.max(np.abs(ref))
 
 
 def test_breakpoint_arguments():
