@@ -37,9 +37,11 @@ The count is exact for the assembled dynamic stiffness, but right at a root its 
 decided by rounding: for a chain of 100 short members the window is ~1e-8 relative.  That
 is why roots are polished on the characteristic function and not on the count; a bracket end
 that happens to fall inside such a window (no sign change of the characteristic function) is
-widened by ``NOISE_RTOL`` (never into a neighbouring bracket) and polished again, and only if
-that fails too is the root found by count bisection alone (said in
-:attr:`ChainModes.verification`).
+widened by ``NOISE_RTOL``, then 100 and 10^4 times more (never into a neighbouring bracket),
+and polished again; if no widened bracket holds exactly one root by the count and a sign
+change of the characteristic function, the two disagree by more than 1e-2 and a
+:class:`~vibkit.errors.ModelError` is raised (a soft or stiff spring beyond what double
+precision resolves) -- never a root from the count alone.
 
 Limits, decided before any heavy work: at most :data:`MAX_MODES` modes per call (the work
 grows as ``n^2``), and natural frequencies whose square stays within double precision
@@ -67,7 +69,7 @@ from ..errors import ModelError, ParameterError
 from .count import DynamicModel, _check_chain
 from .elements import Beam, Disk, GroundSpring, LumpedMass, RigidBody, Rod, RotationalSpring, Shaft, Spring
 from .frequency_equation import ShootingSystem
-from .roots import NOISE_RTOL, POLISH_RTOL, TIGHTEN_RTOL, bisect_count, illinois, tighten
+from .roots import NOISE_RTOL, POLISH_RTOL, TIGHTEN_RTOL, illinois, tighten
 from .roots import _MAX_ROUNDS
 
 __all__ = ["CLUSTER_RTOL", "MAX_MODES", "POLISH_RTOL", "ChainModes", "modes"]
@@ -295,7 +297,7 @@ def _find_top(model, n, log_s):
     return float(fine[np.flatnonzero(cf >= n)[0]])
 
 
-def _finite_verification(model, omega, r, note, log_s):
+def _finite_verification(model, omega, r, log_s):
     """Verification record of a chain with finitely many modes, all of them returned."""
     n = omega.size
     if n and omega.max() > 0:
@@ -304,7 +306,7 @@ def _finite_verification(model, omega, r, note, log_s):
         text = (f"the chain has {n} mode{'s' if n > 1 else ''} in all (one per degree of freedom with mass, "
                 f"rank of M = {n}); count_below({w_chk:.6g}) = {c} at twice the highest "
                 f"frequency; {n} returned ({r} rigid); every root bracketed by a count jump")
-        return w_chk, c, text + note, c == n
+        return w_chk, c, text, c == n
     grid = np.exp(np.clip(log_s + np.log(8.0) * np.arange(-8, 9), log(OMEGA_RANGE[0]), log(OMEGA_RANGE[1])))
     cs = np.asarray(model.count(grid))
     span = f"omega = {grid[0]:.3g} .. {grid[-1]:.3g} rad/s (8^-8 .. 8^8 times the chain's scale)"
@@ -314,7 +316,7 @@ def _finite_verification(model, omega, r, note, log_s):
     else:
         text = (f"the chain has {n} mode{'s' if n > 1 else ''} in all, all rigid (rank of M = {n} = "
                 f"number of rigid-body motions, no elastic mode): count_below(omega) = {n} for {span}")
-    return float(grid[-1]), int(cs[-1]), text + note, bool(np.all(cs == n))
+    return float(grid[-1]), int(cs[-1]), text, bool(np.all(cs == n))
 
 
 def _free_states(chain, sysm, motions):
@@ -412,7 +414,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
     c_top = int(fine.count(np.array(omega_top)))
     target = c_top if n is None else min(n, c_top)
     target = max(target, 0)
-    roots, mult, note = _elastic_roots(fine, sysm, omega_top, r, target)
+    roots, mult = _elastic_roots(fine, sysm, omega_top, r, target)
     omega = np.concatenate([np.zeros(r), np.repeat(roots, mult)])
     multiplicity = np.concatenate([np.full(r, r, int) if r else np.zeros(0, int),
                                    np.repeat(mult, mult)])
@@ -423,10 +425,10 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
     ok = (found_below == target) and (target == c_top or n is not None)
     verification = (f"count_below({omega_top:.6g}) = {c_top}; {omega.size} returned "
                     f"({r} rigid, by structure; count at 0+ = {r}); every root bracketed by a "
-                    "count jump" + note)
+                    "count jump")
     if not members and omega.size == coarse.mass_rank():
         # finitely many modes, all returned: say so, and count well above the highest one
-        omega_top, c_top, verification, ok = _finite_verification(fine, omega, r, note, log_s)
+        omega_top, c_top, verification, ok = _finite_verification(fine, omega, r, log_s)
     if not ok:                                   # pragma: no cover - would be a bug
         raise ModelError(f"internal inconsistency in the mode count ({verification})")
     return ChainModes(chain, readonly(omega), readonly(rigid), readonly(multiplicity),
@@ -461,7 +463,6 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
     simple = diff == 1
     roots = np.empty(a.size)
     mult = diff.copy()
-    note = ""
     if simple.any():
         # tighten the isolated brackets with the (cheap, exact) count, then polish each
         sa, sb, sca = a[simple], b[simple], ca[simple]
@@ -475,7 +476,8 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
             # then 100 and 10^4 times more (never into a neighbouring bracket), and accept
             # the first widened bracket whose ends the count separates by exactly one root
             # and across which the characteristic function changes sign; if none, fall back
-            # to bisection on the count alone (said in the verification record).
+            # to nothing: a ModelError says the chain is too ill-conditioned (the count alone
+            # would be off by its rounding window).
             idx = np.flatnonzero(bad)
             pos = np.flatnonzero(simple)[idx]                 # index among all brackets
             prev_end = np.where(pos > 0, b[np.maximum(pos - 1, 0)], 0.0)
@@ -491,8 +493,14 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
                 if not idx.size:
                     break
             if idx.size:
-                rt[idx] = bisect_count(fine, sa[idx], sb[idx], sca[idx], POLISH_RTOL)
-                note = f"; {idx.size} root(s) polished by count bisection only"
+                w_bad = 0.5 * (sa[idx[0]] + sb[idx[0]])
+                raise ModelError(
+                    f"the frequency count and the characteristic function disagree near "
+                    f"{w_bad:.10g} rad/s by more than {1e4 * NOISE_RTOL:g} (relative): the count "
+                    "rounds relative to the largest stiffness at a node, and this chain's "
+                    "stiffnesses differ by more than double precision resolves there (e.g. a "
+                    "spring 1e15 times stiffer, or softer, than the members it joins); make the "
+                    "joint rigid (one member) or the spring a Support")
         roots[simple] = rt
     roots[~simple] = 0.5 * (a[~simple] + b[~simple])
     # a multiple root must have a null space of that dimension: the count's jump is checked
@@ -504,4 +512,4 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
                 f"the count jumps by {int(m_c)} within {CLUSTER_RTOL:.1e} (relative) of "
                 f"{w_c:.10g} rad/s, but only {int(np.sum(res <= NULLITY_RTOL))} null vector(s) "
                 "exist there: the chain is too ill-conditioned to separate these frequencies")
-    return roots, mult, note
+    return roots, mult

@@ -4,7 +4,7 @@
   multiple-shooting determinant (:class:`~vibkit.mstmm.frequency_equation.ShootingSystem`),
   vectorised over brackets, each accepted only where the determinant changes sign across
   ``omega (1 -+ VERIFY_RTOL)``;
-* :func:`tighten` / :func:`bisect_count` -- bisection on the exact Wittrick-Williams count.
+* :func:`tighten` -- bisection on the exact Wittrick-Williams count.
 
 All tolerances are relative to the frequency (no absolute frequency enters).
 """
@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["POLISH_RTOL", "STEP_RTOL", "VERIFY_RTOL", "TIGHTEN_RTOL", "NOISE_RTOL",
-           "illinois", "tighten", "bisect_count"]
+           "illinois", "tighten"]
 
 #: Relative bracket width at which polishing stops.
 POLISH_RTOL = 4 * np.finfo(float).eps
@@ -115,11 +115,3 @@ def tighten(model, a, b, ca, rtol):
         a[idx[lo]] = m[lo]
         b[idx[~lo]] = m[~lo]
     return a, b
-
-
-def bisect_count(model, a, b, ca, rtol):
-    """Bisection on the count alone (fallback): the midpoint of the bracket tightened to rtol."""
-    a, b = tighten(model, a, b, ca, rtol)
-    return 0.5 * (a + b)
-
-
