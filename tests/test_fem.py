@@ -278,3 +278,17 @@ def test_condensed_rotation_statics_with_a_moment_on_it():
     pd = model.point_displacements(model.static(loads), loads)
     np.testing.assert_allclose(pd, s.states[:, :2], rtol=0, atol=1e-12 * np.abs(s.states[:, :2]).max())
     assert s.Theta[2] != s.Theta[1]                   # the spring kinks the rotation
+
+
+def test_static_of_a_fine_mesh_is_not_refused_as_singular():
+    # A clamped cantilever meshed with 700 elements has lambda_min / lambda_max(K) ~ 2e-13:
+    # the old test "smallest eigenvalue <= 1e-12 of the largest" called it unrestrained.
+    # Restraint is decided by structure now, and the solution is the Hermite one (nodally
+    # exact in statics) up to the rounding bound eps * cond(Jacobi-scaled K) ~ 3e-4 (cond
+    # grows like n^4: 6.8e11 at 600 elements); measured error of the tip deflection PL^3/3EI
+    # ~2e-5, both BLAS thread settings; tolerance 3e-3.
+    model = fem.from_chain(tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0)]), elements_per_member=700)
+    w = np.linalg.eigvalsh(model.K)
+    assert w[0] < 1e-12 * w[-1]
+    u = model.static([tm.PointLoad(at=1, F=1.0)])
+    assert abs(model.point_displacements(u)[-1, 0] * 3 - 1) < 3e-3

@@ -462,3 +462,36 @@ def test_bad_input_answers_within_a_second():
         with pytest.raises(exc):
             call()
         assert time.perf_counter() - t0 < 1.0, case
+
+
+# -- statics: restrained or not is decided by structure -------------------------------------------
+@pytest.mark.parametrize("p", [-6, -14, -100, -300])
+def test_soft_ground_springs_restrain_exactly(p):
+    # A free-free beam held only by two ground springs k = 10^p at its ends, unit force at
+    # the left end.  Reference (equilibrium, exact): the beam turns rigidly about its right
+    # end, Y = [F/k, F/k, 0, 0], Theta = -F/(k L), no bending.  The equations have condition
+    # ~1/k, and the old test "reciprocal condition < 1e-13" called this chain unrestrained;
+    # restraint is now decided by structure (exact rational rigid-motion analysis), and the
+    # refined band solve is componentwise accurate: measured <= 0.7 eps; rel 32 eps.
+    k = 10.0**p
+    c = tm.Chain([tm.GroundSpring(k=k), tm.Beam(EI=1.0, rhoA=1.0, L=1.0), tm.GroundSpring(k=k)],
+                 left="free", right="free")
+    s = tm.static_response(c, loads=[tm.PointLoad(at=1, F=1.0)])
+    np.testing.assert_allclose(s.Y, [1 / k, 1 / k, 0.0, 0.0], rtol=0, atol=32 * EPS / k)
+    np.testing.assert_allclose(s.Theta, -1 / k, rtol=32 * EPS)
+    assert np.all(s.M == 0) and np.all(s.Q == 0)
+
+
+@pytest.mark.parametrize("p", [-200, -10, 0, 10, 200])
+def test_unrestrained_statics_refused_at_every_scale(p):
+    # Structural: a free-free beam (2 rigid motions), a transverse lumped chain free to turn
+    # (a rigid motion without inertia); every stiffness times 10^p; MSTMM and FEM agree.
+    from vibkit.errors import SingularStiffnessError
+
+    f = 10.0**p
+    for chain in (tm.Chain([tm.Beam(EI=f, rhoA=1.0, L=1.0)], left="free", right="free"),
+                  tm.Chain([tm.Spring(k=f), tm.LumpedMass(m=1.0)], left="free", right="free", kind="transverse")):
+        with pytest.raises(SingularStiffnessError, match="unrestrained"):
+            tm.static_response(chain, loads=[tm.PointLoad(at=1, F=1.0)])
+        with pytest.raises(SingularStiffnessError, match="unrestrained"):
+            fem.from_chain(chain).static([tm.PointLoad(at=1, F=1.0)])

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import option, positive_int, readonly, scalar
-from .errors import ModelError, ParameterError, SingularStiffnessError
+from .errors import ModelError, ParameterError
 from .system import System
 
 __all__ = ["beam_element", "rod_element", "shaft_element", "beam", "rod", "from_chain", "FEModel"]
@@ -175,17 +175,45 @@ class FEModel:
     def static(self, loads) -> np.ndarray:
         """Static displacements ``u`` (reduced DOFs) solving ``K u = f``.
 
+        Singularity is decided by structure: K is singular exactly when the chain has a
+        rigid-body motion (:func:`vibkit.mstmm.shooting.check_restrained`, exact arithmetic), never
+        by a small eigenvalue (a clamped beam of 1000 elements has ``lambda_min / lambda_max
+        ~ 4e-14``).  Otherwise K is positive definite and is solved by Cholesky after a
+        symmetric diagonal scaling; the relative error is then bounded by about ``eps *
+        cond`` (``cond`` of the scaled K, which grows like the number of elements to the
+        fourth power for beams: ~1e13 at 1000 elements, error measured 3e-5).
+
         Raises
         ------
         SingularStiffnessError
-            If K is singular (an unrestrained chain).
+            If the chain can move as a rigid body (unrestrained).
+        ParameterError
+            If ``eps * cond`` exceeds ``1e-2`` (fewer than two digits could be guaranteed; the
+            bound is pessimistic, ~1000x the measured error for beams): use fewer elements
+            (Hermite elements are nodally exact in statics with any number).
         """
+        from scipy.linalg import LinAlgError, cho_factor, cho_solve, get_lapack_funcs
+
+        from .mstmm.shooting import check_restrained
+
         f = self.load_vector(loads)
-        w = np.linalg.eigvalsh(self.K)
-        if w.size == 0 or w[0] <= 1e-12 * max(float(np.abs(w).max()), 1e-300):
-            raise SingularStiffnessError("the FE stiffness matrix is singular: the chain is "
-                                         "unrestrained; no static solution")
-        return np.linalg.solve(self.K, f)
+        check_restrained(self.chain)
+        d = 1.0 / np.sqrt(np.diag(self.K))
+        Ks = self.K * d[:, None] * d[None, :]
+        try:
+            cf = cho_factor(Ks)
+        except LinAlgError:
+            rcond = 0.0
+        else:
+            pocon = get_lapack_funcs("pocon", (Ks,))
+            rcond = float(pocon(cf[0], float(np.linalg.norm(Ks, 1)), uplo="L" if cf[1] else "U")[0])
+        if not np.finfo(float).eps / max(rcond, np.finfo(float).tiny) <= 1e-2:
+            raise ParameterError(
+                f"the FE stiffness matrix is too ill-conditioned for double precision (condition "
+                f"~{1 / max(rcond, np.finfo(float).tiny):.1e} after scaling): fewer than two digits "
+                f"of the static solution could be guaranteed; use fewer elements per member "
+                f"(Hermite elements are nodally exact in statics with any number of them)")
+        return d * cho_solve(cf, d * f)
 
     def point_displacements(self, u, loads=()) -> np.ndarray:
         """Displacements of every connection point, shape ``(n_points, d)`` (``Y, Theta`` or ``X``).
@@ -388,8 +416,10 @@ def _rank_one_terms(parts, T, s):
     """Split the stiffness parts that touch the massless DOFs ``s`` into rank-one terms.
 
     Returns ``(terms, rest)``: ``terms`` a list of ``(k, v)`` with ``sum k v v^T`` their share of
-    the reduced K (``v`` over the reduced DOFs; a spring gives ``2k`` on ``(1, -1)/sqrt 2``),
-    ``rest`` the parts that do not touch ``s`` (beams, rods and springs between masses).
+    the reduced K (``v = T_rows^T d`` over the reduced DOFs, with ``d = (1, -1)`` for a spring
+    ``k [[1, -1], [-1, 1]]`` and ``d = (1)`` for a ground spring: exact numbers, the geometry of
+    the ties only), ``rest`` the parts that do not touch ``s`` (beams and rods carry mass, so
+    their DOFs are never massless).
     """
     terms, rest = [], []
     for rows, mat in parts:
@@ -397,9 +427,14 @@ def _rank_one_terms(parts, T, s):
         if not np.any(sub[:, s]):
             rest.append((rows, mat))
             continue
-        lam, U = np.linalg.eigh(np.asarray(mat, float))
-        for j in np.flatnonzero(lam > 1e-12 * lam.max()):
-            terms.append((float(lam[j]), U[:, j] @ sub))
+        mat = np.asarray(mat, float)
+        if mat.shape == (1, 1):
+            terms.append((float(mat[0, 0]), sub[0]))
+        elif mat.shape == (2, 2) and mat[0, 0] == mat[1, 1] == -mat[0, 1] == -mat[1, 0]:
+            terms.append((float(mat[0, 0]), sub[0] - sub[1]))
+        else:                                  # pragma: no cover - no such element touches s
+            lam, U = np.linalg.eigh(mat)
+            terms += [(float(lam[j]), U[:, j] @ sub) for j in np.flatnonzero(lam > 1e-12 * lam.max())]
     return terms, rest
 
 
@@ -407,20 +442,16 @@ def _stiffness_rank_deficit(terms, s) -> int:
     """How many independent strain-free motions the massless DOFs ``s`` have (structural test).
 
     ``K_ss = sum k v_s v_s^T`` is singular exactly when the vectors ``v`` restricted to the
-    massless DOFs do not span them.  The stiffness values ``k`` do not enter (only which DOFs
-    each element joins, and the geometry of the ties), so the answer is the same in any units
-    and for any spread of stiffnesses; the rank is taken from the singular values of the row-
-    and column-equilibrated vector matrix (exact zeros stay zero).
+    massless DOFs do not span them.  Their entries are the tie geometry (1, -1, lengths), so
+    the rank is computed exactly in rational arithmetic (:func:`vibkit.mstmm.rigid.exact_rank`):
+    no tolerance, and the stiffness values do not enter.
     """
-    if not terms:
-        return s.size
-    V = np.array([v[s] for _, v in terms]).T                # (n_s, n_terms)
-    tiny = np.finfo(float).tiny
-    for _ in range(4):
-        V = V / np.abs(V).max(axis=1, keepdims=True).clip(tiny)
-        V = V / np.abs(V).max(axis=0, keepdims=True).clip(tiny)
-    sv = np.linalg.svd(V, compute_uv=False)
-    return s.size - int(np.sum(sv > max(V.shape) * 1e3 * np.finfo(float).eps * sv[0]))
+    from fractions import Fraction
+
+    from .mstmm.rigid import exact_rank
+
+    rows = [{i: Fraction(float(v[j])) for i, j in enumerate(s) if v[j] != 0} for _, v in terms]
+    return s.size - exact_rank(rows)
 
 
 def _star_mesh(terms, s):

@@ -40,8 +40,8 @@ from .chain import Chain
 from .elements import Beam, Rod, Shaft
 from .loads import (PointLoad, UniformLoad, amplitude_samples, check_loads, is_time_dependent,
                     point_jumps, real_amplitudes)
-from .shooting import MAX_PHASE, RESONANCE_RCOND, check_frequencies, entries, member_ends, \
-    member_state, solve
+from .shooting import MAX_PHASE, RESONANCE_RCOND, check_frequencies, check_restrained, entries, \
+    member_ends, member_state, solve
 
 __all__ = ["StateResponse", "Reaction", "static_response", "steady_state", "periodic_steady_state",
            "MAX_PHASE", "RESONANCE_RCOND"]
@@ -220,6 +220,8 @@ def _build(chain, kind, omegas, per_harmonic_loads, E, t, Omega):
     """Solve each harmonic and assemble the StateResponse."""
     omegas = np.asarray(omegas, float)
     lam = check_frequencies(chain, omegas, "the harmonic h Omega_0" if kind == "periodic" else "Omega")
+    if np.any(omegas == 0):
+        check_restrained(chain)
     n = len(chain.elements)
     zs, ins, outs, rs, qs = [], [], [], [], []
     pre = {}

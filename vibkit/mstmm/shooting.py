@@ -52,6 +52,7 @@ from .elements import Beam, Rod, Shaft, Support
 from .loads import UniformLoad, point_jumps
 
 __all__ = ["WAVE_LAMBDA", "MAX_PHASE", "RESONANCE_RCOND", "REFINEMENT_STEPS", "phases", "check_frequencies",
+           "check_restrained",
            "beam_blocks", "entries", "solve", "member_state"]
 
 #: Beams with lambda = beta L above this are written in the exponentially scaled wave form.
@@ -189,8 +190,37 @@ def entries(chain, omegas: np.ndarray, loads, lam: np.ndarray):
     return rows, cols, vals, b
 
 
+def check_restrained(chain) -> None:
+    """Raise SingularStiffnessError if ``chain`` can move rigidly (no static solution).
+
+    Decided by structure, in exact arithmetic (:func:`vibkit.mstmm.rigid.rigid_motions`):
+    boundaries, supports and ground springs against the rigid motions of the chain, so a soft
+    ground spring (``k = 1e-14``) restrains the chain as surely as a stiff one, whatever the
+    condition number of the equations.
+    """
+    from ..errors import ModelError
+    from .rigid import rigid_motions
+
+    try:
+        n = rigid_motions(chain).n_rigid
+    except ModelError as exc:       # a rigid motion without inertia: unrestrained all the same
+        raise SingularStiffnessError(
+            "the static problem has no solution: the chain is unrestrained (it can move rigidly "
+            "without straining any element); add a support, a ground spring or clamp/pin an "
+            "end") from exc
+    if n:
+        raise SingularStiffnessError(
+            f"the static problem has no solution: the chain is unrestrained ({n} rigid-body "
+            "motion(s): it can move without straining any element); add a support, a ground "
+            "spring or clamp/pin an end")
+
+
 def solve(rows, cols, vals, b, Omega: float) -> np.ndarray:
-    """Equilibrated band-LU solve with a singularity test (raises a vibkit error, never NaN).
+    """Equilibrated band-LU solve with a resonance test (raises a vibkit error, never NaN).
+
+    At ``Omega = 0`` the caller has decided by structure that the chain is restrained
+    (:func:`check_restrained`); a tiny condition number then means soft restraints, and the
+    refined solution is backward stable componentwise.
 
     Rows, then columns, are scaled to unit largest entry; the band matrix is factorised with
     partial pivoting (LAPACK ``gbtrf``) and its 1-norm reciprocal condition number estimated
@@ -216,12 +246,14 @@ def solve(rows, cols, vals, b, Omega: float) -> np.ndarray:
     rcond = 0.0
     if info == 0:
         rcond, _ = gbcon(kl, ku, lu, piv, anorm)
-    if not rcond > RESONANCE_RCOND:
-        if Omega == 0.0:
-            raise SingularStiffnessError(
-                f"the static problem is singular (reciprocal condition {rcond:.1e}): the chain "
-                "is unrestrained and can move as a rigid body; add a support, a ground spring "
-                "or clamp/pin an end")
+    if Omega == 0.0 and info == 0:
+        pass      # restrained (checked by structure before): ill-conditioned, not singular
+    elif Omega == 0.0:
+        raise ParameterError(
+            "the static equations are singular in double precision although the chain is "
+            "restrained: its stiffnesses span more than the floating-point range (an exact zero "
+            "pivot); rescale the units or stiffen the softest restraint")
+    elif not rcond > RESONANCE_RCOND:
         raise ParameterError(
             f"Omega={Omega!r} rad/s is a natural frequency of the undamped chain (reciprocal "
             f"condition {rcond:.1e}): the steady-state amplitude is unbounded; add damping "
