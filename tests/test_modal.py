@@ -187,11 +187,20 @@ def test_rigid_and_cluster_tests_survive_fine_fem_meshes():
     from vibkit import fem
 
     EI, rhoA, L = 2e5, 7.8, 3.0
-    md = vk.modes(fem.beam(EI=EI, rhoA=rhoA, L=L, n_elements=400, left="free", right="free"))
+    s = fem.beam(EI=EI, rhoA=rhoA, L=L, n_elements=400, left="free", right="free")
+    md = vk.modes(s)
     assert md.rigid.sum() == 2 and np.all(md.omega[:2] == 0.0)
     beta1 = 4.730040744862704 / L
-    # rtol 1e-6: eigh's absolute eigenvalue error ~eps * lambda_max is ~1e-7 relative on mode 1
-    np.testing.assert_allclose(md.omega[2], beta1**2 * np.sqrt(EI / rhoA), rtol=1e-6)
+    # eigh alone is good to eps lambda_max / lambda_1 = 4e-5 here (lambda_max / lambda_1 =
+    # 1.8e11; measured 1.7e-6 and 2.5e-6 on two CPUs).  vk.modes refines the low modes by
+    # Rayleigh-Ritz, whose rounding is m eps |x|^T|K||x| / (x^T K x) relative on lambda
+    # (m = 6 non-zeros per row), half of it on omega: 1.6e-6 for this mode, computed below.
+    # Measured 4.8e-10 and 2.0e-9 (default and single-thread BLAS); the h^4 mesh error of
+    # mode 1 with 400 elements is ~1e-11.
+    x = md.shapes[:, 2]
+    rtol = 0.5 * 6 * np.finfo(float).eps * (np.abs(x) @ np.abs(s.K) @ np.abs(x)) / (x @ s.K @ x)
+    assert rtol < 2e-6
+    np.testing.assert_allclose(md.omega[2], beta1**2 * np.sqrt(EI / rhoA), rtol=rtol)
     # only the rigid pair repeats among the physically meaningful modes (the top two FEM
     # modes of the symmetric mesh are a degenerate pair, equal to 3e-16 relative)
     assert [list(g) for g in md.clusters if g[0] < 700] == [[0, 1]]

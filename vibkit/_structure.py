@@ -92,37 +92,52 @@ def energy_ratio(K: np.ndarray, absK: np.ndarray, X: np.ndarray) -> np.ndarray:
     return np.where(den > 0, num / np.where(den > 0, den, 1.0), 0.0)
 
 
-def rigid_basis(K: np.ndarray) -> np.ndarray:
-    """Rigid-body modes of a symmetric positive semidefinite K: columns with K x = 0.
-
-    Returns an (n, k) array (k = 0 for a restrained system), not normalised.  Coordinates
-    without any stiffness (K_ii = 0, hence a zero row) give exact unit vectors.
-    """
+def _static_modes(Kf: np.ndarray):
+    """Unit-diagonal form (B, e) of Kf and its candidate static modes Y (scaled coordinates)."""
     from scipy.linalg import solve_triangular
     from scipy.linalg.lapack import dpstrf
 
+    B, e = unit_diagonal(Kf)
+    c, piv, rank, _ = dpstrf(B, tol=CANDIDATE_PIVOT, lower=0)
+    piv = piv - 1                                     # B[piv][:, piv] = R^T R, R upper
+    kc = Kf.shape[0] - int(rank)
+    Y = np.zeros((Kf.shape[0], kc))
+    if kc:
+        R11 = np.triu(c[:rank, :rank])
+        head, tail = piv[:rank], piv[rank:]
+        Y[tail] = np.eye(kc)
+        if rank:
+            Y[head] = -solve_triangular(R11, c[:rank, rank:])
+            # one step of iterative refinement of the equilibrium rows
+            r = B[head] @ Y
+            Y[head] -= solve_triangular(R11, solve_triangular(R11, r, trans="T"))
+    return B, e, Y
+
+
+def candidates(K: np.ndarray) -> np.ndarray:
+    """The static modes tested for rigidity (columns, unscaled; coordinates with K_ii > 0)."""
+    idx = np.flatnonzero(np.diag(K) != 0)
+    _, e, Y = _static_modes(K[np.ix_(idx, idx)])
+    X = np.zeros((K.shape[0], Y.shape[1]))
+    X[idx] = np.ldexp(Y, e[:, None])
+    return X
+
+
+def rigid_basis(K: np.ndarray, tau: float | None = None) -> np.ndarray:
+    """Rigid-body modes of a symmetric positive semidefinite K: columns with K x = 0.
+
+    Returns an (n, k) array (k = 0 for a restrained system), not normalised.  Coordinates
+    without any stiffness (K_ii = 0, hence a zero row) give exact unit vectors.  ``tau``
+    overrides RIGID_TAU(K) (the tests use it to show the margins of the verdict).
+    """
     n = K.shape[0]
-    free = np.flatnonzero(np.diag(K) == 0)        # no stiffness at all: exactly rigid
-    out = [np.eye(n)[:, free]]
+    out = [np.eye(n)[:, np.flatnonzero(np.diag(K) == 0)]]   # no stiffness at all: exactly rigid
     idx = np.flatnonzero(np.diag(K) != 0)
     if idx.size:
         Kf = K[np.ix_(idx, idx)]
-        B, e = unit_diagonal(Kf)
-        c, piv, rank, _ = dpstrf(B, tol=CANDIDATE_PIVOT, lower=0)
-        piv = piv - 1                                 # B[piv][:, piv] = R^T R, R upper
-        kc = idx.size - int(rank)
-        if kc:
-            R11 = np.triu(c[:rank, :rank])
-            head, tail = piv[:rank], piv[rank:]
-            Y = np.zeros((idx.size, kc))
-            Y[tail] = np.eye(kc)
-            if rank:
-                W = -solve_triangular(R11, c[:rank, rank:])
-                Y[head] = W
-                # one step of iterative refinement of the equilibrium rows (static modes)
-                r = B[head] @ Y
-                Y[head] -= solve_triangular(R11, solve_triangular(R11, r, trans="T"))
-            Y = _condense(Kf, B, e, Y, rigid_tau(Kf))
+        B, e, Y = _static_modes(Kf)
+        if Y.shape[1]:
+            Y = _condense(Kf, B, e, Y, rigid_tau(Kf) if tau is None else tau)
             X = np.zeros((n, Y.shape[1]))
             X[idx] = np.ldexp(Y, e[:, None])
             out.append(X)

@@ -56,11 +56,13 @@ def _check_system(system) -> System:
     return system
 
 
-def _clusters(lam: np.ndarray, tol: float) -> list[np.ndarray]:
-    """Index groups of sorted eigenvalues whose neighbours differ by at most ``tol``."""
+def _clusters(lam: np.ndarray, tol) -> list[np.ndarray]:
+    """Index groups of sorted eigenvalues whose neighbours differ by at most ``tol`` (a number,
+    or one value per gap: ``tol[i]`` for the gap between ``lam[i]`` and ``lam[i + 1]``)."""
+    tol = np.broadcast_to(np.asarray(tol, float), (max(lam.size - 1, 0),))
     groups, start = [], 0
     for i in range(1, lam.size + 1):
-        if i == lam.size or lam[i] - lam[i - 1] > tol:
+        if i == lam.size or lam[i] - lam[i - 1] > tol[i - 1]:
             groups.append(np.arange(start, i))
             start = i
     return groups
@@ -358,9 +360,9 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
                 A, G = Vb.T @ K @ Vb, Vb.T @ M @ Vb
                 lam_b, Z = eigh(0.5 * (A + A.T), 0.5 * (G + G.T))
                 X_b = Vb @ Z
-                # rounding of the projected stiffness: eps times its entries' magnitudes
-                tols[0] = CLUSTER_EPS * EPS * float(np.max(np.sum(
-                    np.abs(Vb).T @ np.abs(K) @ np.abs(Vb), axis=1)))
+                # rounding of each Rayleigh quotient: eps |x|^T |K| |x| (x M-normalised)
+                d = np.einsum("ir,ir->r", np.abs(X_b), np.abs(K) @ np.abs(X_b))
+                tols[0] = CLUSTER_EPS * EPS * np.maximum(d[:-1], d[1:])
             lam = np.concatenate([np.zeros(k0), lam_b, lam[m:]])
             X = np.concatenate([Nm, X_b, rest], axis=1)
         blocks = [(k0, m, tols[0]), (m, n, tols[1])]

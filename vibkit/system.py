@@ -149,7 +149,25 @@ class System:
     Raises
     ------
     ShapeError, NotFiniteError, SymmetryError, DefinitenessError, ParameterError
-        With a message naming the matrix and the offending entry.
+        With a message naming the matrix and the offending entry (a complex entry with a
+        non-zero imaginary part is a ParameterError, never cut to its real part).
+
+    Notes
+    -----
+    Every test is scale-free: multiplying a matrix by any number, or changing the units of a
+    coordinate (``D A D`` with a positive diagonal ``D``), never changes the verdict.
+
+    * Symmetry, entry by entry: ``|A_ij - A_ji| <= SYMMETRY_RTOL max(|A_ij|, |A_ji|,
+      sqrt(|A_ii A_jj|))``; the stored matrix is exactly symmetric (each unequal pair
+      replaced by its mean, computed without overflow).
+    * Definiteness on the unit-diagonal form ``B = D^-1/2 A D^-1/2``, D = diag(A) (exact
+      power-of-two scaling).  M needs a positive diagonal and B positive definite by more than
+      16 n eps (the limit: a mass matrix whose B has condition number beyond ~1/(8 n eps),
+      4e12 for n = 3, is singular to working precision).  K and C need a non-negative
+      diagonal, a zero row wherever the diagonal is zero, and no eigenvalue of B below
+      -16 n eps.  A large condition number of M itself (a heavy tip mass, masses of 1e6 and
+      1e-6, rotation and translation DOFs in different units) is not a reason to refuse it.
+    * Entries anywhere in the float range are stored exactly (1e308 stays 1e308).
 
     Examples
     --------
