@@ -6,6 +6,11 @@ evaluated with mpmath (40 digits); the element transfer matrices of
 :mod:`vibkit.mstmm.elements` (Engineer A's code: an independent check of the state
 convention); numpy Gauss-Legendre quadrature of the closed-form shape (200 points) for the
 modal mass; the classic eigenvectors of ``vibkit.modes`` for a lumped chain.
+
+Tolerances: shapes 1e-10 of their largest value and transfer residuals 1e-10 (null vectors
+of the scaled shooting matrix, exact to ~eps / relative gap, propagated over lambda <= 5);
+orthogonality 1e-11 .. 1e-10 (the same, plus 16-point Gauss quadrature exact for the pieces).
+Measured with both BLAS thread settings (identical): each used at most 0.5 % (>= 200x).
 """
 
 from __future__ import annotations

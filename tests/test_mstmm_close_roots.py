@@ -44,7 +44,8 @@ def _leak(m, delta):
 @pytest.mark.parametrize("delta", [1e-3, 1e-6, 1e-9, 1e-12, 1e-14])
 def test_nearly_repeated_frequencies_keep_their_own_shapes(kind, delta):
     """Distinct roots, however close, are polished and shaped one by one: multiplicity 1,
-    frequencies (2n - 1) pi c / (2 L) to 1e-14 (measured <= 1e-15), no mode leaks onto the
+    frequencies (2n - 1) pi c / (2 L) to 1e-13 (polished within 18 eps = 4e-15; measured
+    <= 3.6e-15), no mode leaks onto the
     other span beyond 200 eps / delta (before, the pair at delta = 1e-6 was mixed about 50/50
     and the orthogonality error was ~3 delta)."""
     c = _pair(kind, delta)
@@ -52,7 +53,7 @@ def test_nearly_repeated_frequencies_keep_their_own_shapes(kind, delta):
     cw = np.sqrt(1.0 / 1.0) if kind == "rod" else np.sqrt(2.0 / 0.5)
     ref = np.sort([(2 * n - 1) * np.pi * cw / (2 * L) for n in (1, 2) for L in (1.0, 1.0 + delta)])
     assert m.multiplicity.tolist() == [1, 1, 1, 1]
-    assert np.allclose(m.omega, ref, rtol=1e-14, atol=0)
+    assert np.allclose(m.omega, ref, rtol=1e-13, atol=0)
     bound = 200 * EPS / delta
     assert _leak(m, delta) < bound
     assert m.orthogonality().error < bound
@@ -61,16 +62,16 @@ def test_nearly_repeated_frequencies_keep_their_own_shapes(kind, delta):
 @pytest.mark.parametrize("kind", sorted(SPANS))
 def test_exactly_repeated_frequencies_get_an_orthonormal_basis(kind):
     """delta = 0: every frequency is double (multiplicity 2, the count jumps by 2 at one
-    floating-point number), the pair of vectors is M-orthonormal and K-orthogonal (1e-13;
-    measured 2e-16), and each vector satisfies every element's transfer matrix at the
+    floating-point number), the pair of vectors is M-orthonormal and K-orthogonal (1e-12:
+    Gram matrices of quadrature sums, rounding ~ n eps; measured <= 1.1e-14), and each vector satisfies every element's transfer matrix at the
     repeated frequency (relative residual 1e-12; it is a null vector, not a mix of two
     frequencies)."""
     c = _pair(kind, 0.0)
     m = tm.modes(c, n=4)
     assert m.multiplicity.tolist() == [2, 2, 2, 2]
     o = m.orthogonality()
-    assert np.allclose(o.mass, np.eye(4), rtol=0, atol=1e-13)
-    assert o.error < 1e-13
+    assert np.allclose(o.mass, np.eye(4), rtol=0, atol=1e-12)
+    assert o.error < 1e-12
     for v in m:
         P = v.points
         scale = np.abs(P).max(axis=0)

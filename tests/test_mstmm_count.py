@@ -5,7 +5,8 @@ References: roots of closed-form frequency equations computed with mpmath at 40 
 classic matrix eigenvalues of ``vibkit.chain`` / ``vibkit.torsional_chain`` (scipy eigh),
 and the FE model of ``vibkit.fem.from_chain`` (exact for lumped elements and rigid bodies).
 The count is an integer: every comparison is exact, evaluated at trial frequencies a
-relative 1e-6 away from the reference roots (far above the reference error).
+relative 1e-6 away from the reference roots (far above the reference error and the count's
+rounding window, ~1e-8 for 100 members).  Both BLAS thread settings give identical counts.
 """
 
 from __future__ import annotations

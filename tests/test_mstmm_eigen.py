@@ -5,6 +5,12 @@ References (each test states its own): closed-form frequency equations solved wi
 vibkit.fem.from_chain for lumped and rigid elements, exact there), and exact algebra
 (omega = 2 for k = 4, m = 1).  In every test the count at ``omega_top`` equals the number of
 frequencies returned below it.
+
+Tolerances: frequencies 1e-12 relative (a root is accepted only where the characteristic
+function, accurate to ~1e-13, changes sign across omega (1 -+ 4e-15); the references are
+exact to ~1e-16); eigh references of lumped chains 1e-10 .. 1e-12 (their own error ~eps
+cond(K)).  Measured with both OPENBLAS_NUM_THREADS=1 and the default (identical values):
+every tolerance here is used at most 8 % (>= 12x headroom).
 """
 
 from __future__ import annotations
@@ -41,10 +47,11 @@ def test_cantilever_30_modes_one_beam_and_100_elements():
     """beta L from 1 + cos x cosh x = 0 (mpmath, 40 digits), 30 modes, 1e-12 relative.
 
     Also the textbook values 1.875104068711961, 4.694091132974175, 7.854757438237613,
-    10.995540734875467 (brief), to 1e-14.
+    10.995540734875467 (16 significant digits: rounding <= 5e-16 relative; measured 1.2e-16),
+    to 1e-14.
     """
     book = np.array([1.875104068711961, 4.694091132974175, 7.854757438237613, 10.995540734875467])
-    assert np.allclose(CANTILEVER[:4], book, rtol=1e-15, atol=0)
+    assert np.allclose(CANTILEVER[:4], book, rtol=1e-14, atol=0)
     for c in (tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0)]),
               tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=0.01)] * 100)):
         m = tm.modes(c, n=30)
@@ -377,14 +384,15 @@ def test_characteristic_is_order_one_with_the_same_zeros(name):
 def test_characteristic_cantilever_closed_form_over_0_1000():
     """Cantilever (EI = rhoA = L = 1, lambda = sqrt(omega)): f = (1 + cos l cosh l) / cosh l
     exactly (det of the scaled shooting system = (1 + cos l cosh l) / 2, divided by the
-    envelope cosh(l) / 2), 1e-12 absolute on 0..1000 rad/s: a readable curve ~cos(lambda);
-    the reviewer's values at omega = 4 (-13254 and -2.1e12 inside arrays) are gone."""
+    envelope cosh(l) / 2), 1e-11 absolute on 0..1000 rad/s (LU of the scaled system with
+    O(1) entries, ~1e-13; measured 9.9e-14): a readable curve ~cos(lambda); the reviewer's
+    values at omega = 4 (-13254 and -2.1e12 inside arrays) are gone."""
     c = tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0)])
     w = np.linspace(0.0, 1000.0, 2001)
     lam = np.sqrt(w)
     ref = (1 + np.cos(lam) * np.cosh(lam)) / np.cosh(lam)
-    assert np.max(np.abs(tm.characteristic(c, w) - ref)) < 1e-12
-    assert np.max(np.abs(tm.characteristic(c, w))) <= 2.0 + 1e-12
+    assert np.max(np.abs(tm.characteristic(c, w) - ref)) < 1e-11
+    assert np.max(np.abs(tm.characteristic(c, w))) <= 2.0 + 1e-11
     assert float(tm.characteristic(c, [4.0, 100.0])[0]) == pytest.approx(ref[8], rel=1e-12)
 
 

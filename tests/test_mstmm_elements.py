@@ -1,6 +1,9 @@
 """MSTMM elements: transfer matrices against closed forms, classic matrices and high precision.
 
 References are named in each test; tolerances are relative to the largest entry unless stated.
+Power series and closed forms of O(1) terms are exact to a few eps (1e-14 .. 1e-13 here);
+where cosh(lambda) terms cancel, the bound grows like eps cosh(lambda)^2 (stated there).
+Measured with both BLAS thread settings (identical): each tolerance used at most 6 %.
 """
 
 from __future__ import annotations
@@ -104,13 +107,15 @@ def test_beam_dynamic_stiffness_matches_closed_form(omega):
 
 
 def test_beam_dynamic_stiffness_closed_form_branch():
-    # Reference: same closed form at lambda = 4.6 and 6.3 (closed-form branch), rel 1e-11.
+    # Reference: same closed form at lambda = 4.6 and 6.3 (closed-form branch).  Both sides are
+    # differences of products of cosh(lambda) ~ 3e2 terms: rounding ~ eps cosh(lambda)^2 ~ 2e-11
+    # at 6.3; measured 1e-12 (both BLAS thread settings); rel 1e-10.
     EI, rhoA, l = 1.0, 1.0, 1.0
     b = tm.Beam(EI=EI, rhoA=rhoA, L=l)
     for lam in (4.6, 6.3):
         K = beam_dynamic_stiffness(b.transfer(lam**2))
         Kc = closed_form_dynamic_stiffness(EI, l, lam)
-        assert np.abs(K - Kc).max() <= 1e-11 * np.abs(Kc).max()
+        assert np.abs(K - Kc).max() <= 1e-10 * np.abs(Kc).max()
 
 
 @pytest.mark.parametrize("lam", [1e-3, 0.5, 2.0, 3.999999, 4.000001, 7.5, 30.0, 120.0])

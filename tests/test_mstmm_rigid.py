@@ -19,6 +19,10 @@ from vibkit.errors import ModelError
 from vibkit.mstmm.rigid import rigid_motions
 
 EPS = np.finfo(float).eps
+#: Orthogonality of the computed modes: each null vector is exact to ~eps / (relative gap to
+#: its neighbours) and the quadrature to rounding; measured <= 2.3e-13 over every chain here
+#: (both BLAS thread settings identical), bound 1e-11.
+ORTH_TOL = 1e-11
 
 
 def beam(L=1.0, EI=1.0, rhoA=1.0):
@@ -89,7 +93,7 @@ def test_rigid_modes_are_the_structures_rigid_motions(name):
         assert np.abs(P[:, 2:] if c.kind == "transverse" else P[:, 1:]).max() <= 1e-12 * scale
         if c.kind == "transverse":
             assert np.allclose(P[:, 0], P[0, 0] + P[0, 1] * x, rtol=0, atol=1e-13 * scale)
-    assert m.orthogonality().error < 1e-12
+    assert m.orthogonality().error < ORTH_TOL
 
 
 def test_free_free_and_pinned_free_closed_forms():
@@ -125,14 +129,14 @@ def test_soft_ground_spring_on_a_free_free_beam_is_elastic(k):
     x = np.linspace(0.0, 1.0, 5)
     y = m[1].body(1)(x)
     assert np.allclose(y, (1 - 1.5 * x) / 0.5, rtol=0, atol=1e-9)
-    assert m.orthogonality().error < 1e-12
+    assert m.orthogonality().error < ORTH_TOL
 
 
 @pytest.mark.parametrize("where", ["left", "middle", "right", "both ends"])
 def test_soft_ground_springs_anywhere(where):
     """Ground springs of 1e-14 at different positions of a free-free beam: the count is exact
     at any stiffness (rigid motions deflated exactly); every root to 1e-13 against mpmath
-    (measured <= 1.6e-15), the modes orthogonal to 1e-12 (measured <= 6e-15)."""
+    (measured <= 1.6e-15), the modes orthogonal to ORTH_TOL (measured <= 1.6e-13)."""
     g = lambda k=1e-14: tm.GroundSpring(k=k)
     els = {"left": [g(), beam()], "middle": [beam(0.3), g(), beam(0.7)], "right": [beam(), g()],
            "both ends": [g(), beam(), g(2e-14)]}[where]
@@ -142,7 +146,7 @@ def test_soft_ground_springs_anywhere(where):
     assert m.rigid.tolist() == [True] * r + [False] * (4 - r)
     for w in m.omega[r:]:
         assert w == pytest.approx(mp_root(c, w), rel=1e-13, abs=0)
-    assert m.orthogonality().error < 1e-12
+    assert m.orthogonality().error < ORTH_TOL
 
 
 def test_soft_wall_spring_on_a_lumped_chain():
@@ -183,7 +187,7 @@ def test_soft_springs_in_the_chain(case):
     assert int(m.rigid.sum()) == r and m.omega[r] > 0
     for w in m.omega[r:]:
         assert w == pytest.approx(mp_root(c, w), rel=1e-13, abs=0)
-    assert m.orthogonality().error < 1e-12
+    assert m.orthogonality().error < ORTH_TOL
 
 
 @pytest.mark.parametrize("k", [1e8, 1e12])
@@ -209,13 +213,13 @@ def test_stiff_joint_between_two_beams(k, joint):
 def test_several_floating_spans():
     """Three beams joined by a shear spring and a rotational spring, free at both ends: two
     rigid-body modes (the whole chain), then five elastic modes, each to 1e-13 against
-    mpmath (measured <= 4.4e-16), orthogonal to 1e-12."""
+    mpmath (measured <= 4.4e-16), orthogonal to ORTH_TOL."""
     c = STRUCTURES["floating spans on springs"][0]()
     m = tm.modes(c, n=7)
     assert m.rigid.tolist() == [True, True] + [False] * 5
     for w in m.omega[2:]:
         assert w == pytest.approx(mp_root(c, w), rel=1e-13, abs=0)
-    assert m.orthogonality().error < 1e-12
+    assert m.orthogonality().error < ORTH_TOL
 
 
 @pytest.mark.parametrize("make, what", [

@@ -323,27 +323,6 @@ def _m_orthonormal(vecs):
     return out
 
 
-def _ritz(vecs, omegas):
-    """Rayleigh-Ritz in the span of a cluster: M-orthonormal, K-diagonal vectors, ascending."""
-    from scipy.linalg import eigh
-
-    mrows = [_mass_rows(v) for v in vecs]
-    krows = [_stiff_rows(v) for v in vecs]
-    Xm = np.stack([r[1] for r in mrows], 1)
-    G = Xm.T @ (mrows[0][0][:, None] * Xm)
-    if krows[0][1].size:
-        Xk = np.stack([r[1] for r in krows], 1)
-        H = Xk.T @ (krows[0][0][:, None] * Xk)
-    else:
-        H = np.zeros_like(G)
-    _, C = eigh(0.5 * (H + H.T), 0.5 * (G + G.T))
-    out = []
-    for jn in range(len(vecs)):
-        Z = sum(C[i, jn] * vecs[i].stations for i in range(len(vecs)))
-        out.append(AugmentedEigenvector(vecs[0].chain, float(omegas[jn]), Z, vecs[0].system))
-    return out
-
-
 def _refined(vecs, free, omega: float):
     """Rayleigh-Ritz of the null vectors ``vecs`` at ``omega`` with the free rigid motions.
 

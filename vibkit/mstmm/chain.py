@@ -27,8 +27,7 @@ import numpy as np
 
 from .._checks import option
 from ..errors import ModelError
-from .elements import (KINDS, STATE_NAMES, STATE_SIZE, Beam, Element, RigidBody, Rod, Shaft,
-                       Support, frequencies)
+from .elements import KINDS, STATE_NAMES, STATE_SIZE, Element, Support, frequencies
 
 __all__ = ["Chain", "BOUNDARIES", "ZERO_COMPONENTS"]
 
@@ -41,7 +40,6 @@ ZERO_COMPONENTS = {
     "longitudinal": {"clamped": (0,), "free": (1,)},
     "torsional": {"clamped": (0,), "free": (1,)},
 }
-_LENGTHY = (Beam, Rod, Shaft, RigidBody)
 
 
 def _infer_kind(elements, kind):
@@ -147,7 +145,7 @@ class Chain:
 
     def point_positions(self) -> np.ndarray:
         """Axial coordinate [m] of every connection point (lengths of beams, rods, shafts, bodies)."""
-        lengths = [e.L if isinstance(e, _LENGTHY) else 0.0 for e in self.elements]
+        lengths = [e.length for e in self.elements]
         return np.concatenate([[0.0], np.cumsum(lengths)])
 
     def boundary_indices(self) -> tuple[tuple[int, ...], tuple[int, ...]]:
