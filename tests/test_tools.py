@@ -86,8 +86,8 @@ def test_text_outputs_leave_out_images_and_widget_stand_ins():
 @pytest.mark.slow
 def test_execute_is_deterministic_and_runs_in_the_notebook_folder(tmp_path):
     (tmp_path / "data.txt").write_text("42", encoding="utf-8")
-    nb = _notebook([nbformat.v4.new_code_cell('print(open("data.txt").read())\nimport sys\nprint(sys.executable)',
-                                              id="a"),
+    source = 'print(open("data.txt").read())\nimport sys\nprint(sys.executable)'
+    nb = _notebook([nbformat.v4.new_code_cell(source, id="a"),
                     nbformat.v4.new_code_cell("for i in range(3):\n    print(i, flush=True)", id="b")])
     path = tmp_path / "demo.ipynb"
     nbformat.write(nb, path)
@@ -114,6 +114,30 @@ def test_a_failing_cell_keeps_the_file(tmp_path, capsys):
 
 
 # ---------------------------------------------------------------- the probe's comparison
+def test_recorded_view_joins_streams_and_leaves_the_outputs_alone():
+    record = _tool("nbval_record")
+
+    class Item:                                   # the two attributes of an nbval cell item used
+        class parent:
+            skip_compare = ("metadata", "traceback", "execution_count", "output_type", "name",
+                            "application/vnd.jupyter.widget-view+json")
+
+        @staticmethod
+        def sanitize(text):
+            return text.replace("0x1234", "0xADDRESS")
+
+    outputs = [nbformat.v4.new_output("stream", name="stdout", text="a 0x1234\n"),
+               nbformat.v4.new_output("display_data", data={"text/plain": "M", "image/png": "iVBOR"}),
+               nbformat.v4.new_output("stream", name="stdout", text="b\n"),
+               nbformat.v4.new_output("display_data", data={
+                   "text/plain": "Canvas()", "text/html": "<img>", "application/vnd.jupyter.widget-view+json": {}})]
+    before = [dict(o) for o in outputs]
+    view = record._view(Item, outputs)
+    assert view == ["stdout: a 0xADDRESS\nb\n", "text/plain: M"]
+    assert [dict(o) for o in outputs] == before and record._view(Item, outputs) == view
+
+
+
 def _record(base: Path, name: str, outcomes: dict, cells: dict) -> Path:
     rec = base / name
     (rec / "outputs").mkdir(parents=True)
@@ -162,7 +186,8 @@ def test_probe_reports_a_run_that_did_not_finish(tmp_path):
     (b / "outputs").mkdir(parents=True)
     problems, _ = probe.compare([a, b])
     assert any("default-threads: no outcomes recorded" in p for p in problems)
-    assert any("t::ok: one-thread passed, default-threads not run" in p for p in problems)
+    assert any("t::ok: one-thread passed, default-threads not run (collected in one run only" in p
+               for p in problems)
     assert any("notebooks/demo.ipynb: executed in only one run" in p for p in problems)
 
 

@@ -17,6 +17,7 @@ Nothing is recorded, and nothing changes, without ``VIBKIT_PROBE_DIR``.
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 from pathlib import Path
@@ -59,6 +60,14 @@ def _text(value) -> str:
 
 
 @pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item):
+    # nbval's comparison joins the stored streams in place; keep the stored outputs as committed
+    if _DIR and hasattr(item, "test_outputs"):
+        item._stored_outputs = copy.deepcopy(item.cell.outputs)
+    yield
+
+
+@pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_makereport(item, call):
     outcome = yield
     if not _DIR or call.when != "call" or not hasattr(item, "test_outputs"):
@@ -70,7 +79,7 @@ def pytest_runtest_makereport(item, call):
         "machine_dependent": MACHINE_DEPENDENT in item.cell.metadata.get("tags", []),
         "outcome": report.outcome,
         "computed": _view(item, computed),
-        "stored": _view(item, item.cell.outputs),
+        "stored": _view(item, getattr(item, "_stored_outputs", item.cell.outputs)),
         "source": item.cell.source,
     }
 

@@ -62,7 +62,8 @@ def probe(path: Path, delta: float, seeds: int) -> tuple[int, list[str]]:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("paths", nargs="*", type=Path)
-    parser.add_argument("--delta", type=float, default=2e-14, help="relative perturbation (default 2e-14, about 90 rounding units)")
+    parser.add_argument("--delta", type=float, default=2e-14,
+                        help="relative perturbation (default 2e-14, about 90 rounding units)")
     parser.add_argument("--seeds", type=int, default=2, help="perturbed executions per notebook (default 2)")
     args = parser.parse_args(argv)
     paths = [p.resolve() for p in args.paths] or ex.default_paths()

@@ -100,8 +100,11 @@ def compare(recs: list[Path]) -> tuple[list[str], list[str]]:
     oa, ob = outcomes
     for nodeid in sorted(set(oa) | set(ob)):
         a, b = oa.get(nodeid, "not run"), ob.get(nodeid, "not run")
-        if "failed" in (a, b) or (a != b and "not run" in (a, b)):
+        if "failed" in (a, b):
             problems.append(f"test {nodeid}: {na} {a}, {nb} {b}")
+        elif a != b and "not run" in (a, b):
+            problems.append(f"test {nodeid}: {na} {a}, {nb} {b} (collected in one run only: "
+                            f"did the tree change during the probe?)")
         elif a != b:
             notes.append(f"test {nodeid}: {na} {a}, {nb} {b}")
     cells_a, cells_b = _load_outputs(ra), _load_outputs(rb)
