@@ -421,7 +421,13 @@ def test_receptance_is_reciprocal(parts, Omega, right, data):
         return
     hj = tm.steady_state(chain, Omega, loads=[tm.PointLoad(at=j, F=1.0)])
     mj = tm.steady_state(chain, Omega, loads=[tm.PointLoad(at=j, M=1.0)])
-    scale = max(np.abs(hi.states[:, :2]).max(), np.abs(hj.states[:, :2]).max(), np.abs(mj.states[:, :2]).max())
+    # scale: the largest displacement of the three responses, floored by 1/50 m (the
+    # compliance 1/k of the stiffest spring drawn: a physical displacement scale of a unit
+    # load here): a load at a point that a clamped end fixes through zero-length elements
+    # moves nothing, and both sides are rounding noise (~1e-47 after iterative refinement).
+    floor = 1.0 / max([50.0] + [float(e.k) for e in parts if hasattr(e, "k")])
+    scale = max(np.abs(hi.states[:, :2]).max(), np.abs(hj.states[:, :2]).max(), np.abs(mj.states[:, :2]).max(),
+                floor)
     assert abs(hi.Y[j] - hj.Y[i]) <= 1e-9 * scale
     assert abs(hi.Theta[j] - mj.Y[i]) <= 1e-9 * scale
 

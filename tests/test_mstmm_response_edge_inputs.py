@@ -495,3 +495,27 @@ def test_unrestrained_statics_refused_at_every_scale(p):
             tm.static_response(chain, loads=[tm.PointLoad(at=1, F=1.0)])
         with pytest.raises(SingularStiffnessError, match="unrestrained"):
             fem.from_chain(chain).static([tm.PointLoad(at=1, F=1.0)])
+
+
+@pytest.mark.parametrize("p", [-14, -20, -40])
+def test_soft_suspension_steady_state_and_its_resonances(p):
+    # A free-free beam (m = 1, J_c = 1/12) on two ground springs k = 10^p: the suspension
+    # modes are omega = sqrt(2k) (bounce) and sqrt(6k) (pitch), far below the first bending
+    # mode (22.4 rad/s).  Reference: the rigid bar, (K - W^2 M) q = [F, -F L/2] with K =
+    # diag(2k, k L^2/2), M = diag(m, m L^2/12); the bending correction is ~(F L^3/EI) / |q|
+    # <= 1e-12 of the response.  The old resonance test (reciprocal condition < 1e-13 of the
+    # whole system) refused every Omega near these modes (0.5 sqrt(2k) included); resonance is
+    # now decided relative to each natural frequency by the exact frequency count: measured
+    # <= 3e-15; rel 1e-12; the two suspension frequencies themselves are refused.
+    k = 10.0**p
+    c = tm.Chain([tm.GroundSpring(k=k), tm.Beam(EI=1.0, rhoA=1.0, L=1.0), tm.GroundSpring(k=k)],
+                 left="free", right="free")
+    w1, w2 = np.sqrt(2 * k), np.sqrt(6 * k)
+    for W in (0.5 * w1, 1.5 * w1, 3 * w2):
+        s = tm.steady_state(c, W, loads=[tm.PointLoad(at=1, F=1.0)])
+        q = np.linalg.solve(np.diag([2 * k, k / 2]) - W**2 * np.diag([1.0, 1 / 12]), [1.0, -0.5])
+        ref = np.array([q[0] - q[1] / 2] * 2 + [q[0] + q[1] / 2] * 2)
+        np.testing.assert_allclose(s.Y.real, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    for W in (w1, w2):
+        with pytest.raises(ParameterError, match="is a natural frequency of the undamped chain"):
+            tm.steady_state(c, W, loads=[tm.PointLoad(at=1, F=1.0)])

@@ -40,11 +40,11 @@ from .chain import Chain
 from .elements import Beam, Rod, Shaft
 from .loads import (PointLoad, UniformLoad, amplitude_samples, check_loads, is_time_dependent,
                     point_jumps, real_amplitudes)
-from .shooting import MAX_PHASE, RESONANCE_RCOND, check_frequencies, check_restrained, entries, \
-    member_ends, member_state, solve
+from .shooting import MAX_PHASE, RESONANCE_RCOND, RESONANCE_WINDOW, check_frequencies, check_resonance, \
+    check_restrained, entries, is_damped, member_ends, member_state, solve
 
 __all__ = ["StateResponse", "Reaction", "static_response", "steady_state", "periodic_steady_state",
-           "MAX_PHASE", "RESONANCE_RCOND"]
+           "MAX_PHASE", "RESONANCE_WINDOW", "RESONANCE_RCOND"]
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ class Reaction:
     moment: complex
 
 
-def _harmonic(chain: Chain, Omega: float, loads, ent) -> tuple[np.ndarray, list]:
+def _harmonic(chain: Chain, Omega: float, loads, ent, damped: bool) -> tuple[np.ndarray, list]:
     """States at every point (n_points, s) and the reactions at one frequency.
 
     ``ent``: this frequency's ``(rows, cols, vals, b)`` from :func:`shooting.entries` (a sweep
@@ -70,7 +70,7 @@ def _harmonic(chain: Chain, Omega: float, loads, ent) -> tuple[np.ndarray, list]
     """
     rows, cols, vals, b = ent
     s, n = chain.state_size, len(chain.elements)
-    z = solve(rows, cols, vals, b, Omega).reshape(n + 1, s)
+    z = solve(rows, cols, vals, b, Omega, damped=damped).reshape(n + 1, s)
     jumps = point_jumps(chain, loads)
     reactions = []
     if chain.left != "free":
@@ -220,8 +220,11 @@ def _build(chain, kind, omegas, per_harmonic_loads, E, t, Omega):
     """Solve each harmonic and assemble the StateResponse."""
     omegas = np.asarray(omegas, float)
     lam = check_frequencies(chain, omegas, "the harmonic h Omega_0" if kind == "periodic" else "Omega")
+    name = "the harmonic h Omega_0" if kind == "periodic" else "Omega"
     if np.any(omegas == 0):
         check_restrained(chain)
+    check_resonance(chain, omegas, name)
+    damped = is_damped(chain)
     n = len(chain.elements)
     zs, ins, outs, rs, qs = [], [], [], [], []
     pre = {}
@@ -236,7 +239,7 @@ def _build(chain, kind, omegas, per_harmonic_loads, E, t, Omega):
         if ent is None:
             rows, cols, vals, b = entries(chain, omegas[i:i + 1], lds, lam[:, i:i + 1])
             ent = (rows, cols, vals[0], b[0])
-        z, r = _harmonic(chain, float(w), lds, ent)
+        z, r = _harmonic(chain, float(w), lds, ent, damped)
         zin, zout = member_ends(chain, z, lds)
         zs.append(z)
         ins.append(zin)
@@ -284,9 +287,11 @@ def static_response(chain, *, loads=()) -> StateResponse:
     Raises
     ------
     SingularStiffnessError
-        If the chain is unrestrained (a free-free chain has no static solution).
+        If the chain is unrestrained (a free-free chain has no static solution), decided by
+        structure (:func:`~vibkit.mstmm.shooting.check_restrained`): a chain held only by
+        soft ground springs is restrained, and solved to rounding.
     ModelError, ParameterError
-        Bad chain or loads.
+        Bad chain or loads (complex amplitudes, callables).
 
     Notes
     -----
@@ -365,16 +370,24 @@ def steady_state(chain, Omega, *, loads=()) -> StateResponse:
     Raises
     ------
     ParameterError
-        If ``Omega`` (or a frequency of the sweep) is a natural frequency of an undamped
-        chain (unbounded response), or negative or not finite; a sweep that is not 1-D or
-        empty.
+        If ``Omega`` (or a frequency of the sweep) is a natural frequency: of an undamped
+        chain, within ``RESONANCE_WINDOW = 1e-8`` relative of one (decided by the exact
+        frequency count, relative to each mode, so soft and stiff modes alike); of a damped
+        chain, a mode its dampers do not reach.  If ``Omega`` is complex, negative, or not
+        finite; too high for the chain's members (total phase above ``MAX_PHASE = 1e9``
+        rad, :mod:`vibkit.mstmm.shooting`) or overflowing a term such as ``m Omega^2``.
+    ShapeError
+        A sweep that is not 1-D, or empty.
     SingularStiffnessError
-        ``Omega = 0`` on an unrestrained chain.
+        ``Omega = 0`` on an unrestrained chain (decided by structure).
 
     Notes
     -----
     Exact with damping: a spring ``k, c`` contributes ``k + i Omega c``.  For a lumped chain
-    this equals ``(K - Omega^2 M + i Omega C)^{-1} F`` of the classic system.
+    this equals ``(K - Omega^2 M + i Omega C)^{-1} F`` of the classic system.  Exact at any
+    frequency: the cost and the accuracy do not depend on ``beta L`` (beams in wave form);
+    the response is determined by the rounded input to about ``eps`` over the relative
+    distance to the nearest natural frequency.
 
     Examples
     --------
@@ -426,7 +439,11 @@ def periodic_steady_state(chain, t, *, loads, period, n_harmonics: int = 16,
     Raises
     ------
     ParameterError
-        If a harmonic ``h Omega_0`` hits a natural frequency of the undamped chain.
+        If a harmonic ``h Omega_0`` hits a natural frequency (as in :func:`steady_state`) or
+        is too high for the chain; a complex number amplitude; a load callable that raises
+        (re-raised, naming the load and the time) or returns a complex value.
+    ShapeError, NotFiniteError
+        A load callable returning an array, text, or NaN/inf.
     SingularStiffnessError
         If the loads have a non-zero mean on an unrestrained chain.
 

@@ -51,16 +51,24 @@ from ..errors import ParameterError, SingularStiffnessError
 from .elements import Beam, Rod, Shaft, Support
 from .loads import UniformLoad, point_jumps
 
-__all__ = ["WAVE_LAMBDA", "MAX_PHASE", "RESONANCE_RCOND", "REFINEMENT_STEPS", "phases", "check_frequencies",
-           "check_restrained",
+__all__ = ["WAVE_LAMBDA", "MAX_PHASE", "RESONANCE_WINDOW", "RESONANCE_RCOND", "REFINEMENT_STEPS", "phases",
+           "check_frequencies", "check_restrained", "check_resonance", "is_damped",
            "beam_blocks", "entries", "solve", "member_state"]
 
 #: Beams with lambda = beta L above this are written in the exponentially scaled wave form.
 WAVE_LAMBDA = 2.0
 #: Largest total phase sum(beta L, kappa L) [rad] of the members at one frequency.
 MAX_PHASE = 1e9
-#: Reciprocal condition number (1-norm, equilibrated system) below which the system counts as
-#: singular: Omega is a natural frequency of the undamped chain, or statics of a free chain.
+#: A frequency within this relative distance of a natural frequency of an undamped chain is a
+#: resonance (refused).  The amplitude there is ~1 / (2 delta) times the static one and is
+#: determined by the (rounded) input to about eps / delta: outside the window to ~2e-8.  (The
+#: frequency count that decides it is exact up to rounding of its pivots' signs: measured
+#: within 1e-14 of a root for clamped beams, up to 1e-9 for free-free beams; 1e-8 clears both.)
+#: Above the 10^7-th mode the window narrows to 1/10 of the relative mode spacing ~1/N, so that
+#: dense spectra (phases up to MAX_PHASE) keep frequencies between their modes.
+RESONANCE_WINDOW = 1e-8
+#: Reciprocal condition number (1-norm, equilibrated system) below which a *damped* chain's
+#: system counts as singular: a mode that the dampers do not reach, at resonance.
 RESONANCE_RCOND = 1e-13
 #: Steps of iterative refinement after the band solve.  Plain LU with partial pivoting is
 #: only normwise accurate: a displacement ``X ~ F / (m Omega^2)`` next to forces ``~ F`` lost
@@ -215,12 +223,48 @@ def check_restrained(chain) -> None:
             "spring or clamp/pin an end")
 
 
-def solve(rows, cols, vals, b, Omega: float) -> np.ndarray:
+def is_damped(chain) -> bool:
+    """True if any spring of the chain has a damper (``c > 0``)."""
+    return any(getattr(e, "c", 0.0) > 0 for e in chain.elements)
+
+
+def check_resonance(chain, omegas: np.ndarray, name: str = "Omega") -> None:
+    """Refuse a frequency within :data:`RESONANCE_WINDOW` (relative) of a natural frequency.
+
+    Only for an undamped chain, where the steady-state amplitude there is unbounded.  Decided
+    by the exact Wittrick-Williams count of natural frequencies below ``Omega (1 -+ window)``
+    (:func:`vibkit.mstmm.count_below`): relative to each natural frequency, so a soft
+    suspension mode at 1e-7 rad/s is told apart from ``Omega = 0.5e-7`` as surely as a mode at
+    1e3 rad/s from 500 rad/s (a condition-number test on the whole system cannot: it measures
+    the distance to a resonance against the stiffest parts of the chain).
+    """
+    from .count import count_below
+
+    w = omegas[omegas > 0]
+    if w.size == 0 or is_damped(chain):
+        return
+    below = np.atleast_1d(count_below(chain, w * (1 - RESONANCE_WINDOW)))
+    delta = np.minimum(RESONANCE_WINDOW, 0.1 / np.maximum(below, 1))
+    lo = np.atleast_1d(count_below(chain, w * (1 - delta)))
+    hi = np.atleast_1d(count_below(chain, w * (1 + delta)))
+    hit = np.flatnonzero(hi != lo)
+    if hit.size:
+        W, d = float(w[hit[0]]), float(delta[hit[0]])
+        raise ParameterError(
+            f"{name}={W!r} rad/s is a natural frequency of the undamped chain (one lies within "
+            f"{d:.2g} relative of it): the steady-state amplitude is unbounded; add damping "
+            "(Spring/GroundSpring c) or move Omega off the resonance")
+
+
+def solve(rows, cols, vals, b, Omega: float, *, damped: bool = True) -> np.ndarray:
     """Equilibrated band-LU solve with a resonance test (raises a vibkit error, never NaN).
 
-    At ``Omega = 0`` the caller has decided by structure that the chain is restrained
-    (:func:`check_restrained`); a tiny condition number then means soft restraints, and the
-    refined solution is backward stable componentwise.
+    The caller decides regularity by structure where it can: at ``Omega = 0`` that the chain
+    is restrained (:func:`check_restrained`), for an undamped chain that ``Omega`` is no
+    natural frequency (:func:`check_resonance`); a tiny condition number then means soft
+    parts, and the refined solution is backward stable componentwise.  For a ``damped`` chain
+    at ``Omega > 0`` a reciprocal condition number below :data:`RESONANCE_RCOND` is a mode the
+    dampers do not reach, at resonance.
 
     Rows, then columns, are scaled to unit largest entry; the band matrix is factorised with
     partial pivoting (LAPACK ``gbtrf``) and its 1-norm reciprocal condition number estimated
@@ -246,18 +290,17 @@ def solve(rows, cols, vals, b, Omega: float) -> np.ndarray:
     rcond = 0.0
     if info == 0:
         rcond, _ = gbcon(kl, ku, lu, piv, anorm)
-    if Omega == 0.0 and info == 0:
-        pass      # restrained (checked by structure before): ill-conditioned, not singular
-    elif Omega == 0.0:
+    if Omega == 0.0 and info != 0:
         raise ParameterError(
             "the static equations are singular in double precision although the chain is "
             "restrained: its stiffnesses span more than the floating-point range (an exact zero "
             "pivot); rescale the units or stiffen the softest restraint")
-    elif not rcond > RESONANCE_RCOND:
+    if Omega != 0.0 and (info != 0 or (damped and not rcond > RESONANCE_RCOND)):
         raise ParameterError(
-            f"Omega={Omega!r} rad/s is a natural frequency of the undamped chain (reciprocal "
-            f"condition {rcond:.1e}): the steady-state amplitude is unbounded; add damping "
-            "(Spring/GroundSpring c) or move Omega off the resonance")
+            f"Omega={Omega!r} rad/s is a natural frequency of the "
+            f"{'chain, of a mode its dampers do not reach' if damped else 'undamped chain'} "
+            f"(reciprocal condition {rcond:.1e}): the steady-state amplitude is unbounded; add "
+            "damping (Spring/GroundSpring c) or move Omega off the resonance")
     bs = (b / r).astype(ab.dtype)
     y = gbtrs(lu, kl, ku, bs[:, None], piv)[0][:, 0]
     for _ in range(REFINEMENT_STEPS):   # componentwise accuracy (small X next to large Q)
