@@ -20,9 +20,13 @@ beam's block is written in one of two exact forms, chosen per frequency by its
     The cost per beam does not depend on ``lambda`` and no beam is cut into pieces.  A
     uniform load adds the particular solution ``Y = -q / (rhoA Omega^2)``.
 
-The assembled band matrix is equilibrated (rows, then columns) and factorised with partial
-pivoting (LAPACK ``gbtrf``); its reciprocal condition number tells a resonance (or an
-unrestrained static problem) from a regular one.
+The assembled band matrix is equilibrated (rows, then columns), factorised with partial
+pivoting (LAPACK ``gbtrf``) and refined iteratively, so every component is accurate to
+rounding, small ones included.  Whether the problem is regular is decided by structure
+before: a static problem by the chain's rigid motions (:func:`check_restrained`), a
+resonance of an undamped chain by the exact frequency count relative to each natural
+frequency (:func:`check_resonance`); only for damped chains does the reciprocal condition
+number of the equilibrated matrix flag a mode that the dampers do not reach.
 
 Limits (checked before any work, :func:`check_frequencies`): the total phase
 ``sum(beta L) + sum(kappa L)`` of the members may not exceed ``MAX_PHASE = 1e9`` rad.  The
