@@ -64,8 +64,9 @@ def test_rod_frequencies_converge_from_above_at_rate_h2():
     # Reference: fixed-free (2n - 1) pi c / 2L; linear elements with consistent mass: upper
     # bound, error ratio ~4 per halving (accepted 3.6 .. 4.4).  At 400 elements the error is
     # the leading term of the dispersion relation, (k h)^2 / 24 (next term O((k h)^4), 1e-5
-    # of it here): ratio to it within 1e-3 (measured <= 5e-6 off; the BLAS spread of these
-    # eigenvalues, 1e-12 relative, is 1e-7 of the error).
+    # of it here): ratio to it within 1e-3.  Measured <= 5e-6 off, which is the eigenvalue
+    # rounding eps lambda_max / lambda_k (~1e-10 relative on omega_1, 1e-5 of its error): the
+    # ratio moves by 4.4e-6 between BLAS thread settings, 230x below the tolerance.
     EA, rhoA, L = 2.0e8, 8.0, 1.5
     ref = (2 * np.arange(1, 4) - 1) * np.pi * np.sqrt(EA / rhoA) / (2 * L)
     e = []
