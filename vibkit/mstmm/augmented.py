@@ -332,8 +332,11 @@ def _refined(vecs, free, omega: float):
     bending, springs stretched only by the motion itself) and resolve the combination.  The
     basis is M-orthonormal: the free motions, and the parts of the null vectors M-orthogonal
     to them (the elastic parts, small for a mode carried by soft ground springs, but exact to
-    their own rounding), so nothing cancels.  An exact eigenvector in the span is reproduced
-    exactly.  Returns the ``len(vecs)`` Ritz vectors whose values are nearest ``omega^2``.
+    their own rounding), so nothing cancels.  In that basis the Galerkin condition at the
+    known frequency, ``(H - omega^2 G) c = 0``, is solved for its ``len(vecs)``-dimensional
+    null space (an exact eigenvector in the span is reproduced exactly); for a multiple root
+    the basis of that space is then made M-orthonormal and K-diagonal.  Also used without
+    free motions, for multiple roots alone.
     """
     from scipy.linalg import eigh
 
@@ -374,7 +377,11 @@ def _refined(vecs, free, omega: float):
     A = 0.5 * (H + H.T) - omega**2 * 0.5 * (G + G.T)
     d = 1.0 / np.sqrt(np.abs(np.diag(H)) + omega**2 * np.abs(np.diag(G)))
     _, _, Vt = np.linalg.svd(d[:, None] * A * d)
-    C = C @ (d[:, None] * Vt[-m:].T)
+    Y = d[:, None] * Vt[-m:].T
+    if m > 1:                 # a multiple root: M-orthonormal, K-diagonal basis of its space
+        _, R = eigh(Y.T @ (0.5 * (H + H.T)) @ Y, Y.T @ (0.5 * (G + G.T)) @ Y)
+        Y = Y @ R
+    C = C @ Y
     out = []
     for jn in range(m):
         Zs = sum(C[i, jn] * basis[i].stations for i in range(len(basis)))

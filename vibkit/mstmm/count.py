@@ -470,7 +470,8 @@ class DynamicModel:
         """
         w = np.asarray(w, float)
         with np.errstate(over="ignore", invalid="ignore"):
-            bad = ~np.isfinite(w**2 * max(1.0, float(np.abs(self._Mc).max(initial=0.0))))
+            m_max = float(np.abs(self._Mc).max(initial=0.0))
+            bad = ~np.isfinite(w**2 * m_max if m_max > 0 else w**2)
             if self.pieces:
                 lam = self.piece_lambda(w)
                 S = self._pS / self._pL ** (3 if self.nc == 2 else 1)
@@ -558,9 +559,12 @@ def count_below(chain, omega):
     Raises
     ------
     ParameterError
-        If ``omega`` is negative, complex or not finite.
+        If ``omega`` is negative, complex or not finite, or so large that the dynamic
+        stiffness overflows or a member's ``beta l`` exceeds ``MAX_PIECE_LAMBDA``.
     ModelError
-        If ``chain`` is not a :class:`~vibkit.mstmm.Chain`.
+        If ``chain`` is not a :class:`~vibkit.mstmm.Chain`, has a rigid motion without inertia
+        (frequencies undefined), or stiffnesses whose ratio double precision cannot resolve
+        (:meth:`DynamicModel.check_rest`).
 
     Notes
     -----
