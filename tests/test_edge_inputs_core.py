@@ -141,7 +141,8 @@ def _unit_diagonal_congruence(rng, n, lam_min):
     w = np.concatenate([[lam_min], rng.uniform(1.0, 2.0, n - 1)])
     A = (Q * w) @ Q.T
     d = 1 / np.sqrt(np.abs(np.diag(A)))
-    return 0.5 * ((A * d).T * d + (A * d).T.T * d)
+    B = (A * d).T * d                      # D A D, a congruence: same inertia as A
+    return 0.5 * (B + B.T)
 
 
 @settings(max_examples=60, deadline=None)

@@ -15,9 +15,13 @@ cancellation of the spring forces (strain energy at the rounding level of its te
 :mod:`vibkit._structure`), which no change of units or scale alters.  The rigid subspace is
 then the null space of K, M-orthonormalised, and the elastic modes are M-orthogonal to it.
 A restrained system whose lowest eigenvalues are tiny compared with the largest (a very soft
-spring, a very stiff joint) keeps its computed frequencies, never 0.0: these are refined by a
-Rayleigh-Ritz step on the low eigenvectors (quadratic forms of K and M, whose rounding is
-relative to the energies of the motion rather than to the largest eigenvalue).
+spring, a very stiff joint) keeps its computed frequencies, never 0.0.  The eigensolver alone
+is good to eps lam_max absolutely (for two beams joined by a 1e10 N m/rad spring that is
+1e3 times lambda_1), so the modes below 1e-8 lam_max are refined: one static
+inverse-iteration step (a Cholesky solve, which keeps every row in equilibrium), then
+Rayleigh-Ritz.  Their eigenvalues are then good to m eps / E relative, E = x^T K x /
+(|x|^T |K| |x|) (the rounding of the quadratic form; m non-zeros per row of K): 1.1e-7
+measured for that joint, 5e-10 for mode 1 of a 400-element free-free beam.
 
 Repeated eigenvalues: only eigenvalues equal within the rounding of the eigensolver
 (``CLUSTER_EPS`` machine epsilons of the largest eigenvalue) form a repeated cluster whose
@@ -219,9 +223,9 @@ def dynamical_matrix(system: System) -> np.ndarray:
     return flexibility_matrix(_check_system(system)) @ system.M
 
 
-def _singular(K: np.ndarray, rank: int, detail: str = "") -> SingularStiffnessError:
+def _singular(K: np.ndarray, rank: int) -> SingularStiffnessError:
     return SingularStiffnessError(
-        f"K is singular (rank {rank} of {K.shape[0]}{detail}): the system is "
+        f"K is singular (rank {rank} of {K.shape[0]}): the system is "
         "unrestrained and has a rigid-body mode, so K has no inverse and the dynamical matrix "
         "D = K^-1 M does not exist; solve the generalised problem K X = omega^2 M X with "
         "vk.modes(system) instead"
@@ -241,8 +245,11 @@ def _inverse(K: np.ndarray) -> np.ndarray:
     try:
         L = np.linalg.cholesky(B)
     except np.linalg.LinAlgError:
-        raise _singular(K, K.shape[0] - 1, ", to working precision: a restraint below the "
-                        "rounding of the stiffness it is added to") from None
+        raise SingularStiffnessError(
+            "K is singular to working precision: no rigid-body mode, but its unit-diagonal form "
+            "D^-1/2 K D^-1/2 has no Cholesky factor (a restraint near the rounding of the "
+            "stiffness it is added to); K^-1 and D = K^-1 M cannot be computed, use "
+            "vk.modes(system)") from None
     Linv = np.linalg.inv(L)
     return np.ldexp(Linv.T @ Linv, e[:, None] + e[None, :])
 
@@ -268,12 +275,14 @@ def _scaled_pencil(M: np.ndarray, K: np.ndarray):
     return np.ldexp(M, E), np.ldexp(K, E - g), e, g
 
 
-def _m_orthonormal_basis(V: np.ndarray, M: np.ndarray, k: int) -> np.ndarray:
-    """An M-orthonormal basis of the k-dimensional dominant part of span(V)."""
-    G = V.T @ M @ V
-    w, Q = np.linalg.eigh(0.5 * (G + G.T))
-    w, Q = w[::-1][:k], Q[:, ::-1][:, :k]
-    return (V @ Q) / np.sqrt(w)
+def _m_orthonormal_columns(V: np.ndarray, M: np.ndarray, k: int) -> np.ndarray:
+    """The k columns of V with the largest M-norm, in their order, M-orthonormalised by
+    Cholesky (Gram-Schmidt order: column 1 keeps its direction).  Keeping the order matters:
+    a rotated basis would mix a low mode with stiffer ones, and the rounding of the projected
+    stiffness would then be that of the stiffer modes."""
+    norms = np.sqrt(np.einsum("ir,ir->r", V, M @ V))
+    keep = np.sort(np.argsort(-norms, kind="stable")[:k])
+    return _m_orthonormalize(V[:, keep] / norms[keep], M)
 
 
 def _low_block(lam: np.ndarray, k0: int) -> int:
@@ -286,6 +295,30 @@ def _low_block(lam: np.ndarray, k0: int) -> int:
     the quadratic forms (relative to the energies of the motion).
     """
     return max(k0, int(np.count_nonzero(lam <= _RITZ_BELOW * lam[-1])))
+
+
+def _inverse_iteration(K: np.ndarray, M: np.ndarray, V: np.ndarray, sigma: float) -> np.ndarray:
+    """One step V <- (K + sigma M)^-1 M V, solved by Cholesky on the unit-diagonal form.
+
+    The eigensolver's low vectors are accurate only to eps lam_max / lam in norm; a static
+    solve restores the equilibrium of every row (e.g. across a stiff joint, where that noise
+    would cost spurious strain energy).  sigma is the first eigenvalue above the block, so
+    K + sigma M is positive definite and span(V) is kept.  Measured on two beams joined by a
+    rotational spring k (clamped-free): the error of omega_1^2 drops from 1.3e-3 to 4e-6
+    (k = 1e11) and from 5e-2 to 2e-4 (k = 1e12).
+    """
+    if not sigma > 0:
+        return V
+    B, e = unit_diagonal(K + sigma * M)
+    try:
+        L = np.linalg.cholesky(B)
+    except np.linalg.LinAlgError:
+        return V
+    from scipy.linalg import solve_triangular
+
+    R = np.ldexp(M @ V, e[:, None])
+    W = solve_triangular(L, solve_triangular(L, R, lower=True), lower=True, trans="T")
+    return _m_orthonormal_columns(np.ldexp(W, e[:, None]), M, V.shape[1])
 
 
 def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> Modes:
@@ -319,7 +352,8 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
     -----
     Sign convention: the largest-magnitude component of every mode is positive.  Rigid-body
     modes are the null space of K (a structural test, see the module docstring), with
-    omega = 0.0 exactly.  Repeated eigenvalues (equal within ``CLUSTER_EPS`` eps of the
+    omega = 0.0 exactly; modes below 1e-8 of the largest eigenvalue are refined (inverse
+    iteration and Rayleigh-Ritz, accuracy m eps / E, see the module docstring).  Repeated eigenvalues (equal within ``CLUSTER_EPS`` eps of the
     largest, the eigensolver's rounding) get an M-orthonormal basis.  The problem is solved
     after exact power-of-two scalings, so entries near the ends of the float range (1e-308,
     1e308) neither overflow nor underflow.
@@ -347,24 +381,28 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
         m = _low_block(lam, k0) if lam[-1] > 0 else n
         tols = [CLUSTER_EPS * EPS * lam[-1]] * 2
         if m:
-            # rigid part: the null space of K; elastic part of the low block: Rayleigh-Ritz on
-            # its M-orthogonal complement (quadratic forms, exact M-orthogonality to N)
-            Nm = _m_orthonormal_basis(N, M, k0) if k0 else N
-            V, rest = X[:, :m], X[:, m:]
+            # rigid part: the null space of K; elastic part of the low block: one static
+            # inverse-iteration step, then Rayleigh-Ritz on its M-orthogonal complement to N
+            Nm = _m_orthonormal_columns(N, M, k0) if k0 else N
+            V = _inverse_iteration(K, M, X[:, :m], lam[m] if m < n else 0.0)
             if k0:
                 V = V - Nm @ (Nm.T @ (M @ V))
-                rest = rest - Nm @ (Nm.T @ (M @ rest))
             lam_b, X_b = np.zeros(0), np.zeros((n, 0))
             if m > k0:
-                Vb = _m_orthonormal_basis(V, M, m - k0)
+                Vb = _m_orthonormal_columns(V, M, m - k0)
                 A, G = Vb.T @ K @ Vb, Vb.T @ M @ Vb
                 lam_b, Z = eigh(0.5 * (A + A.T), 0.5 * (G + G.T))
                 X_b = Vb @ Z
                 # rounding of each Rayleigh quotient: eps |x|^T |K| |x| (x M-normalised)
                 d = np.einsum("ir,ir->r", np.abs(X_b), np.abs(K) @ np.abs(X_b))
                 tols[0] = CLUSTER_EPS * EPS * np.maximum(d[:-1], d[1:])
+            # the other modes: M-orthogonal to the refined block (a change of the size of the
+            # block's correction, <= eps / _RITZ_BELOW), unit modal mass again
+            Q = np.concatenate([Nm, X_b], axis=1)
+            rest = X[:, m:] - Q @ (Q.T @ (M @ X[:, m:]))
+            rest = rest / np.sqrt(np.einsum("ir,ir->r", rest, M @ rest))
             lam = np.concatenate([np.zeros(k0), lam_b, lam[m:]])
-            X = np.concatenate([Nm, X_b, rest], axis=1)
+            X = np.concatenate([Q, rest], axis=1)
         blocks = [(k0, m, tols[0]), (m, n, tols[1])]
     else:
         mu, X = np.linalg.eig(_inverse(K) @ M)
@@ -377,11 +415,10 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
     if np.any(lam[k0:] <= 0):
         r = int(np.flatnonzero(lam[k0:] <= 0)[0]) + k0
         raise ParameterError(
-            f"mode {r} of this restrained system has an eigenvalue below the resolution of double "
-            f"precision (computed {np.ldexp(lam[r], g):.3g} rad^2/s^2 against a largest "
-            f"{np.ldexp(lam[-1], g):.3g}): its stiffness is nearly singular, e.g. a spring or "
-            "joint many orders of magnitude softer or stiffer than the rest; model it as rigid "
-            "or as absent instead")
+            f"mode {r} is restrained (K is not zero on it) but its eigenvalue is below the "
+            f"resolution of double precision (computed {np.ldexp(lam[r], g):.3g} rad^2/s^2 against "
+            f"a largest {np.ldexp(lam[-1], g):.3g}): a spring or joint many orders of magnitude "
+            "softer or stiffer than the rest; model it as absent or as rigid instead")
     groups = [np.arange(k0)] if k0 else []
     for lo, hi, tol in blocks:
         groups += [g_ + lo for g_ in _clusters(lam[lo:hi], tol)]
