@@ -25,7 +25,8 @@ r"""Guaranteed natural frequencies and augmented eigenvectors of an MSTMM chain.
    of ``CLUSTER_RTOL`` (a few rounding units of the frequency) is an ``m``-fold root: it is
    returned ``m`` times, with an orthonormal (unit-modal-mass) basis of its null space, whose
    dimension is checked.  Roots that the count separates are distinct and keep their own
-   shapes, however close (measured: two decoupled rods whose lengths differ by 1e-12).
+   shapes, however close (measured: two decoupled rods whose lengths differ by 1e-14 are two
+   simple roots; each shape is its own null vector, accurate to ~16 eps / gap).
 4. **Verification.**  ``count_below(omega_top)`` equals the number of frequencies returned
    below ``omega_top`` (recorded in :attr:`ChainModes.verification`).  A chain without
    beams, rods or shafts has finitely many modes (the exact rank of its mass matrix); when
