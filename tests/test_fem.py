@@ -293,3 +293,47 @@ def test_static_of_a_fine_mesh_is_not_refused_as_singular():
     assert w[0] < 1e-12 * w[-1]
     u = model.static([tm.PointLoad(at=1, F=1.0)])
     assert abs(model.point_displacements(u)[-1, 0] * 3 - 1) < 3e-3
+
+
+def _ritz_rtol(s, md, k):
+    """Rounding bound of mode k's frequency (Rayleigh-Ritz on the stored matrices): m eps
+    |x|^T |K| |x| / (x^T K x) relative on lambda, m = 6 non-zeros per row, half on omega."""
+    x = md.shapes[:, k]
+    return 0.5 * 6 * np.finfo(float).eps * (np.abs(x) @ np.abs(s.K) @ np.abs(x)) / (x @ s.K @ x)
+
+
+@pytest.mark.slow
+def test_fine_mesh_of_1000_elements_is_accepted_and_exact():
+    # fem.beam(1, 1, 1, 1000) was refused by a cond(M) > 1e10 test (M of a fine mesh spans
+    # l^3 / 420 to 156 l / 420).  Reference: cantilever beta_n L (brentq roots); the h^4 mesh
+    # error at 1000 elements is ~1e-13, so what remains is the eigenvalue rounding, bounded
+    # by the Ritz bound above (2.6e-3 for mode 1 .. 2.2e-6 for mode 4); measured 1.1e-6 /
+    # 3.2e-6 for mode 1 (the two BLAS thread settings), <= 3e-8 for modes 2-4.
+    s = fem.beam(1.0, 1.0, 1.0, 1000)
+    md = vk.modes(s)
+    exact = _cantilever_bl(4) ** 2
+    for k in range(4):
+        assert abs(md.omega[k] / exact[k] - 1) < _ritz_rtol(s, md, k)
+
+
+def test_heavy_tip_mass_is_accepted_and_converges_to_mstmm():
+    # fem.beam(..., tip_mass=100) (M spanning 100 kg to l^3/420) was refused as badly
+    # conditioned.  Reference: tm.modes of Beam + LumpedMass(100) (exact).  Modes 2-4 converge
+    # like h^4 (ratio 12 .. 20 per halving; measured 15.5 .. 16.0), and at 400 elements lie
+    # within their Ritz rounding bounds (3e-6 .. 8e-8; measured <= 4e-9).  Mode 1, the mass on
+    # the beam as a spring, has a mesh error of 1.2e-11 at 8 elements (falling like h^4) and
+    # then only rounding: within 1e-10 + its Ritz bound (1.2e-11 at 8 .. 6.4e-5 at 400
+    # elements; measured 1.2e-11, 1.9e-12, 5.8e-12, and 5.7e-8 / 4.4e-8 at 400 under the two
+    # BLAS thread settings).
+    exact = np.asarray(tm.modes(tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0), tm.LumpedMass(m=100.0)]), n=4).omega)
+    errs = {}
+    for n in (8, 16, 32, 400):
+        s = fem.beam(1.0, 1.0, 1.0, n, tip_mass=100.0)
+        md = vk.modes(s)
+        errs[n] = md.omega[:4] / exact - 1
+        assert abs(errs[n][0]) < 1e-10 + _ritz_rtol(s, md, 0)
+        if n == 400:
+            assert np.all(np.abs(errs[n][1:]) < [_ritz_rtol(s, md, k) for k in (1, 2, 3)])
+    for coarse, fine in ((errs[8], errs[16]), (errs[16], errs[32])):
+        ratio = coarse[1:] / fine[1:]
+        assert np.all((ratio > 12) & (ratio < 20)), ratio
