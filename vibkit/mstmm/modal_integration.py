@@ -197,7 +197,8 @@ def duhamel_increments(omega, cdamp, terms, t, breakpoints=()):
             f"integrating the callable loads over t needs more than {MAX_EVALUATIONS} evaluations "
             f"of each: the span {float(t[-1] - t[0]):g} s holds {float(nseg) / 8:.3g} periods of the "
             f"highest mode superposed (omega = {wmax:.4g} rad/s), and the load is evaluated 15 "
-            "times per 1/8 period; shorten t, lower n_modes, or give the load as numbers")
+            "times per 1/8 period to be resolved between the output times; shorten t or lower "
+            "n_modes")
     a, b, owner = _segments(t, breakpoints, hmax)
     P = np.stack([np.asarray(p, float) for p, _, _ in terms])         # (n_terms, n)
     evaluations = 0
@@ -208,7 +209,7 @@ def duhamel_increments(omega, cdamp, terms, t, breakpoints=()):
             raise ParameterError(
                 f"the callable loads could not be integrated in time to relative {QUAD_RTOL:g} "
                 f"within {MAX_EVALUATIONS} evaluations each; a load that jumps at many times or is "
-                "noisy needs its jump times as breakpoints= (or give it as numbers)")
+                "noisy needs its jump times as breakpoints=")
         K, err = _rule(omega, cdamp, P, terms, t, a, b, owner)
         if tol is None:                 # the size of the forced response, from the first pass
             size = np.zeros((t.size - 1, n, 2))
