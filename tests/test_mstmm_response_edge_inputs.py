@@ -258,6 +258,9 @@ def test_smooth_callable_load_is_exact_on_a_coarse_grid():
     r = tm.transient_response(SDOF, t, loads=[tm.PointLoad(at=1, F=lambda s: np.sin(3 * s))])
     ref = (np.sin(3 * t) - 1.5 * np.sin(2 * t)) / (4.0 - 9.0)
     np.testing.assert_allclose(r.Y[1], ref, rtol=0, atol=1e-12)
+    # a complex value with zero imaginary part is a real load (the same arithmetic: equal)
+    rc = tm.transient_response(SDOF, t, loads=[tm.PointLoad(at=1, F=lambda s: complex(np.sin(3 * s), 0.0))])
+    np.testing.assert_array_equal(rc.Y, r.Y)
 
 
 def test_rigid_body_mode_under_a_pulse_and_a_damped_rigid_mode():
@@ -391,7 +394,8 @@ BAD = {
     "periodic: F returns a 1-array": (_periodic(lambda t: np.array([1.0])), ShapeError, "one number per time"),
     "periodic: F returns text": (_periodic(lambda t: "1"), ShapeError, "must return a real number"),
     "periodic: F returns None": (_periodic(lambda t: None), ShapeError, "must return a real number"),
-    "periodic: F returns complex": (_periodic(lambda t: 1j * t), ParameterError, "must return real numbers"),
+    "periodic: F returns complex": (_periodic(lambda t: 1j * t), ParameterError,
+                                    r"must return real numbers \(a load in time is real\); loads\[0\].F\(0.00390625\)"),
     "periodic: F returns NaN": (_periodic(lambda t: np.nan), NotFiniteError, r"loads\[0\].F\(t\) must be finite"),
     "periodic: F raises": (_periodic(_raises), ParameterError,
                            r"loads\[0\].F\(t\) raised ZeroDivisionError at t=0.0: boom"),
@@ -450,6 +454,8 @@ BAD = {
 
 @pytest.mark.parametrize("case", sorted(BAD))
 def test_bad_input_gets_a_clear_error(case):
+    # (a complex value with zero imaginary part is real: 1j * t passes at t = 0 and is refused
+    # at the next sample, as the classic response functions do)
     call, exc, phrase = BAD[case]
     with pytest.raises(exc, match=phrase):
         call()

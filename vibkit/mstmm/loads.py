@@ -127,10 +127,11 @@ def amplitude_samples(value, times, label: str) -> np.ndarray:
     """Real values of one load amplitude at ``times``: shape ``(len(times),)``.
 
     A number is constant (its imaginary part must be zero); a callable is called once per time
-    with a float and must return one real, finite number.  Every failure is a vibkit error
-    naming ``label`` (e.g. ``"loads[0].F"``) and the time: an exception raised by the callable
-    (re-raised as ParameterError), an array instead of a number (ShapeError), a complex value
-    (ParameterError: a time history is real) or NaN/inf (NotFiniteError).
+    with a float and must return one real, finite number (a complex one with zero imaginary
+    part counts as real).  Every failure is a vibkit error naming ``label`` (e.g.
+    ``"loads[0].F"``) and the time: an exception raised by the callable (re-raised as
+    ParameterError), an array instead of a number (ShapeError), a value with a non-zero
+    imaginary part (ParameterError: a time history is real) or NaN/inf (NotFiniteError).
     """
     times = np.asarray(times, float)
     if not callable(value):
@@ -152,8 +153,10 @@ def amplitude_samples(value, times, label: str) -> np.ndarray:
             raise ShapeError(f"{label}(t) must return one number per time; {label}({tk!r}) "
                              f"returned an array of shape {arr.shape}")
         if arr.dtype.kind == "c":
-            raise ParameterError(f"{label}(t) must return real numbers; {label}({tk!r}) returned "
-                                 f"{raw!r}")
+            if arr.imag != 0:
+                raise ParameterError(f"{label}(t) must return real numbers (a load in time is "
+                                     f"real); {label}({tk!r}) returned {raw!r}")
+            arr = arr.real                         # a zero imaginary part is real
         if arr.dtype.kind not in "iuf":
             raise ShapeError(f"{label}(t) must return a real number; {label}({tk!r}) returned "
                              f"{raw!r}")
