@@ -148,10 +148,20 @@ def test_stiff_joint_keeps_its_first_frequency():
     ref = (1.875104068711961 / 2) ** 2
     rtol = _ritz_rtol(s, md.shapes[:, 0]) + 1e-9
     assert abs(md.omega[0] ** 2 / ref**2 - 1) <= rtol
-    # the free-free pair: two rigid modes, then beta_1 L = 4.730040744862704 over L = 2
+    # the free-free pair: two rigid modes, then beta_1 L = 4.730040744862704 over L = 2.  The
+    # omega error: mesh 3.5e-9 (a single 100-element beam, same h), joint compliance 6e-11, and
+    # rounding of order m eps / (2 E) = 7.7e-9; measured 1.7e-8 (both BLAS thread settings),
+    # rtol 2e-7 leaves 12x
     md = vk.modes(_joint(1e10, "free"))
     assert md.rigid.tolist()[:3] == [True, True, False]
-    assert md.omega[2] == pytest.approx((4.730040744862704 / 2) ** 2, rel=1e-6)  # Ritz bound 2e-7
+    assert md.omega[2] == pytest.approx((4.730040744862704 / 2) ** 2, rel=2e-7)
+
+
+def test_unresolvable_eigenvalue_is_a_clear_error():
+    # a joint of 1e16 N m/rad on beams with EI/l = 50: the beam's own stiffness is 5e-15 of the
+    # joint rows, the lowest eigenvalue is not even positive after refinement: refused by name
+    with pytest.raises(vk.VibkitError, match=r"mode 1 is restrained .* below the resolution of double precision"):
+        vk.modes(_joint(1e16, "clamped"))
 
 
 @settings(max_examples=40, deadline=None)

@@ -19,9 +19,10 @@ spring, a very stiff joint) keeps its computed frequencies, never 0.0.  The eige
 is good to eps lam_max absolutely (for two beams joined by a 1e10 N m/rad spring that is
 1e3 times lambda_1), so the modes below 1e-8 lam_max are refined: one static
 inverse-iteration step (a Cholesky solve, which keeps every row in equilibrium), then
-Rayleigh-Ritz.  Their eigenvalues are then good to m eps / E relative, E = x^T K x /
-(|x|^T |K| |x|) (the rounding of the quadratic form; m non-zeros per row of K): 1.1e-7
-measured for that joint, 5e-10 for mode 1 of a 400-element free-free beam.
+Rayleigh-Ritz.  Their relative error is then of the order of m eps / E, E = x^T K x /
+(|x|^T |K| |x|) (the rounding of the quadratic form; m non-zeros per row of K): measured
+1.1e-7 for that joint (estimate 4.7e-5), 5e-10 for mode 1 of a 400-element free-free beam
+(estimate 1.1e-6), at most twice the estimate in the cases tried (tests/test_modal_rigid.py).
 
 Repeated eigenvalues: only eigenvalues equal within the rounding of the eigensolver
 (``CLUSTER_EPS`` machine epsilons of the largest eigenvalue) form a repeated cluster whose
@@ -285,6 +286,14 @@ def _m_orthonormal_columns(V: np.ndarray, M: np.ndarray, k: int) -> np.ndarray:
     return _m_orthonormalize(V[:, keep] / norms[keep], M)
 
 
+def _unresolvable(r: int, lam_r: float, lam_max: float, est: float) -> ParameterError:
+    return ParameterError(
+        f"mode {r} is restrained (K is not zero on it) but its eigenvalue is below the "
+        f"resolution of double precision (computed {lam_r:.3g} rad^2/s^2, estimated relative "
+        f"error {est:.2g}, largest eigenvalue {lam_max:.3g}): a spring or joint many orders of "
+        "magnitude softer or stiffer than the rest; model it as absent or as rigid instead")
+
+
 def _low_block(lam: np.ndarray, k0: int) -> int:
     """Size of the block of lowest eigenvalues refined by Rayleigh-Ritz: those below
     _RITZ_BELOW of the largest, and at least the k0 rigid ones.
@@ -345,15 +354,16 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
         ``method="dynamical"`` on an unrestrained system.
     ParameterError
         A natural frequency whose square is beyond the float range (omega > 1.3e154 rad/s),
-        or a restrained system whose lowest eigenvalue is below the resolution of double
-        precision (its computed value is not positive even after refinement).
+        or a restrained mode whose eigenvalue is below the resolution of double precision
+        (not positive after refinement, or estimated error m eps / E above 0.5: its strain
+        energy within twice its rounding, the rigid test's own limit).
 
     Notes
     -----
     Sign convention: the largest-magnitude component of every mode is positive.  Rigid-body
     modes are the null space of K (a structural test, see the module docstring), with
     omega = 0.0 exactly; modes below 1e-8 of the largest eigenvalue are refined (inverse
-    iteration and Rayleigh-Ritz, accuracy m eps / E, see the module docstring).  Repeated eigenvalues (equal within ``CLUSTER_EPS`` eps of the
+    iteration and Rayleigh-Ritz, error of order m eps / E, see the module docstring).  Repeated eigenvalues (equal within ``CLUSTER_EPS`` eps of the
     largest, the eigensolver's rounding) get an M-orthonormal basis.  The problem is solved
     after exact power-of-two scalings, so entries near the ends of the float range (1e-308,
     1e308) neither overflow nor underflow.
@@ -396,6 +406,14 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
                 # rounding of each Rayleigh quotient: eps |x|^T |K| |x| (x M-normalised)
                 d = np.einsum("ir,ir->r", np.abs(X_b), np.abs(K) @ np.abs(X_b))
                 tols[0] = CLUSTER_EPS * EPS * np.maximum(d[:-1], d[1:])
+                # error estimate m eps / E of each refined eigenvalue (E = lam / d): a strain
+                # energy within twice its rounding (the rigid test's limit) resolves nothing
+                m_nz = int(np.max(np.count_nonzero(K, axis=1)))
+                with np.errstate(divide="ignore"):
+                    est = np.where(lam_b > 0, m_nz * EPS * d / np.where(lam_b > 0, lam_b, 1.0), np.inf)
+                if np.any(est > 0.5):
+                    r = int(np.flatnonzero(est > 0.5)[0])
+                    raise _unresolvable(r + k0, np.ldexp(lam_b[r], g), np.ldexp(lam[-1], g), est[r])
             # the other modes: M-orthogonal to the refined block (a change of the size of the
             # block's correction, <= eps / _RITZ_BELOW), unit modal mass again
             Q = np.concatenate([Nm, X_b], axis=1)
@@ -414,11 +432,7 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
     rigid = np.arange(n) < k0
     if np.any(lam[k0:] <= 0):
         r = int(np.flatnonzero(lam[k0:] <= 0)[0]) + k0
-        raise ParameterError(
-            f"mode {r} is restrained (K is not zero on it) but its eigenvalue is below the "
-            f"resolution of double precision (computed {np.ldexp(lam[r], g):.3g} rad^2/s^2 against "
-            f"a largest {np.ldexp(lam[-1], g):.3g}): a spring or joint many orders of magnitude "
-            "softer or stiffer than the rest; model it as absent or as rigid instead")
+        raise _unresolvable(r, np.ldexp(lam[r], g), np.ldexp(lam[-1], g), np.inf)
     groups = [np.arange(k0)] if k0 else []
     for lo, hi, tol in blocks:
         groups += [g_ + lo for g_ in _clusters(lam[lo:hi], tol)]
