@@ -337,3 +337,22 @@ def test_heavy_tip_mass_is_accepted_and_converges_to_mstmm():
     for coarse, fine in ((errs[8], errs[16]), (errs[16], errs[32])):
         ratio = coarse[1:] / fine[1:]
         assert np.all((ratio > 12) & (ratio < 20)), ratio
+
+
+@pytest.mark.parametrize("build", [
+    lambda: fem.beam(1.0, 1.0, 1e-120, 4),          # EI / l^3 = 1e362 (was a raw ZeroDivisionError)
+    lambda: fem.beam(1e300, 1.0, 1e-3, 4),          # EI / l^3 = 1e311
+    lambda: fem.beam(1.0, 1e-200, 1e-60, 2),        # rhoA l^3 = 1e-380
+    lambda: fem.rod(1.0, 1.0, 1e-310, 2),           # EA / l beyond the double range
+])
+def test_element_matrices_outside_the_double_range_are_refused_by_name(build):
+    # reference: the entries of the element matrices are EI/l^3 (1, l, l^2) and rhoA l (1, l, l^2)
+    # times O(1) numbers; a power of ten beyond +-300 cannot be represented
+    with pytest.raises(ParameterError, match=r"element with l=.*outside the range double precision"):
+        build()
+
+
+def test_element_matrices_at_extreme_but_representable_scales_are_exact():
+    # reference: k = EI/l^3 [12, ...] computed in exact powers of two (EI = 2^-500, l = 2^100)
+    k, m = fem.beam_element(2.0**-500, 2.0**-500, 2.0**100)
+    assert k[0, 0] == 12 * 2.0**-800 and m[0, 0] == 156 * 2.0**-400 / 420

@@ -44,6 +44,22 @@ from .system import System
 __all__ = ["beam_element", "rod_element", "shaft_element", "beam", "rod", "from_chain", "FEModel"]
 
 
+def _representable(kind: str, l: float, scales: dict) -> None:
+    """Refuse an element whose matrix entries leave the double range (``EI / l^3`` with
+    ``l = 1e-120`` is 1e360): ``scales`` maps a label to ``(coefficient, powers of l)``, the
+    entries being ``coefficient * l^p`` times O(1) numbers."""
+    for label, (coef, powers) in scales.items():
+        if coef == 0.0:
+            continue
+        exponents = np.log10(coef) + np.log10(l) * np.asarray(powers, float)
+        worst = float(exponents[np.argmax(np.abs(exponents))])
+        if abs(worst) > 300:
+            raise ParameterError(
+                f"{kind} element with l={l!r}: its {label} entries reach 10^{worst:.0f}, outside "
+                "the range double precision can work with (10^-300 .. 10^300); express lengths, "
+                "masses and times in other units")
+
+
 def beam_element(EI, rhoA, l) -> tuple[np.ndarray, np.ndarray]:
     """Stiffness and consistent mass of a Hermite Euler-Bernoulli beam element.
 
@@ -70,6 +86,7 @@ def beam_element(EI, rhoA, l) -> tuple[np.ndarray, np.ndarray]:
     EI = scalar("EI", EI, positive=True)
     rhoA = scalar("rhoA", rhoA, nonnegative=True)
     l = scalar("l", l, positive=True)
+    _representable("beam", l, {"stiffness": (EI, (-3, -2, -1)), "mass": (rhoA, (1, 2, 3))})
     k = EI / l**3 * np.array([[12, 6 * l, -12, 6 * l], [6 * l, 4 * l**2, -6 * l, 2 * l**2],
                               [-12, -6 * l, 12, -6 * l], [6 * l, 2 * l**2, -6 * l, 4 * l**2]])
     m = rhoA * l / 420 * np.array([[156, 22 * l, 54, -13 * l], [22 * l, 4 * l**2, 13 * l, -3 * l**2],
@@ -89,6 +106,7 @@ def rod_element(EA, rhoA, l) -> tuple[np.ndarray, np.ndarray]:
     EA = scalar("EA", EA, positive=True)
     rhoA = scalar("rhoA", rhoA, nonnegative=True)
     l = scalar("l", l, positive=True)
+    _representable("rod", l, {"stiffness": (EA, (-1,)), "mass": (rhoA, (1,))})
     return EA / l * np.array([[1.0, -1.0], [-1.0, 1.0]]), rhoA * l / 6 * np.array([[2.0, 1.0], [1.0, 2.0]])
 
 
