@@ -1,8 +1,8 @@
-"""Eigenvalue problem: seed values, rigid-body modes, normalisation, repeated eigenvalues.
+"""Eigenvalue problem: the lecture's values, rigid-body modes, normalisation, repeated eigenvalues.
 
 References
 ----------
-* Seed 001, 3-DOF chain k1=k2=k3=k, m1=m2=m3=m (fixed-free): omega^2 = 0.19806, 1.55496,
+* Patel's MDOF lecture notes, 3-DOF chain k1=k2=k3=k, m1=m2=m3=m (fixed-free): omega^2 = 0.19806, 1.55496,
   3.24698 k/m; modes (first component 1) [1, 1.8019, 2.2470], [1, 0.4450, -0.8019],
   [1, -1.2470, 0.5550]; printed to 4-5 digits, so tolerance 5e-5 absolute.
   Closed form: omega_r^2 = 4 sin^2((2r-1) pi / 14) k/m (fixed-free uniform chain), to 1e-13.
@@ -83,7 +83,7 @@ def test_all_rigid_and_two_rigid_modes():
 
 
 def test_repeated_eigenvalues_seed_like():
-    # seed example with eigenvalues 0, 0, 4: K = 4 u u^T, u = [1, -1, 1]/sqrt(3): lambda = 4
+    # example with eigenvalues 0, 0, 4: K = 4 u u^T, u = [1, -1, 1]/sqrt(3): lambda = 4
     # for u and a two-dimensional zero space orthogonal to u (any combination in it is a mode)
     u = np.array([1.0, -1.0, 1.0]) / np.sqrt(3)
     s = vk.System(np.eye(3), 4 * np.outer(u, u))

@@ -50,7 +50,7 @@ def test_seed_modal_constants(m, k, x10):
 
 def test_seed_free_response_equals_closed_form_sum():
     # reference: x(t) = sum_i A_i X_i cos(w_i t - phi_i) with the textbook closed-form w_i, X_i
-    # (independent of vk.modes) and A_i from the seed's initial conditions; tolerance 1e-12
+    # (independent of vk.modes) and A_i from the lecture's initial conditions; tolerance 1e-12
     w, X = closed_form_chain3()
     t = np.linspace(0.0, 30.0, 301)
     r = free_response(chain3(), t, [1.0, 0.0, 0.0])
