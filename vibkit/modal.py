@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._checks import finite_array, option, readonly
-from ._structure import EPS, pow2_exponents, rigid_basis, unit_diagonal
+from ._structure import EPS, rigid_basis, unit_diagonal
 from .errors import NormalizationError, ParameterError, ShapeError, SingularStiffnessError
 from .system import System
 
@@ -268,12 +268,12 @@ def _scaled_pencil(M: np.ndarray, K: np.ndarray):
     """Power-of-two scalings ``Ms = S M S`` (unit-size diagonal) and ``Ks = 2**-g S K S``
     (largest entry below 1, g even).  Exact, overflow-free, and the eigenvectors of the
     original pencil are ``S Y``, its eigenvalues ``2**g`` times those of (Ks, Ms)."""
-    e = pow2_exponents(np.diag(M))
+    Ms, e = unit_diagonal(M)
     E = e[:, None] + e[None, :]
     nz = K != 0
     g = int(np.max(np.frexp(K[nz])[1] + E[nz])) if np.any(nz) else 0
     g += g % 2
-    return np.ldexp(M, E), np.ldexp(K, E - g), e, g
+    return Ms, np.ldexp(K, E - g), e, g
 
 
 def _m_orthonormal_columns(V: np.ndarray, M: np.ndarray, k: int) -> np.ndarray:
