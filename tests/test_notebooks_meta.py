@@ -70,6 +70,7 @@ REQUIRED = [
     "09_mstmm_frequencies.ipynb",
     "10_augmented_eigenvectors.ipynb",
     "11_mstmm_response.ipynb",
+    "12_carriage_and_beam.ipynb",
 ]
 #: total size of the committed notebooks (outputs included)
 MAX_TOTAL_BYTES = 3_000_000
