@@ -49,7 +49,7 @@ def test_boundaries_are_checked_per_kind():
     with pytest.raises(OptionError, match="right .* got 'fixed'"):
         cantilever().__class__(cantilever().elements, right="fixed")
     with pytest.raises(OptionError, match="kind must be one of"):
-        tm.Chain([tm.Spring(k=1.0)], kind="planar")
+        tm.Chain([tm.Spring(k=1.0)], kind="spatial")
 
 
 @pytest.mark.parametrize("left, right, A, B", [

@@ -340,7 +340,7 @@ def test_bad_frequency_and_kind_and_position():
         b.transfer(1.0 + 1j)
     with pytest.raises(NotFiniteError, match="omega must be finite"):
         b.transfer([1.0, np.nan])
-    with pytest.raises(ModelError, match=r"LumpedMass fits \['longitudinal', 'transverse'\] chains, not 'torsional'"):
+    with pytest.raises(ModelError, match=r"LumpedMass fits \['longitudinal', 'planar', 'transverse'\] chains, not 'torsional'"):
         tm.LumpedMass(m=1.0).transfer(1.0, "torsional")
     with pytest.raises(OptionError, match="kind must be one of"):
         tm.Spring(k=1.0).transfer(1.0, "axial")

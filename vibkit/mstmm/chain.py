@@ -27,19 +27,10 @@ import numpy as np
 
 from .._checks import option
 from ..errors import ModelError
-from .elements import KINDS, STATE_NAMES, STATE_SIZE, Element, Support, frequencies
+from .elements import Element, frequencies
+from .kinds import BOUNDARIES, KIND, KINDS, STATE_NAMES, STATE_SIZE, ZERO_COMPONENTS
 
 __all__ = ["Chain", "BOUNDARIES", "ZERO_COMPONENTS"]
-
-#: Boundary names allowed for each chain kind.
-BOUNDARIES = {"transverse": ("clamped", "pinned", "free", "sliding"),
-              "longitudinal": ("clamped", "free"), "torsional": ("clamped", "free")}
-#: State components that vanish at each boundary.
-ZERO_COMPONENTS = {
-    "transverse": {"clamped": (0, 1), "pinned": (0, 2), "free": (2, 3), "sliding": (1, 3)},
-    "longitudinal": {"clamped": (0,), "free": (1,)},
-    "torsional": {"clamped": (0,), "free": (1,)},
-}
 
 
 def _infer_kind(elements, kind):
@@ -49,8 +40,13 @@ def _infer_kind(elements, kind):
             if kind not in e.kinds:
                 raise ModelError(f"element {i} ({type(e).__name__}) fits {sorted(e.kinds)} chains, "
                                  f"not the requested kind={kind!r}")
+            try:
+                e.check_fits(kind)
+            except ModelError as exc:
+                raise ModelError(f"element {i} ({type(e).__name__}): {exc}") from None
         return kind
-    common = set(KINDS)
+    # the planar kind is never guessed: a chain is planar only when asked for
+    common = set(KINDS) - {"planar"}
     for i, e in enumerate(elements):
         new = common & e.kinds
         if not new:
@@ -61,7 +57,7 @@ def _infer_kind(elements, kind):
     if len(common) == 1:
         return next(iter(common))
     if "longitudinal" in common:
-        return "longitudinal"
+        return _infer_kind(elements, "longitudinal")
     raise ModelError(f"cannot infer the chain kind: every element fits {sorted(common)}; "
                      f"pass kind= explicitly")
 
@@ -75,11 +71,14 @@ class Chain:
     elements : sequence of elements
         Instances of :mod:`vibkit.mstmm.elements` classes, left to right.
     left, right : str
-        Boundaries: ``"clamped"``, ``"pinned"``, ``"free"``, ``"sliding"`` (transverse) or
-        ``"clamped"``, ``"free"`` (longitudinal and torsional).  Default clamped-free.
-    kind : {"transverse", "longitudinal", "torsional"}, optional
+        Boundaries: ``"clamped"``, ``"pinned"``, ``"free"``, ``"sliding"`` (transverse),
+        ``"clamped"``, ``"pinned"``, ``"free"`` (planar) or ``"clamped"``, ``"free"``
+        (longitudinal and torsional).  Default clamped-free.
+    kind : {"transverse", "longitudinal", "torsional", "planar"}, optional
         Inferred from the typed elements (beams are transverse, rods longitudinal, shafts
         and disks torsional); a chain of lumped elements only defaults to "longitudinal".
+        A planar chain (state ``[X, Y, Theta, M, Qx, Qy]`` in global axes, members at any
+        angle) is never inferred: pass ``kind="planar"``.
 
     Raises
     ------
@@ -124,8 +123,13 @@ class Chain:
 
     # -- description -------------------------------------------------------------------
     @property
+    def kind_info(self):
+        """The :class:`~vibkit.mstmm.kinds.Kind` of the chain (state layout, boundaries)."""
+        return KIND[self.kind]
+
+    @property
     def state_size(self) -> int:
-        """Length s of the state vector (4 transverse, 2 otherwise)."""
+        """Length s of the state vector (4 transverse, 6 planar, 2 otherwise)."""
         return STATE_SIZE[self.kind]
 
     @property
@@ -141,12 +145,14 @@ class Chain:
     @property
     def supports(self) -> tuple[int, ...]:
         """Indices of the :class:`Support` elements (intermediate rigid supports)."""
-        return tuple(i for i, e in enumerate(self.elements) if isinstance(e, Support))
+        return tuple(i for i, e in enumerate(self.elements) if e.fixed_components(self.kind))
 
     def point_positions(self) -> np.ndarray:
-        """Axial coordinate [m] of every connection point (lengths of beams, rods, shafts, bodies)."""
-        lengths = [e.length for e in self.elements]
-        return np.concatenate([[0.0], np.cumsum(lengths)])
+        """Position [m] of every connection point: the axial coordinate (1-D kinds, shape
+        ``(n_points,)``) or ``(x, y)`` in the plane (planar, shape ``(n_points, 2)``)."""
+        spans = np.array([e.span(self.kind) for e in self.elements], float).reshape(-1, 2)
+        xy = np.concatenate([np.zeros((1, 2)), np.cumsum(spans, axis=0)])
+        return xy if KIND[self.kind].planar else xy[:, 0]
 
     def boundary_indices(self) -> tuple[tuple[int, ...], tuple[int, ...]]:
         """``(A, B)``: unknown state components at the left end, vanishing ones at the right end."""
@@ -224,8 +230,9 @@ class Chain:
         right of point ``j`` (the input of element ``j``) and ``z_n`` the state just left of the
         right end.  Rows: the left boundary (on ``z_0`` minus the loads at point 0), one block
         ``z_{j+1} - U_j z_j = f_j + jump_{j+1}`` per element, the right boundary (on ``z_n`` plus
-        the loads at point n).  A :class:`Support` element ``j`` replaces the force row of its
-        block by ``displacement(z_j) = 0``: its reaction is ``Q_{j+1} - Q_j`` minus the load.
+        the loads at point n).  A :class:`Support` element ``j`` replaces the rows of the
+        forces conjugate to its held components by ``displacement(z_j) = 0``: its reactions
+        are ``Q_{j+1} - Q_j`` minus the load.
 
         Parameters
         ----------
@@ -265,7 +272,8 @@ class Chain:
         s, n = self.state_size, len(self.elements)
         N = s * (n + 1)
         half = s // 2
-        sup = set(self.supports)
+        kd = KIND[self.kind]
+        sup = {i: self.elements[i].fixed_components(self.kind) for i in self.supports}
         if matrices is None:
             mats = {i: e.transfer(w, self.kind) for i, e in enumerate(self.elements) if i not in sup}
         else:
@@ -283,12 +291,16 @@ class Chain:
         for i in range(n):
             r0, c0 = half + s * i, s * i
             nxt = jumps[i + 1] if i + 1 < n else np.zeros(s)
-            if i in sup:                                   # z_{i+1} = z_i except the force; Y_i = 0
-                k = s - 1
-                rows += [r0 + a[:k], r0 + a[:k], np.array([r0 + k])]
-                cols += [c0 + s + a[:k], c0 + a[:k], np.array([c0])]
-                vals += [ones[..., :k], -ones[..., :k], ones[..., :1]]
-                b[..., r0:r0 + k] = nxt[:k]
+            if i in sup:
+                # z_{i+1} = z_i except the forces conjugate to the held components, whose rows
+                # say the held displacements of z_i are zero (their jumps are the reactions)
+                held = sup[i]
+                react = [kd.conjugate[c] for c in held]
+                keep = np.array([c for c in range(s) if c not in react])
+                rows += [r0 + keep, r0 + keep, r0 + np.array(react)]
+                cols += [c0 + s + keep, c0 + keep, c0 + np.array(held)]
+                vals += [ones[..., :keep.size], -ones[..., :keep.size], ones[..., :len(held)]]
+                b[..., r0 + keep] = nxt[keep]
             else:                                          # z_{i+1} - U_i z_i = f_i + jump_{i+1}
                 rows += [r0 + a, np.repeat(r0 + a, s)]
                 cols += [c0 + s + a, np.tile(c0 + a, s)]
@@ -306,5 +318,9 @@ class Chain:
                  f"{len(self.elements)} elements)"]
         x = self.point_positions()
         for i, e in enumerate(self.elements):
-            lines.append(f"  [{i}] {e!r}   (points {i} -> {i + 1}, x = {x[i]:g} -> {x[i + 1]:g} m)")
+            if x.ndim == 2:
+                where = f"(x, y) = ({x[i, 0]:g}, {x[i, 1]:g}) -> ({x[i + 1, 0]:g}, {x[i + 1, 1]:g}) m"
+            else:
+                where = f"x = {x[i]:g} -> {x[i + 1]:g} m"
+            lines.append(f"  [{i}] {e!r}   (points {i} -> {i + 1}, {where})")
         return "\n".join(lines)

@@ -64,161 +64,77 @@ Examples
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
-from math import factorial
+from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import finite_array, option, scalar
+from .._checks import scalar
 from ..errors import ModelError, ParameterError
+from .base import Element, _check_damper, frequencies
+from .fields import MAX_LAMBDA, SERIES_LAMBDA, beam_functions
+from .kinds import KIND, KINDS, STATE_NAMES, STATE_SIZE
+from .members import Beam, Member, Rod, Shaft
 
 __all__ = ["LumpedMass", "RigidBody", "Beam", "Rod", "Shaft", "Disk", "Spring",
            "RotationalSpring", "GroundSpring", "Support", "KINDS", "STATE_NAMES",
-           "STATE_SIZE", "Element", "frequencies"]
+           "STATE_SIZE", "Element", "Member", "frequencies"]
 
-KINDS = ("transverse", "longitudinal", "torsional")
-STATE_NAMES = {"transverse": ("Y", "Theta", "M", "Q"), "longitudinal": ("X", "Qx"),
-               "torsional": ("Theta_x", "Mx")}
-STATE_SIZE = {k: len(v) for k, v in STATE_NAMES.items()}
-#: lambda below which the beam functions use their power series.
-SERIES_LAMBDA = 4.0
-_N_TERMS = 18
-#: lambda above which cosh(lambda) would overflow: the beam must be split.
-MAX_LAMBDA = 700.0
+def _component(element, value, kind: str, allowed: tuple) -> int:
+    """Index of the displacement component an element acts on in a chain of ``kind``.
 
-
-def frequencies(omega) -> np.ndarray:
-    """Check trial angular frequencies [rad/s]: finite, real, >= 0; returns a float array."""
-    if isinstance(omega, bool):
-        raise ParameterError(f"omega must be a real number or array >= 0; got {omega!r}")
-    if np.iscomplexobj(np.asarray(omega)):
-        raise ParameterError("omega must be real (angular frequency in rad/s); got a complex value")
-    w = finite_array("omega", omega)
-    if np.any(w < 0):
-        bad = float(w.flat[int(np.flatnonzero(w.ravel() < 0)[0])])
-        raise ParameterError(f"omega must be >= 0 [rad/s]; got {bad!r}")
-    return w
-
-
-def _series(mu: np.ndarray, j: int) -> np.ndarray:
-    """s_j = sum_k mu^k / (4k + j)!  (mu = lambda^4), by Horner."""
-    out = np.full(mu.shape, 1.0 / factorial(4 * (_N_TERMS - 1) + j))
-    for k in range(_N_TERMS - 2, -1, -1):
-        out = out * mu + 1.0 / factorial(4 * k + j)
-    return out
-
-
-def beam_functions(lam) -> tuple[np.ndarray, ...]:
-    """``(s0, s1, s2, s3, s4)`` of lambda: S, T/lambda, U/lambda^2, V/lambda^3, (S-1)/lambda^4.
-
-    Power series for ``lambda <= SERIES_LAMBDA`` (all terms positive, no cancellation),
-    hyperbolic/trigonometric closed forms beyond.
+    ``value`` None means the chain's displacement (Y, X or Theta_x) in a 1-D chain; a planar
+    chain needs it named ('X', 'Y' or 'Theta').
     """
-    lam = np.asarray(lam, dtype=float)
-    if np.any(lam > MAX_LAMBDA):
-        raise ParameterError(
-            f"beam frequency parameter lambda = beta*l = {float(lam.max()):.4g} exceeds "
-            f"{MAX_LAMBDA:g} (cosh overflows); split the beam into shorter Beam elements")
-    mu = lam**4
-    small = lam <= SERIES_LAMBDA
-    out = [_series(np.where(small, mu, 0.0), j) for j in range(5)]
-    if not np.all(small):
-        L = np.where(small, 1.0, lam)
-        ch, sh, c, s = np.cosh(L), np.sinh(L), np.cos(L), np.sin(L)
-        S = 0.5 * (ch + c)
-        closed = [S, 0.5 * (sh + s) / L, 0.5 * (ch - c) / L**2, 0.5 * (sh - s) / L**3,
-                  (S - 1.0) / L**4]
-        out = [np.where(small, a, b) for a, b in zip(out, closed)]
-    return tuple(out)
+    k = KIND[kind]
+    names = [n for n in k.displacement_names if n in allowed]
+    if value is None:
+        if k.planar:
+            raise ModelError(f"a {type(element).__name__} in a planar chain needs component= one of "
+                             f"{names} (the global direction it acts in)")
+        return 0
+    if value not in names:
+        raise ModelError(f"{type(element).__name__} component={value!r} does not exist in a {kind} "
+                         f"chain; expected one of {names}")
+    return k.displacement_names.index(value)
 
 
-class Element:
-    """Common behaviour: the chain kinds an element fits and the kind check, and the
-    structural facts the solvers read (length, grounding, inertia).
-
-    Every stiffness of an element is positive (springs ``k > 0``, members ``EI, EA, GJ > 0``;
-    a ground spring with ``k = 0`` is a pure damper and stores no energy), so a motion of a
-    chain stores no strain energy exactly when it moves the whole chain rigidly: that is how
-    :mod:`vibkit.mstmm.rigid` finds the rigid-body modes from these facts alone.
-    """
-
-    kinds: frozenset = frozenset()
-    #: How the element ties its point to ground: None, "rigid" (Support: the displacement is
-    #: zero) or "elastic" (a GroundSpring with k > 0: a rigid motion must not stretch it).
-    grounding: str | None = None
-
-    @property
-    def length(self) -> float:
-        """Distance from the input point to the output point along the axis [m] (0 for point elements)."""
-        return 0.0
-
-    def inertia_directions(self, kind: str) -> tuple:
-        """Where the element carries inertia, as rows ``(offset, coefficients)``.
-
-        ``coefficients`` act on the displacement components ``(Y, Theta)`` (transverse) or
-        ``(X,)`` / ``(Theta_x,)`` at distance ``offset`` [m] from the input point; the kinetic
-        energy of a motion vanishes exactly when every row gives zero.  Empty for massless
-        elements (springs, supports).
-        """
-        return ()
-
-    def _kind(self, kind: str) -> str:
-        option("kind", kind, KINDS)
-        if kind not in self.kinds:
-            raise ModelError(f"{type(self).__name__} fits {sorted(self.kinds)} chains, not {kind!r}")
-        return kind
-
-    @staticmethod
-    def _eye(w: np.ndarray, s: int, dtype=float) -> np.ndarray:
-        return np.broadcast_to(np.eye(s, dtype=dtype), w.shape + (s, s)).copy()
+_COMPONENT_NAMES = ("X", "Y", "Theta", "Theta_x")
 
 
-def _stiffness(k: float, c: float, w: np.ndarray):
-    """Complex stiffness k + i omega c (real when c == 0 or omega == 0 everywhere)."""
-    if c and np.any(w):
-        return k + 1j * w * c
-    return np.full(w.shape, k)
-
-
-def _check_damper(element: str, k, c) -> tuple[float, float]:
-    return (scalar(f"{element} k", k, positive=True),
-            scalar(f"{element} c (damping)", c, nonnegative=True))
+def _check_component_name(element: str, value):
+    if value is not None and value not in _COMPONENT_NAMES:
+        raise ParameterError(f"{element} component must be one of {list(_COMPONENT_NAMES)} or None; "
+                             f"got {value!r}")
+    return value
 
 
 # -- point elements --------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class LumpedMass(Element):
-    """A point mass ``m`` [kg] with rotary inertia ``J`` [kg m^2] (J enters transverse chains only).
+    """A point mass ``m`` [kg] with rotary inertia ``J`` [kg m^2] (J enters transverse and
+    planar chains only; in a planar chain the mass moves in x and y and rotates).
 
     Notes
     -----
-    ``Q_O = Q_I + m omega^2 Y``; transverse also ``M_O = M_I - J omega^2 Theta``.
+    ``Q_O = Q_I + m omega^2 Y``; transverse and planar also ``M_O = M_I - J omega^2 Theta``
+    (planar: ``Qx`` and ``Qy`` alike).
     """
 
     m: float
     J: float = 0.0
-    kinds = frozenset({"transverse", "longitudinal"})
+    kinds = frozenset({"transverse", "longitudinal", "planar"})
 
     def __post_init__(self):
         object.__setattr__(self, "m", scalar("LumpedMass m", self.m, positive=True))
         object.__setattr__(self, "J", scalar("LumpedMass J", self.J, nonnegative=True))
 
-    def inertia_directions(self, kind: str) -> tuple:
-        if kind == "transverse":
-            return ((0.0, (1.0, 0.0)),) + (((0.0, (0.0, 1.0)),) if self.J > 0 else ())
-        return ((0.0, (1.0,)),)
-
-    def transfer(self, omega, kind: str = "transverse") -> np.ndarray:
-        w = frequencies(omega)
-        s = STATE_SIZE[self._kind(kind)]
-        U = self._eye(w, s)
-        U[..., s - 1, 0] = self.m * w**2
-        if s == 4:
-            U[..., 2, 1] = -self.J * w**2
-        return U
+    def mass_factors(self, kind: str):
+        nc = KIND[self._kind(kind)].nc
+        W = np.array([self.m] * (nc - 1) + [self.J]) if nc > 1 else np.array([self.m])
+        return W, np.eye(nc)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Disk(Element):
     """A rigid disk of polar moment of inertia ``J`` [kg m^2] in a torsional chain.
 
@@ -233,81 +149,89 @@ class Disk(Element):
     def __post_init__(self):
         object.__setattr__(self, "J", scalar("Disk J", self.J, positive=True))
 
-    def inertia_directions(self, kind: str) -> tuple:
-        return ((0.0, (1.0,)),)
-
     def transfer(self, omega, kind: str = "torsional") -> np.ndarray:
-        w = frequencies(omega)
+        return super().transfer(omega, kind)
+
+    def mass_factors(self, kind: str):
         self._kind(kind)
-        U = self._eye(w, 2)
-        U[..., 1, 0] = self.J * w**2
-        return U
+        return np.array([self.J]), np.eye(1)
 
 
 class _SpringElement(Element):
-    """Shared check of connection springs: stiffness ``k`` and damper ``c`` (``_check_damper``)."""
+    """Shared parts of connection springs: stiffness ``k``, damper ``c``, and the component
+    they act on; the output point is free in that component (a new degree of freedom)."""
 
     def __post_init__(self):
         k, c = _check_damper(type(self).__name__, self.k, self.c)
         object.__setattr__(self, "k", k)
         object.__setattr__(self, "c", c)
 
+    def _comp(self, kind: str) -> int:
+        raise NotImplementedError
 
-@dataclass(frozen=True)
+    def tie(self, kind: str):
+        T, _ = super().tie(kind)
+        return T, (self._comp(kind),)
+
+    def springs(self, kind: str) -> tuple:
+        return ((self._comp(self._kind(kind)), self.k, self.c, False),)
+
+
+@dataclass(frozen=True, repr=False)
 class Spring(_SpringElement):
     """A spring of stiffness ``k`` (with damper ``c``) in the chain, between two points.
 
     Transverse: a shear spring ``Y_O = Y_I - Q/k*`` that passes rotation and moment (Rui's
     transverse spring); longitudinal ``X_O = X_I - Qx/k*`` [k in N/m]; torsional
-    ``Theta_O = Theta_I - Mx/k*`` [k in N m/rad].  ``k* = k + i omega c``.
+    ``Theta_O = Theta_I - Mx/k*`` [k in N m/rad]; planar: ``component="X"`` or ``"Y"`` (the
+    global direction it stretches in; the other components pass).  ``k* = k + i omega c``.
     """
 
     k: float
     c: float = 0.0
+    component: str | None = None
     kinds = frozenset(KINDS)
 
-    def transfer(self, omega, kind: str = "transverse") -> np.ndarray:
-        w = frequencies(omega)
-        s = STATE_SIZE[self._kind(kind)]
-        ks = _stiffness(self.k, self.c, w)
-        U = self._eye(w, s, ks.dtype)
-        U[..., 0, s - 1] = -1.0 / ks
-        return U
+    def __post_init__(self):
+        super().__post_init__()
+        _check_component_name("Spring", self.component)
+
+    def check_fits(self, kind: str) -> None:
+        _component(self, self.component, kind, ("Y", "X", "Theta_x"))
+
+    def _comp(self, kind: str) -> int:
+        return _component(self, self.component, kind, ("Y", "X", "Theta_x"))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class RotationalSpring(_SpringElement):
-    """A rotational (hinge) spring ``k`` [N m/rad] in a transverse chain.
+    """A rotational (hinge) spring ``k`` [N m/rad] in a transverse or planar chain.
 
-    ``Theta_O = Theta_I + M/k*`` (passes Y, M and Q).  In a torsional chain it is the torsion
-    spring ``Theta_O = Theta_I - Mx/k*`` (the same as :class:`Spring` there).
+    ``Theta_O = Theta_I + M/k*`` (passes the displacements and forces).  In a torsional
+    chain it is the torsion spring ``Theta_O = Theta_I - Mx/k*`` (the same as :class:`Spring`).
     """
 
     k: float
     c: float = 0.0
-    kinds = frozenset({"transverse", "torsional"})
+    kinds = frozenset({"transverse", "torsional", "planar"})
 
-    def transfer(self, omega, kind: str = "transverse") -> np.ndarray:
-        w = frequencies(omega)
-        s = STATE_SIZE[self._kind(kind)]
-        ks = _stiffness(self.k, self.c, w)
-        U = self._eye(w, s, ks.dtype)
-        if s == 4:
-            U[..., 1, 2] = 1.0 / ks
-        else:
-            U[..., 0, 1] = -1.0 / ks
-        return U
+    def _comp(self, kind: str) -> int:
+        return KIND[kind].nc - 1
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class GroundSpring(Element):
     """A spring ``k`` (with damper ``c``) from the point to ground: ``Q_O = Q_I - k* Y``.
 
-    ``k = 0`` with ``c > 0`` is a pure damper to ground.
+    ``k = 0`` with ``c > 0`` is a pure damper to ground.  ``component`` is the displacement
+    it acts on: the chain's displacement by default in 1-D chains; ``"Theta"`` for a
+    rotational spring to ground (``M_O = M_I + k* Theta``); in a planar chain ``"X"``,
+    ``"Y"`` or ``"Theta"`` is required.
     """
 
     k: float
     c: float = 0.0
+    component: str | None = None
     kinds = frozenset(KINDS)
 
     def __post_init__(self):
@@ -317,32 +241,67 @@ class GroundSpring(Element):
             raise ParameterError("GroundSpring needs k > 0 or c > 0; got k=0.0 and c=0.0")
         object.__setattr__(self, "k", k)
         object.__setattr__(self, "c", c)
+        _check_component_name("GroundSpring", self.component)
+
+    def check_fits(self, kind: str) -> None:
+        self._comp(kind)
+
+    def _comp(self, kind: str) -> int:
+        return _component(self, self.component, kind, _COMPONENT_NAMES)
 
     @property
     def grounding(self) -> str | None:
         """``"elastic"`` when ``k > 0``; a pure damper (``k = 0``) stores no energy: None."""
         return "elastic" if self.k > 0 else None
 
-    def transfer(self, omega, kind: str = "transverse") -> np.ndarray:
-        w = frequencies(omega)
-        s = STATE_SIZE[self._kind(kind)]
-        ks = _stiffness(self.k, self.c, w)
-        U = self._eye(w, s, ks.dtype)
-        U[..., s - 1, 0] = -ks
-        return U
+    def springs(self, kind: str) -> tuple:
+        return ((self._comp(self._kind(kind)), self.k, self.c, True),)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Support(Element):
-    """An intermediate rigid support: the displacement (Y, X or Theta_x) is zero at this point.
+    """An intermediate rigid support: displacement components held at zero at this point.
 
-    The reaction is an extra unknown, so a support has no transfer matrix: chains containing
-    one are solved point by point (:meth:`vibkit.mstmm.Chain.point_system`).  Rotation and
-    moment pass unchanged; the force component jumps by the reaction.
+    1-D chains: the displacement (Y, X or Theta_x).  Planar chains: ``components`` among
+    ``"X"``, ``"Y"``, ``"Theta"``; default ``("X", "Y")`` (a pin), ``("Y",)`` is a roller
+    on a horizontal track.  The reactions are extra unknowns, so a support has no transfer
+    matrix: chains containing one are solved point by point
+    (:meth:`vibkit.mstmm.Chain.point_system`).  The other components pass unchanged; the
+    conjugate forces jump by the reactions.
     """
 
+    components: tuple | None = None
     kinds = frozenset(KINDS)
-    grounding = "rigid"
+
+    def __post_init__(self):
+        comps = self.components
+        if comps is not None:
+            if isinstance(comps, str):
+                comps = (comps,)
+            try:
+                comps = tuple(comps)
+            except TypeError:
+                raise ParameterError(f"Support components must be a sequence of names; got {comps!r}") from None
+            if not comps or len(set(comps)) != len(comps) or any(c not in ("X", "Y", "Theta") for c in comps):
+                raise ParameterError("Support components must be distinct names among 'X', 'Y', 'Theta'; "
+                                     f"got {self.components!r}")
+            object.__setattr__(self, "components", comps)
+
+    def check_fits(self, kind: str) -> None:
+        if self.components is not None and not KIND[kind].planar:
+            raise ModelError(f"Support components= is for planar chains; in a {kind} chain a "
+                             "Support holds the displacement (leave components unset)")
+
+    @property
+    def grounding(self) -> str | None:
+        return "rigid"
+
+    def fixed_components(self, kind: str) -> tuple:
+        k = KIND[self._kind(kind)]
+        if not k.planar:
+            return (0,)
+        names = self.components or ("X", "Y")
+        return tuple(sorted(k.displacement_names.index(n) for n in names))
 
     def transfer(self, omega, kind: str = "transverse") -> np.ndarray:
         raise ModelError(
@@ -350,10 +309,10 @@ class Support(Element):
             "chain point by point with Chain.point_system or the response functions")
 
 
-# -- bodies with length ------------------------------------------------------------------
-@dataclass(frozen=True)
+# -- rigid bodies -------------------------------------------------------------------------
+@dataclass(frozen=True, repr=False)
 class RigidBody(Element):
-    """A planar rigid body in a transverse chain.
+    """A rigid body in a transverse or planar chain.
 
     Parameters
     ----------
@@ -361,221 +320,141 @@ class RigidBody(Element):
         Mass [kg], > 0.
     J : float
         Moment of inertia about the centre of mass [kg m^2], >= 0.
-    L : float
-        Distance from the input point I to the output point O along the axis [m], >= 0.
+    L : float, optional
+        Distance from the input point I to the output point O along the axis [m], >= 0
+        (a body on the chain's axis; or give ``out``).
     a : float, optional
         Distance of the centre of mass from I along the axis [m]; default ``L/2``.
+    out : (dx, dy), optional
+        Planar chains: position of the output point relative to I [m] (instead of ``L``).
+    cm : (cx, cy), optional
+        Planar chains: position of the centre of mass relative to I [m] (instead of ``a``);
+        default the midpoint of I and O.  Offsets couple translation and rotation.
 
     Notes
     -----
-    Small motion ``Y(x) = Y_I + x Theta_I``; Newton and Euler about the centre of mass give::
+    Small motion: the body turns by ``Theta`` about I.  Newton and Euler about the centre of
+    mass give, transverse (``u_c = Y_I + a Theta_I``)::
 
         Y_O = Y_I + L Theta_I,   Theta_O = Theta_I,
-        Q_O = Q_I + m omega^2 (Y_I + a Theta_I),
-        M_O = M_I + L Q_I + (L - a) m omega^2 (Y_I + a Theta_I) - J omega^2 Theta_I
+        Q_O = Q_I + m omega^2 u_c,
+        M_O = M_I + L Q_I + (L - a) m omega^2 u_c - J omega^2 Theta_I
+
+    and planar (``d = out``, ``c = cm``, ``a x b = a_x b_y - a_y b_x``)::
+
+        X_O = X_I - d_y Theta,  Y_O = Y_I + d_x Theta,  Theta_O = Theta_I,
+        Q_O = Q_I + m omega^2 (X_I - c_y Theta, Y_I + c_x Theta),
+        M_O = M_I - J omega^2 Theta + c x Q_I + (d - c) x Q_O
     """
 
     m: float
     J: float
-    L: float
+    L: float | None = None
     a: float | None = None
-    kinds = frozenset({"transverse"})
+    out: tuple | None = None
+    cm: tuple | None = None
+    kinds = frozenset({"transverse", "planar"})
 
     def __post_init__(self):
         object.__setattr__(self, "m", scalar("RigidBody m", self.m, positive=True))
         object.__setattr__(self, "J", scalar("RigidBody J", self.J, nonnegative=True))
-        object.__setattr__(self, "L", scalar("RigidBody L", self.L, nonnegative=True))
-        a = 0.5 * self.L if self.a is None else scalar("RigidBody a", self.a)
-        object.__setattr__(self, "a", a)
+        if self.out is None:
+            if self.L is None:
+                raise ParameterError("RigidBody needs L (its length along the axis) or out=(dx, dy)")
+            L = scalar("RigidBody L", self.L, nonnegative=True)
+            out = (L, 0.0)
+        else:
+            if self.L is not None:
+                raise ParameterError("RigidBody takes either L or out=(dx, dy), not both")
+            out = _point2("RigidBody out", self.out)
+            L = out[0] if out[1] == 0.0 else float(np.hypot(*out))
+        if self.cm is None:
+            if self.a is None:
+                cm = (0.5 * out[0], 0.5 * out[1])
+            else:
+                cm = (scalar("RigidBody a", self.a), 0.0)
+        else:
+            if self.a is not None:
+                raise ParameterError("RigidBody takes either a or cm=(cx, cy), not both")
+            cm = _point2("RigidBody cm", self.cm)
+        object.__setattr__(self, "L", L)
+        object.__setattr__(self, "out", out)
+        object.__setattr__(self, "cm", cm)
+        object.__setattr__(self, "a", cm[0] if cm[1] == 0.0 else None)
+
+    def __repr__(self) -> str:
+        if self.out[1] == 0.0 and self.cm[1] == 0.0:
+            return f"RigidBody(m={self.m!r}, J={self.J!r}, L={self.L!r}, a={self.a!r})"
+        return f"RigidBody(m={self.m!r}, J={self.J!r}, out={self.out!r}, cm={self.cm!r})"
+
+    def check_fits(self, kind: str) -> None:
+        if kind == "transverse" and (self.out[1] != 0.0 or self.cm[1] != 0.0):
+            raise ModelError("a RigidBody in a transverse chain lies on the chain's axis: out and cm "
+                             f"need dy = 0; got out={self.out}, cm={self.cm} (use kind='planar')")
 
     @property
     def length(self) -> float:
         return self.L
 
-    def inertia_directions(self, kind: str) -> tuple:
-        """The mass at the centre of mass (``Y_I + a Theta_I``) and, with ``J > 0``, the rotation."""
-        return ((0.0, (1.0, self.a)),) + (((0.0, (0.0, 1.0)),) if self.J > 0 else ())
+    def span(self, kind: str) -> tuple:
+        self._kind(kind)
+        return self.out
+
+    def tie(self, kind: str):
+        dx, dy = self.out
+        if KIND[self._kind(kind)].planar:
+            return ((1.0, 0.0, -dy), (0.0, 1.0, dx), (0.0, 0.0, 1.0)), ()
+        return ((1.0, dx), (0.0, 1.0)), ()
+
+    def mass_factors(self, kind: str):
+        cx, cy = self.cm
+        if KIND[self._kind(kind)].planar:
+            return (np.array([self.m, self.m, self.J]),
+                    np.array([[1.0, 0.0, -cy], [0.0, 1.0, cx], [0.0, 0.0, 1.0]]))
+        return np.array([self.m, self.J]), np.array([[1.0, cx], [0.0, 1.0]])
 
     def transfer(self, omega, kind: str = "transverse") -> np.ndarray:
         w = frequencies(omega)
-        self._kind(kind)
-        m, J, L, a = self.m, self.J, self.L, self.a
+        kind = self._kind(kind)
+        m, J = self.m, self.J
         w2 = w**2
-        U = self._eye(w, 4)
-        U[..., 0, 1] = L
-        U[..., 2, 3] = L
-        U[..., 3, 0] = m * w2
-        U[..., 3, 1] = m * a * w2
-        U[..., 2, 0] = (L - a) * m * w2
-        U[..., 2, 1] = (L - a) * a * m * w2 - J * w2
+        (dx, dy), (cx, cy) = self.out, self.cm
+        if not KIND[kind].planar:
+            L, a = dx, cx
+            U = self._eye(w, 4)
+            U[..., 0, 1] = L
+            U[..., 2, 3] = L
+            U[..., 3, 0] = m * w2
+            U[..., 3, 1] = m * a * w2
+            U[..., 2, 0] = (L - a) * m * w2
+            U[..., 2, 1] = (L - a) * a * m * w2 - J * w2
+            return U
+        # state [X, Y, Theta, M, Qx, Qy]
+        U = self._eye(w, 6)
+        U[..., 0, 2] = -dy
+        U[..., 1, 2] = dx
+        U[..., 4, 0] = m * w2                     # Qx_O = Qx_I + m w^2 (X - cy Theta)
+        U[..., 4, 2] = -m * cy * w2
+        U[..., 5, 1] = m * w2                     # Qy_O = Qy_I + m w^2 (Y + cx Theta)
+        U[..., 5, 2] = m * cx * w2
+        # M_O = M_I - J w^2 Theta + (cx Qy_I - cy Qx_I) + (ex Qy_O - ey Qx_O), e = d - c
+        ex, ey = dx - cx, dy - cy
+        U[..., 3, :] = 0.0
+        U[..., 3, 3] = 1.0
+        U[..., 3, 2] = -J * w2
+        U[..., 3, 5] += cx
+        U[..., 3, 4] += -cy
+        U[..., 3, :] += ex * U[..., 5, :] - ey * U[..., 4, :]
         return U
 
 
-class _Continuous(Element):
-    """Shared checks of elements with distributed mass (Beam, Rod, Shaft): every parameter
-    (a stiffness, a mass per length, the length L) must be a finite number > 0."""
-
-    def __post_init__(self):
-        for f in fields(self):
-            value = scalar(f"{type(self).__name__} {f.name}", getattr(self, f.name), positive=True)
-            object.__setattr__(self, f.name, value)
-
-    @property
-    def length(self) -> float:
-        return self.L
-
-    def inertia_directions(self, kind: str) -> tuple:
-        """Mass spread over a positive length: a rigid motion of the member (linear in x) has
-        no kinetic energy only if its displacement vanishes at both ends."""
-        one = (1.0, 0.0) if kind == "transverse" else (1.0,)
-        return ((0.0, one), (self.L, one))
-
-    def _x(self, x) -> np.ndarray:
-        xa = finite_array("x", x)
-        if np.any(xa < 0) or np.any(xa > self.L * (1 + 1e-12)):
-            bad = float(xa.flat[int(np.flatnonzero(((xa < 0) | (xa > self.L * (1 + 1e-12))).ravel())[0])])
-            raise ParameterError(f"x must lie in [0, L] = [0, {self.L:g}] m; got {bad!r}")
-        return np.minimum(xa, self.L)
-
-    def transfer(self, omega, kind: str | None = None) -> np.ndarray:
-        """Transfer matrix over the whole length, shape ``omega.shape + (s, s)``."""
-        self._kind(kind or next(iter(self.kinds)))
-        return self.transfer_at(omega, self.L)
+def _point2(name: str, value) -> tuple:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a pair of finite numbers (dx, dy) [m]; got {value!r}") from None
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
+        raise ParameterError(f"{name} must be a pair of finite numbers (dx, dy) [m]; got {value!r}")
+    return (float(arr[0]), float(arr[1]))
 
 
-@dataclass(frozen=True)
-class Beam(_Continuous):
-    """A uniform Euler-Bernoulli beam in a transverse chain.
-
-    Parameters
-    ----------
-    EI : float
-        Bending stiffness [N m^2], > 0.
-    rhoA : float
-        Mass per unit length [kg/m], > 0.
-    L : float
-        Length [m], > 0.
-
-    Notes
-    -----
-    ``beta^4 = rhoA omega^2 / EI``; matrix in the module docstring.  :meth:`transfer_at` is
-    the matrix from the input to the section at distance ``x``.
-    """
-
-    EI: float
-    rhoA: float
-    L: float
-    kinds = frozenset({"transverse"})
-
-    def lam(self, omega, x=None) -> np.ndarray:
-        """Frequency parameter ``lambda = beta x`` (default ``x = L``)."""
-        w = frequencies(omega)
-        x = self.L if x is None else self._x(x)
-        return (self.rhoA * w**2 / self.EI) ** 0.25 * x
-
-    def transfer_at(self, omega, x) -> np.ndarray:
-        """Matrix from the input to distance ``x`` [m]; shape ``broadcast(omega, x) + (4, 4)``."""
-        w = frequencies(omega)
-        x = self._x(x)
-        w, x = np.broadcast_arrays(w, x)
-        EI = self.EI
-        mu = self.rhoA * w**2 / EI * x**4                  # lambda^4
-        s0, s1, s2, s3, _ = beam_functions(mu**0.25)
-        U = np.empty(w.shape + (4, 4))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xi = np.where(x > 0, 1.0 / np.where(x > 0, x, 1.0), 0.0)
-        U[..., 0, :] = np.stack([s0, x * s1, x**2 * s2 / EI, x**3 * s3 / EI], -1)
-        U[..., 1, :] = np.stack([mu * s3 * xi, s0, x * s1 / EI, x**2 * s2 / EI], -1)
-        U[..., 2, :] = np.stack([EI * mu * s2 * xi**2, EI * mu * s3 * xi, s0, x * s1], -1)
-        U[..., 3, :] = np.stack([EI * mu * s1 * xi**3, EI * mu * s2 * xi**2, mu * s3 * xi, s0], -1)
-        return U
-
-    def uniform_load_state(self, omega, x=None) -> np.ndarray:
-        """State at ``x`` caused by a unit uniform load q = 1 N/m (+y) from a zero input state.
-
-        ``q * [x^4 s4/EI, x^3 s3/EI, x^2 s2, x s1]``: the forcing column of the extended
-        transfer matrix (``int_0^x U(x - t) e_Q dt``).
-        """
-        w = frequencies(omega)
-        x = self.L if x is None else self._x(x)
-        w, x = np.broadcast_arrays(w, x)
-        lam = (self.rhoA * w**2 / self.EI) ** 0.25 * x
-        _, s1, s2, s3, s4 = beam_functions(lam)
-        return np.stack([x**4 * s4 / self.EI, x**3 * s3 / self.EI, x**2 * s2, x * s1], -1)
-
-
-@dataclass(frozen=True)
-class _Wave(_Continuous):
-    """Rod and shaft: the 2-state wave equation ``z' = [[0, -1/S], [rho w^2, 0]] z``."""
-
-    def _params(self) -> tuple[float, float]:
-        raise NotImplementedError
-
-    def wavenumber(self, omega) -> np.ndarray:
-        """``kappa = omega sqrt(rho / S)`` [rad/m]."""
-        S, rho = self._params()
-        return frequencies(omega) * np.sqrt(rho / S)
-
-    def transfer_at(self, omega, x) -> np.ndarray:
-        """Matrix from the input to distance ``x`` [m]; shape ``broadcast(omega, x) + (2, 2)``."""
-        S, rho = self._params()
-        w = frequencies(omega)
-        x = self._x(x)
-        w, x = np.broadcast_arrays(w, x)
-        kx = w * np.sqrt(rho / S) * x
-        sinc = np.sinc(kx / np.pi)                    # sin(kx)/(kx), 1 at kx = 0
-        U = np.empty(w.shape + (2, 2))
-        U[..., 0, 0] = U[..., 1, 1] = np.cos(kx)
-        U[..., 0, 1] = -x * sinc / S
-        U[..., 1, 0] = rho * w**2 * x * sinc
-        return U
-
-    def uniform_load_state(self, omega, x=None) -> np.ndarray:
-        """State at ``x`` from a unit distributed load (1 N/m or 1 N m/m) from a zero input.
-
-        ``[-(1 - cos kx)/(S k^2), sin(kx)/k]``, written with sinc so it is exact at omega = 0.
-        """
-        S, rho = self._params()
-        w = frequencies(omega)
-        x = self.L if x is None else self._x(x)
-        w, x = np.broadcast_arrays(w, x)
-        kx = w * np.sqrt(rho / S) * x
-        return np.stack([-0.5 * x**2 * np.sinc(kx / (2 * np.pi)) ** 2 / S,
-                         x * np.sinc(kx / np.pi)], -1)
-
-
-@dataclass(frozen=True)
-class Rod(_Wave):
-    """A uniform rod in longitudinal vibration: ``EA`` [N], ``rhoA`` [kg/m], ``L`` [m].
-
-    Notes
-    -----
-    ``U = [[cos kl, -sin(kl)/(EA k)], [EA k sin kl, cos kl]]``, ``k = omega sqrt(rhoA/EA)``.
-    Fixed-free natural frequencies ``(2n - 1) pi c / (2L)``, ``c = sqrt(EA/rhoA)``.
-    """
-
-    EA: float
-    rhoA: float
-    L: float
-    kinds = frozenset({"longitudinal"})
-
-    def _params(self):
-        return self.EA, self.rhoA
-
-
-@dataclass(frozen=True)
-class Shaft(_Wave):
-    """A uniform shaft in torsion: ``GJ`` [N m^2], ``rhoJ`` [kg m] (rho I_p), ``L`` [m].
-
-    Notes
-    -----
-    Same matrix as :class:`Rod` with ``EA -> GJ``, ``rhoA -> rhoJ``; state ``[Theta_x, Mx]``.
-    """
-
-    GJ: float
-    rhoJ: float
-    L: float
-    kinds = frozenset({"torsional"})
-
-    def _params(self):
-        return self.GJ, self.rhoJ

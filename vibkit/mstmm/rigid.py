@@ -42,13 +42,11 @@ from fractions import Fraction
 import numpy as np
 
 from ..errors import ModelError
+from .kinds import KIND
 
 __all__ = ["RigidMotions", "rigid_motions", "exact_rank", "null_space", "mass_rank"]
 
 _ZERO = Fraction(0)
-# displacement components fixed by each boundary: 0 = Y (X, Theta_x), 1 = Theta
-_FIXED = {"transverse": {"clamped": (0, 1), "pinned": (0,), "sliding": (1,), "free": ()},
-          "longitudinal": {"clamped": (0,), "free": ()}, "torsional": {"clamped": (0,), "free": ()}}
 
 
 def exact_rank(rows) -> int:
@@ -107,12 +105,12 @@ def null_space(rows, n: int) -> list:
     return basis
 
 
-def _point_row(kind, x_rel, coeffs) -> tuple:
-    """Row on the rigid coordinates of ``coeffs . (displacement components)`` at ``x_rel``."""
+def _point_row(kind, rel, coeffs) -> tuple:
+    """Row on the rigid coordinates of ``coeffs . (displacement components)`` at ``rel``
+    (exact ``(dx, dy)`` from the reference point)."""
+    rows = KIND[kind].rigid_rows(rel[0], rel[1])
     c = [Fraction(v) for v in coeffs]
-    if kind == "transverse":
-        return (c[0], c[0] * x_rel + c[1])
-    return (c[0],)
+    return tuple(sum((c[i] * rows[i][k] for i in range(len(c))), _ZERO) for k in range(len(rows[0])))
 
 
 @dataclass(frozen=True)
@@ -122,8 +120,8 @@ class RigidMotions:
     Attributes
     ----------
     kind : str
-    x_ref : Fraction
-        Reference position [m] of the rotation coordinate ``b`` (mid-length).
+    ref : (Fraction, Fraction)
+        Reference point [m] of the rotation coordinate (the middle of the chain's points).
     free : tuple of coordinate vectors
         Basis of the motions allowed by the boundaries and supports, ordered ``soft``
         (stretching some ground spring) first, then ``rigid``.
@@ -133,7 +131,7 @@ class RigidMotions:
     """
 
     kind: str
-    x_ref: Fraction
+    ref: tuple
     free: tuple
     n_free: int
     n_rigid: int
@@ -143,33 +141,49 @@ class RigidMotions:
         """Basis vectors of the rigid-body modes (coordinates ``(a, b)`` or ``(a,)``)."""
         return self.free[self.n_free - self.n_rigid:]
 
+    @property
+    def x_ref(self) -> Fraction:
+        """x of the reference point."""
+        return self.ref[0]
+
+    def _rows(self, x):
+        p = x if isinstance(x, tuple) else (x, _ZERO)
+        return KIND[self.kind].rigid_rows(Fraction(p[0]) - self.ref[0], Fraction(p[1]) - self.ref[1])
+
     def displacement(self, vec, x) -> float:
-        """Displacement ``a + b (x - x_ref)`` (or ``a``) of motion ``vec`` at exact position ``x``."""
-        if self.kind == "transverse":
-            return float(vec[0] + vec[1] * (Fraction(x) - self.x_ref))
-        return float(vec[0])
+        """Displacement (Y, X or Theta_x; planar: the first component X) of ``vec`` at exact ``x``."""
+        return self.values(vec, x, 0)
 
     def values(self, vec, x, comp: int) -> float:
-        """Component ``comp`` (0 displacement, 1 rotation) of motion ``vec`` at exact ``x``."""
-        return self.displacement(vec, x) if comp == 0 else float(vec[1])
+        """Displacement component ``comp`` of motion ``vec`` at exact position ``x`` (a number
+        on the axis, or ``(x, y)``)."""
+        row = self._rows(x)[comp]
+        return float(sum((r * v for r, v in zip(row, vec)), _ZERO))
 
     def states(self, vec, positions, s: int) -> np.ndarray:
-        """States ``[Y, Theta, 0, 0]`` (or ``[X, 0]``) at exact ``positions``: a rigid motion
-        at omega = 0 carries no force or moment anywhere."""
+        """States (displacements, zero forces) at exact ``positions``: a rigid motion at
+        omega = 0 carries no force or moment anywhere."""
+        nc = s // 2
         out = np.zeros((len(positions), s))
         for i, x in enumerate(positions):
-            out[i, 0] = self.displacement(vec, x)
-            if s == 4:
-                out[i, 1] = float(vec[1])
+            for c in range(nc):
+                out[i, c] = self.values(vec, x, c)
         return out
 
 
 def positions(chain) -> list:
-    """Exact positions (Fractions) of the connection points of a chain."""
-    out = [_ZERO]
+    """Exact positions of the connection points of a chain: Fractions on the axis (1-D
+    kinds) or pairs of Fractions ``(x, y)`` (planar)."""
+    planar = KIND[chain.kind].planar
+    out = [(_ZERO, _ZERO)]
     for e in chain.elements:
-        out.append(out[-1] + Fraction(e.length))
-    return out
+        dx, dy = e.span(chain.kind)
+        out.append((out[-1][0] + Fraction(dx), out[-1][1] + Fraction(dy)))
+    return out if planar else [p[0] for p in out]
+
+
+def _xy(p):
+    return p if isinstance(p, tuple) else (p, _ZERO)
 
 
 def rigid_motions(chain) -> RigidMotions:
@@ -181,26 +195,36 @@ def rigid_motions(chain) -> RigidMotions:
         If a rigid motion carries no inertia (its frequency is undefined).
     """
     kind = chain.kind
-    nc = 2 if kind == "transverse" else 1
-    X = positions(chain)
-    x_ref = X[-1] / 2
+    kd = KIND[kind]
+    nc, nr = kd.nc, kd.n_rigid_coordinates
+    P = [_xy(p) for p in positions(chain)]
+    ref = ((P[0][0] + P[-1][0]) / 2, (P[0][1] + P[-1][1]) / 2)
+
+    def rel(p, off=(0.0, 0.0)):
+        return (p[0] + Fraction(off[0]) - ref[0], p[1] + Fraction(off[1]) - ref[1])
+
+    def unit(c):
+        return tuple(1.0 if i == c else 0.0 for i in range(nc))
+
     hard, elastic, inertia = [], [], []
-    for side, x in ((chain.left, X[0]), (chain.right, X[-1])):
-        for comp in _FIXED[kind][side]:
-            hard.append(_point_row(kind, x - x_ref, (1.0, 0.0)[:nc] if comp == 0 else (0.0, 1.0)))
+    for side, p in ((chain.left, P[0]), (chain.right, P[-1])):
+        for comp in kd.fixed(side):
+            hard.append(_point_row(kind, rel(p), unit(comp)))
     for j, e in enumerate(chain.elements):
-        x = X[j] - x_ref
-        if e.grounding is not None:
-            row = _point_row(kind, x, (1.0, 0.0)[:nc])
-            (hard if e.grounding == "rigid" else elastic).append(row)
+        for comp in e.fixed_components(kind):
+            hard.append(_point_row(kind, rel(P[j]), unit(comp)))
+        for comp, k, _, ground in e.springs(kind):
+            if ground and k > 0:
+                elastic.append(_point_row(kind, rel(P[j]), unit(comp)))
         for off, coeffs in e.inertia_directions(kind):
-            inertia.append(_point_row(kind, x + Fraction(off), coeffs))
-    free = null_space(hard, nc)
+            inertia.append(_point_row(kind, rel(P[j], off), coeffs))
+    free = null_space(hard, nr)
+
     # rigid: free motions that stretch no ground spring; soft: a complement of them in free
     def coords(rows):
-        return [tuple(sum((r[i] * v[i] for i in range(nc)), _ZERO) for v in free) for r in rows]
+        return [tuple(sum((r[i] * v[i] for i in range(nr)), _ZERO) for v in free) for r in rows]
     sub = null_space(coords(elastic), len(free))
-    rigid = [tuple(sum((c[i] * free[i][k] for i in range(len(free))), _ZERO) for k in range(nc))
+    rigid = [tuple(sum((c[i] * free[i][k] for i in range(len(free))), _ZERO) for k in range(nr))
              for c in sub]
     soft = []
     for v in free:
@@ -210,25 +234,34 @@ def rigid_motions(chain) -> RigidMotions:
             break
     # each rigid motion must carry inertia: the inertia rows restricted to them have full rank
     if rigid:
-        on_rigid = [tuple(sum((r[i] * v[i] for i in range(nc)), _ZERO) for v in rigid) for r in inertia]
+        on_rigid = [tuple(sum((r[i] * v[i] for i in range(nr)), _ZERO) for v in rigid) for r in inertia]
         massless = null_space(on_rigid, len(rigid))
         if massless:
             c = massless[0]
-            v = [sum((c[i] * rigid[i][k] for i in range(len(rigid))), _ZERO) for k in range(nc)]
-            if nc == 1:
-                what = "the whole chain moving as one (X = const)" if kind == "longitudinal" \
-                    else "the whole chain turning as one (Theta_x = const)"
-            elif v[1] == 0:
-                what = "a translation of the whole chain (Y = const)"
-            else:
-                what = (f"a rotation of the whole chain about x = "
-                        f"{float(x_ref - v[0] / v[1]):.6g} m (Y = b (x - x0))")
+            v = [sum((c[i] * rigid[i][k] for i in range(len(rigid))), _ZERO) for k in range(nr)]
             raise ModelError(
-                f"the {kind} chain has a rigid motion with neither stiffness nor inertia: {what}; "
-                "its natural frequencies are undefined (det(K - omega^2 M) = 0 for every "
-                "omega).  Give a mass there inertia (e.g. LumpedMass J > 0 for a rotation), or "
-                "restrain the motion with a spring, a support or another boundary")
-    return RigidMotions(kind, x_ref, tuple(soft) + tuple(rigid), len(free), len(rigid))
+                f"the {kind} chain has a rigid motion with neither stiffness nor inertia: "
+                f"{_describe_motion(kind, v, ref)}; its natural frequencies are undefined "
+                "(det(K - omega^2 M) = 0 for every omega).  Give a mass there inertia (e.g. "
+                "LumpedMass J > 0 for a rotation), or restrain the motion with a spring, a "
+                "support or another boundary")
+    return RigidMotions(kind, ref, tuple(soft) + tuple(rigid), len(free), len(rigid))
+
+
+def _describe_motion(kind, v, ref) -> str:
+    if kind == "longitudinal":
+        return "the whole chain moving as one (X = const)"
+    if kind == "torsional":
+        return "the whole chain turning as one (Theta_x = const)"
+    if kind == "transverse":
+        if v[1] == 0:
+            return "a translation of the whole chain (Y = const)"
+        return (f"a rotation of the whole chain about x = {float(ref[0] - v[0] / v[1]):.6g} m "
+                "(Y = b (x - x0))")
+    if v[2] == 0:
+        return f"a translation of the whole chain (X, Y) = ({float(v[0]):.3g}, {float(v[1]):.3g}) * const"
+    cx, cy = ref[0] - v[1] / v[2], ref[1] + v[0] / v[2]
+    return f"a rotation of the whole chain about (x, y) = ({float(cx):.6g}, {float(cy):.6g}) m"
 
 
 def mass_rank(model) -> int:
@@ -236,12 +269,10 @@ def mass_rank(model) -> int:
     of modes.  Each point element's inertia rows (:meth:`Element.inertia_directions`),
     expressed in the degrees of freedom of a :class:`~vibkit.mstmm.count.DynamicModel` through
     its exact (rational) substitutions."""
-    from .elements import Beam, Rod, Shaft
-
     rows = []
     for j, e in enumerate(model.chain.elements):
         node = model.point_node[j]
-        if node is None or isinstance(e, (Beam, Rod, Shaft)):
+        if node is None or e.is_member:
             continue
         for _, coeffs in e.inertia_directions(model.kind):
             row = {}
