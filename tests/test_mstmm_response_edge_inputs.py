@@ -373,7 +373,10 @@ BAD = {
     "inf uniform load": (lambda: tm.UniformLoad(element=0, q=float("inf")), NotFiniteError, "q must be finite"),
     "complex NaN moment": (lambda: tm.PointLoad(at=1, M=complex(1, np.nan)), NotFiniteError, "M must be finite"),
     "text force": (lambda: tm.PointLoad(at=1, F="1"), ParameterError, "must be a number"),
-    "array force": (lambda: tm.PointLoad(at=1, F=np.array([1.0, 2.0])), ParameterError, "must be a number"),
+    "array force": (lambda: tm.PointLoad(at=1, F=np.array([1.0, 2.0, 3.0])), ParameterError, "must be a number"),
+    # a pair is the planar (Fx, Fy); in a 1-D chain it is refused naming F when the chain is known
+    "pair force on a 1-D chain": (lambda: tm.static_response(BEAM, loads=[tm.PointLoad(at=1, F=(1.0, 2.0))]),
+                                  ModelError, r"PointLoad F=\(1.0, 2.0\) is a pair \(Fx, Fy\), which only a planar"),
     "loads not a sequence": (lambda: tm.static_response(BEAM, loads=5), ModelError, "sequence of PointLoad"),
     "load of the wrong type": (lambda: tm.static_response(BEAM, loads=[1.0]), ModelError,
                                r"loads\[0\] must be a PointLoad"),

@@ -1,4 +1,4 @@
-r"""Finite elements for comparison with MSTMM: Hermite beams, linear rods and shafts.
+r"""Finite elements for comparison with MSTMM: Hermite beams, linear rods and shafts, frames.
 
 Element matrices (DOFs ``[Y_I, Theta_I, Y_O, Theta_O]`` for beams, ``[X_I, X_O]`` for rods,
 same signs as :mod:`vibkit.mstmm.elements`: ``Theta = Y'`` counter-clockwise)::
@@ -14,11 +14,14 @@ load vectors (``q l/2, q l^2/12, q l/2, -q l^2/12``) static nodal values are exa
 consistent mass the frequencies converge from above, at rate ``h^4`` for beams and ``h^2``
 for rods.
 
-:func:`from_chain` turns an MSTMM :class:`~vibkit.mstmm.Chain` into matrices: every
-connection point is a node with its displacement DOFs (``Y, Theta`` transverse; ``X`` or
-``Theta_x`` otherwise), members are meshed, and zero-length elements tie the nodes by
-constraints (a lumped mass passes the displacement, a rigid body ``Y_O = Y_I + L Theta_I``,
-a support ``Y = 0``), eliminated master-slave (``u_all = T u``).
+:func:`from_chain` turns an MSTMM :class:`~vibkit.mstmm.Chain` of any kind into matrices:
+every connection point is a node with its displacement DOFs (``Y, Theta`` transverse;
+``X`` or ``Theta_x``; ``X, Y, Theta`` planar), members are meshed with their own element
+matrices (:meth:`~vibkit.mstmm.members.Member.fem_matrices`: a planar beam is a frame
+element, Hermite bending plus linear axial, rotated), and point elements tie the nodes by
+constraints (``e.tie``: a lumped mass passes the displacements, a rigid body
+``Y_O = Y_I + L Theta_I``, a support holds components), eliminated master-slave
+(``u_all = T u``).
 
 Examples
 --------
@@ -60,6 +63,20 @@ def _representable(kind: str, l: float, scales: dict) -> None:
                 "masses and times in other units")
 
 
+#: Powers of the element length in the stiffness and mass entries of each field law.
+_POWERS = {"bending": ((-3, -2, -1), (1, 2, 3)), "wave": ((-1,), (1,))}
+
+
+def _law_matrices(label: str, law: str, S: float, rho: float, l: float):
+    """:func:`vibkit.mstmm.fields.fem_matrices`, refused by name when its entries leave the
+    double range."""
+    from .mstmm import fields
+
+    ks, ms = _POWERS[law]
+    _representable(label, l, {"stiffness": (S, ks), "mass": (rho, ms)})
+    return fields.fem_matrices(law, S, rho, l)
+
+
 def beam_element(EI, rhoA, l) -> tuple[np.ndarray, np.ndarray]:
     """Stiffness and consistent mass of a Hermite Euler-Bernoulli beam element.
 
@@ -75,7 +92,8 @@ def beam_element(EI, rhoA, l) -> tuple[np.ndarray, np.ndarray]:
     Returns
     -------
     k, m : ndarray, shape (4, 4)
-        DOFs ``[Y_I, Theta_I, Y_O, Theta_O]`` [m, rad].
+        DOFs ``[Y_I, Theta_I, Y_O, Theta_O]`` [m, rad] (the ``"bending"`` law of
+        :func:`vibkit.mstmm.fields.fem_matrices`).
 
     Examples
     --------
@@ -86,16 +104,12 @@ def beam_element(EI, rhoA, l) -> tuple[np.ndarray, np.ndarray]:
     EI = scalar("EI", EI, positive=True)
     rhoA = scalar("rhoA", rhoA, nonnegative=True)
     l = scalar("l", l, positive=True)
-    _representable("beam", l, {"stiffness": (EI, (-3, -2, -1)), "mass": (rhoA, (1, 2, 3))})
-    k = EI / l**3 * np.array([[12, 6 * l, -12, 6 * l], [6 * l, 4 * l**2, -6 * l, 2 * l**2],
-                              [-12, -6 * l, 12, -6 * l], [6 * l, 2 * l**2, -6 * l, 4 * l**2]])
-    m = rhoA * l / 420 * np.array([[156, 22 * l, 54, -13 * l], [22 * l, 4 * l**2, 13 * l, -3 * l**2],
-                                   [54, 13 * l, 156, -22 * l], [-13 * l, -3 * l**2, -22 * l, 4 * l**2]])
-    return k, m
+    return _law_matrices("beam", "bending", EI, rhoA, l)
 
 
 def rod_element(EA, rhoA, l) -> tuple[np.ndarray, np.ndarray]:
-    """Stiffness and consistent mass of a linear rod element, DOFs ``[X_I, X_O]``.
+    """Stiffness and consistent mass of a linear rod element, DOFs ``[X_I, X_O]`` (the
+    ``"wave"`` law of :func:`vibkit.mstmm.fields.fem_matrices`).
 
     Examples
     --------
@@ -106,8 +120,7 @@ def rod_element(EA, rhoA, l) -> tuple[np.ndarray, np.ndarray]:
     EA = scalar("EA", EA, positive=True)
     rhoA = scalar("rhoA", rhoA, nonnegative=True)
     l = scalar("l", l, positive=True)
-    _representable("rod", l, {"stiffness": (EA, (-1,)), "mass": (rhoA, (1,))})
-    return EA / l * np.array([[1.0, -1.0], [-1.0, 1.0]]), rhoA * l / 6 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    return _law_matrices("rod", "wave", EA, rhoA, l)
 
 
 def shaft_element(GJ, rhoJ, l) -> tuple[np.ndarray, np.ndarray]:
@@ -129,9 +142,10 @@ class FEModel:
     T : ndarray, shape (n_all, n)
         Full nodal displacements ``u_all = T u``.
     point_rows : ndarray of int, shape (n_points, d)
-        Rows of ``u_all`` holding the displacement DOFs of each connection point.
-    x_all : ndarray, shape (n_all,)
-        Axial position of the node of every full DOF [m].
+        Rows of ``u_all`` holding the displacement DOFs of each connection point
+        (``chain.kind_info.displacement_names``: ``Y, Theta``; ``X``; ``X, Y, Theta`` planar).
+    x_all : ndarray, shape (n_all,) or (n_all, 2)
+        Position of the node of every full DOF [m]: axial (1-D kinds) or ``(x, y)`` (planar).
     chain : Chain
     condensed : tuple of str
         Names of the massless DOFs that were condensed out (static condensation, exact for
@@ -169,27 +183,45 @@ class FEModel:
         return self.T.T @ self._full_load(loads)
 
     def _full_load(self, loads) -> np.ndarray:
-        """The consistent load on every full DOF (before constraints and condensation)."""
-        from .mstmm.loads import PointLoad, check_loads
+        """The consistent load on every full DOF (before constraints and condensation).
+
+        A point load puts its generalised forces (:func:`vibkit.mstmm.loads.point_components`)
+        on its point's DOFs.  A uniform load ``q`` along a member field is ``int N^T q dx``,
+        which is ``(q / rho) M_e t`` with ``t`` the unit translation of that field at both
+        nodes (Hermite and linear shape functions reproduce a translation exactly, so
+        ``M_e t = rho int N^T dx``): ``q [l/2, l^2/12, l/2, -l^2/12]`` for bending,
+        ``q [l/2, l/2]`` axially, rotated with the member.
+        """
+        from .mstmm.loads import PointLoad, check_loads, field_index, point_components
 
         loads = check_loads(self.chain, loads)
-        vals = [v for ld in loads for v in ((ld.F, ld.M) if isinstance(ld, PointLoad) else (ld.q,))]
+        vals = [v for ld in loads for _, v in ld.amplitudes()]
         if any(callable(v) for v in vals):
             raise ParameterError("load_vector needs numeric amplitudes; got a callable of t")
         f = np.zeros(self.T.shape[0], dtype=np.result_type(float, *vals) if vals else float)
+        kind = self.chain.kind
         for ld in loads:
             if isinstance(ld, PointLoad):
                 rows = self.point_rows[ld.at]
-                f[rows[0]] += ld.F
-                if rows.size > 1:
-                    f[rows[1]] += ld.M
+                for comp, v, _ in point_components(kind, ld):
+                    f[rows[comp]] += v
             else:
-                for rows, l, transverse in self._uniform[ld.element]:
-                    if transverse:
-                        f[rows] += ld.q * np.array([l / 2, l**2 / 12, l / 2, -l**2 / 12])
-                    else:
-                        f[rows] += ld.q * np.array([l / 2, l / 2])
+                pieces, Me = self._uniform[ld.element]
+                fld = self.chain.elements[ld.element].fields(kind)[field_index(self.chain, ld)]
+                piece_load = (ld.q / fld.rho) * (Me @ self._translation(ld.element, fld))
+                for rows in pieces:
+                    f[rows] += piece_load
         return f
+
+    def _translation(self, element: int, fld) -> np.ndarray:
+        """Unit translation of member field ``fld`` at both nodes, in global DOFs ``[d_I, d_O]``."""
+        from .mstmm.members import rotation
+
+        e, kd = self.chain.elements[element], self.chain.kind_info
+        t = np.zeros(2 * kd.nc)
+        t[[fld.dofs[0], fld.dofs[len(fld.dofs) // 2]]] = 1.0
+        R = rotation(e.angle_in(self.chain.kind), self.chain.kind)[:kd.nc, :kd.nc]
+        return np.concatenate([R @ t[:kd.nc], R @ t[kd.nc:]])
 
     def static(self, loads) -> np.ndarray:
         """Static displacements ``u`` (reduced DOFs) solving ``K u = f``.
@@ -253,28 +285,60 @@ class FEModel:
 
 
 class _Assembler:
-    def __init__(self, names: tuple):
+    """Full DOFs (``nc`` displacement components per node) and the element parts on them."""
+
+    def __init__(self, names: tuple, planar: bool):
         self.labels = names
         self.d = len(names)
+        self.planar = planar
         self.names: list[str] = []
-        self.x: list[float] = []
+        self.x: list = []
         self.k: list = []        # (rows, matrix)
         self.m: list = []
         self.c: list = []
         self.ties: list = []     # (dependent row, {row: coef})  u_dep = sum coef u_row
         self.zeros: list = []
 
-    def node(self, label: str, x: float) -> np.ndarray:
+    def node(self, label: str, xy) -> np.ndarray:
         start = len(self.names)
         for nm in self.labels:
             self.names.append(f"{nm}@{label}")
-            self.x.append(x)
+            self.x.append(tuple(xy) if self.planar else xy[0])
         return np.arange(start, start + self.d)
+
+    def member(self, e, kind, n, p_in, xy_in, xy_out, label) -> tuple:
+        """Mesh a member with ``n`` elements; returns the output node and its pieces."""
+        l = e.L / n
+        for f in e.fields(kind):         # refused by name before any entry overflows
+            _law_matrices(f"{type(e).__name__} {f.law}", f.law, f.S, f.rho, l)
+        K, M = e.fem_matrices(l, kind)
+        xy_in, xy_out = np.asarray(xy_in, float), np.asarray(xy_out, float)
+        nodes = [p_in] + [self.node(f"{label}.n{j}", xy_in + (xy_out - xy_in) * (j / n))
+                          for j in range(1, n)]
+        return nodes, K, M, l
+
+    def point_element(self, e, kind, p_in, p_out) -> None:
+        """Ties (``e.tie``), springs and dampers (``e.springs``), mass (``e.mass_factors``)
+        and held components (``e.fixed_components``) of a point element or rigid body."""
+        T, released = e.tie(kind)
+        for i in range(self.d):
+            if i not in released:
+                self.ties.append((p_out[i], {p_in[j]: float(T[i][j]) for j in range(self.d) if T[i][j]}))
+        for comp, k, c, ground in e.springs(kind):
+            rows = p_in[[comp]] if ground else np.array([p_in[comp], p_out[comp]])
+            unit = np.array([[1.0]]) if ground else np.array([[1.0, -1.0], [-1.0, 1.0]])
+            if k:
+                self.k.append((rows, k * unit))
+            if c:
+                self.c.append((rows, c * unit))
+        mf = e.mass_factors(kind)
+        if mf is not None:
+            W, C = mf
+            self.m.append((p_in, C.T @ (W[:, None] * C)))
+        self.zeros.extend(p_in[list(e.fixed_components(kind))])
 
 
 def _mesh_counts(chain, elements_per_member):
-    from .mstmm.elements import Beam, Rod, Shaft
-
     n_el = len(chain.elements)
     if isinstance(elements_per_member, (int, np.integer)) and not isinstance(elements_per_member, bool):
         counts = [positive_int("elements_per_member", elements_per_member)] * n_el
@@ -287,17 +351,19 @@ def _mesh_counts(chain, elements_per_member):
         if len(counts) != n_el:
             raise ParameterError(f"elements_per_member must have {n_el} entries (one per element); "
                                  f"got {len(counts)}")
-    return [c if isinstance(e, (Beam, Rod, Shaft)) else 1 for c, e in zip(counts, chain.elements)]
+    return [c if e.is_member else 1 for c, e in zip(counts, chain.elements)]
 
 
 def from_chain(chain, *, elements_per_member=8) -> FEModel:
-    """Finite-element model of an MSTMM chain (beams, rods, shafts, masses, bodies, springs, supports).
+    """Finite-element model of an MSTMM chain (members, masses, bodies, springs, supports).
 
     Parameters
     ----------
     chain : vibkit.mstmm.Chain
+        Any kind; a planar chain gives frame elements (Hermite bending plus linear axial,
+        rotated to the member's angle) with the DOFs ``X, Y, Theta`` at every node.
     elements_per_member : int or sequence of int
-        Finite elements per Beam/Rod/Shaft (one value, or one per chain element).
+        Finite elements per member (Beam/Rod/Shaft; one value, or one per chain element).
 
     Returns
     -------
@@ -314,12 +380,17 @@ def from_chain(chain, *, elements_per_member=8) -> FEModel:
 
     Notes
     -----
-    DOFs that carry neither mass nor stiffness (the rotations of a transverse chain of
-    shear springs and point masses without rotary inertia) are left out: they do not move.
-    DOFs that carry stiffness but no mass (the rotation at a LumpedMass with ``J = 0`` behind
-    a RotationalSpring, a point between two springs) are condensed out statically, which is
-    exact for massless DOFs, so ``M`` is positive definite; their names are in
-    ``.condensed``.
+    Assembled from the element protocol (:class:`~vibkit.mstmm.base.Element`) alone: members
+    contribute :meth:`~vibkit.mstmm.members.Member.fem_matrices`; every other element ties
+    its output point to its input (``e.tie``: ``d_O = T d_I`` except the released components
+    of a spring), puts springs and dampers between points or to ground (``e.springs``), its
+    mass ``C^T diag(W) C`` on the input point (``e.mass_factors``) and holds components
+    (``e.fixed_components``).  DOFs that carry neither mass nor stiffness (the rotations of a
+    transverse chain of shear springs and point masses without rotary inertia) are left out:
+    they do not move.  DOFs that carry stiffness but no mass (the rotation at a LumpedMass with
+    ``J = 0`` behind a RotationalSpring, a point between two springs) are condensed out
+    statically, which is exact for massless DOFs, so ``M`` is positive definite; their names
+    are in ``.condensed``.
 
     Examples
     --------
@@ -329,80 +400,35 @@ def from_chain(chain, *, elements_per_member=8) -> FEModel:
     >>> mdl.dofs, mdl.K.tolist(), mdl.M.tolist()
     (('X@p1',), [[4.0]], [[1.0]])
     """
-    from .mstmm.chain import ZERO_COMPONENTS, Chain
-    from .mstmm.elements import (Beam, Disk, GroundSpring, LumpedMass, RigidBody, Rod,
-                                 RotationalSpring, Shaft, Spring, Support)
+    from .mstmm.chain import Chain
 
     if not isinstance(chain, Chain):
         raise ModelError(f"chain must be a vibkit.mstmm.Chain; got {type(chain).__name__}")
-    transverse = chain.kind == "transverse"
-    d = 2 if transverse else 1
+    kind, kd = chain.kind, chain.kind_info
     counts = _mesh_counts(chain, elements_per_member)
-    a = _Assembler(chain.state_names[:d])
-    xp = chain.point_positions()
-    pts = [a.node("p0", 0.0)]
+    a = _Assembler(kd.displacement_names, kd.planar)
+    xy = np.array(chain.point_positions(), float).reshape(chain.n_points, -1)
+    pts = [a.node("p0", xy[0])]
     uniform = []
     for i, e in enumerate(chain.elements):
         p_in = pts[-1]
-        members = []
-        if isinstance(e, (Beam, Rod, Shaft)):
-            n = counts[i]
-            l = e.L / n
-            nodes = [p_in] + [a.node(f"e{i}.n{j}", xp[i] + j * l) for j in range(1, n)]
-            nodes.append(a.node(f"p{i + 1}", xp[i + 1]))
-            if isinstance(e, Beam):
-                ke, me = beam_element(e.EI, e.rhoA, l)
-            else:
-                ke, me = rod_element(*(e._params()), l)
-            for j in range(n):
+        pieces = []
+        if e.is_member:
+            nodes, K, M, l = a.member(e, kind, counts[i], p_in, xy[i], xy[i + 1], f"e{i}")
+            nodes.append(a.node(f"p{i + 1}", xy[i + 1]))
+            for j in range(counts[i]):
                 rows = np.concatenate([nodes[j], nodes[j + 1]])
-                a.k.append((rows, ke))
-                a.m.append((rows, me))
-                members.append((rows, l, transverse))
+                a.k.append((rows, K))
+                a.m.append((rows, M))
+                pieces.append(rows)
             pts.append(nodes[-1])
+            uniform.append((tuple(pieces), M))
         else:
-            p_out = a.node(f"p{i + 1}", xp[i + 1])
-            pts.append(p_out)
-            Y_in, Y_out = p_in[0], p_out[0]
-            spring = None
-            if isinstance(e, Spring) or (isinstance(e, RotationalSpring) and not transverse):
-                # translational (or torsion) spring between the two displacement DOFs
-                spring = (np.array([Y_in, Y_out]), e.k, e.c)
-                if transverse:
-                    a.ties.append((p_out[1], {p_in[1]: 1.0}))
-            elif isinstance(e, RotationalSpring):
-                spring = (np.array([p_in[1], p_out[1]]), e.k, e.c)
-                a.ties.append((Y_out, {Y_in: 1.0}))
-            elif isinstance(e, RigidBody):
-                a.ties.append((Y_out, {Y_in: 1.0, p_in[1]: e.L}))
-                a.ties.append((p_out[1], {p_in[1]: 1.0}))
-                mb = e.m * np.array([[1.0, e.a], [e.a, e.a**2]]) + np.diag([0.0, e.J])
-                a.m.append((p_in, mb))
-            else:
-                for r_in, r_out in zip(p_in, p_out):
-                    a.ties.append((r_out, {r_in: 1.0}))
-                if isinstance(e, LumpedMass):
-                    a.m.append((p_in, np.diag([e.m, e.J])[:d, :d]))
-                elif isinstance(e, Disk):
-                    a.m.append((p_in, np.array([[e.J]])))
-                elif isinstance(e, GroundSpring):
-                    if e.k:
-                        a.k.append((p_in[:1], np.array([[e.k]])))
-                    if e.c:
-                        a.c.append((p_in[:1], np.array([[e.c]])))
-                elif isinstance(e, Support):
-                    a.zeros.append(Y_in)
-            if spring is not None:
-                rows, k, c = spring
-                a.k.append((rows, k * np.array([[1.0, -1.0], [-1.0, 1.0]])))
-                if c:
-                    a.c.append((rows, c * np.array([[1.0, -1.0], [-1.0, 1.0]])))
-        uniform.append(tuple(members))
-    # boundary conditions: zero components among the displacement DOFs
-    for end, p in ((chain.left, pts[0]), (chain.right, pts[-1])):
-        for comp in ZERO_COMPONENTS[chain.kind][end]:
-            if comp < d:
-                a.zeros.append(p[comp])
+            pts.append(a.node(f"p{i + 1}", xy[i + 1]))
+            a.point_element(e, kind, p_in, pts[-1])
+            uniform.append(((), None))
+    for end, p in ((chain.left, pts[0]), (chain.right, pts[-1])):   # boundary conditions
+        a.zeros.extend(p[list(kd.fixed(end))])
     n_all = len(a.names)
     Ts, masters = _constraints(n_all, a.ties, a.zeros)
     K, M, C = ((Ts.T @ assemble(parts, n_all) @ Ts).toarray() for parts in (a.k, a.m, a.c))
@@ -415,7 +441,7 @@ def from_chain(chain, *, elements_per_member=8) -> FEModel:
     K, M, C = (A[np.ix_(live, live)] for A in (K, M, C))
     K, M, C, T, names, condensed, static = condense_massless(K, M, C, T, names, a.k)
     return FEModel(readonly(K), readonly(M), readonly(C), tuple(names), readonly(T),
-                   readonly(np.array(pts)), readonly(np.array(a.x)), chain, tuple(uniform),
+                   readonly(np.array(pts)), readonly(np.array(a.x, float)), chain, tuple(uniform),
                    tuple(condensed), static)
 
 

@@ -5,20 +5,32 @@ response functions.  Amplitudes are numbers (complex for harmonic loads, the pha
 ``e^{i Omega t}``) or, for time-dependent analyses (:func:`~vibkit.mstmm.periodic_steady_state`,
 :func:`~vibkit.mstmm.transient_response`), callables ``f(t)`` returning a real number.
 
-Signs (see :mod:`vibkit.mstmm.elements`): a point force ``F`` acts along +y (+x, or is a
-torque about +x in a torsional chain) and makes the force component jump,
-``Q -> Q + F``; a point moment ``M`` is counter-clockwise and makes the bending moment jump,
-``M -> M - M_ext``.  A uniform load ``q`` [N/m] along +y (+x; torque per length for a shaft)
-enters the field equation ``Q' = rhoA omega^2 Y + q``, so the extended transfer matrix of the
-element gets the forcing column ``q * element.uniform_load_state(omega)``.
+A point load is a generalised force on the displacement components of its point: ``F``
+(+y transverse, +x longitudinal, a torque about +x torsional; in a planar chain the pair
+``F = (Fx, Fy)`` in global axes) and a counter-clockwise moment ``M`` (transverse and
+planar chains).  By the sign rule of :mod:`vibkit.mstmm.kinds` it makes the force
+conjugate to each displacement jump by ``sign *`` itself: ``Q -> Q + F`` (``Qx, Qy`` alike)
+and ``M -> M - M_ext``.
+
+A uniform load ``q`` [N/m] acts along one field of a member, in the member's own axes:
+``direction="transverse"`` (bending: local +v, which is +y for a member along x) or
+``"axial"`` (local +u: the axial force of a rod or planar beam, torque per length on a
+shaft); by default the transverse field of a beam and the only field of a rod or shaft.  It
+enters that field's equation (``Q' = rhoA omega^2 v + q``), so the extended transfer matrix
+of the member gets the forcing column
+``q * member.uniform_load_state(omega, kind=..., direction=...)`` (rotated to global axes).
 
 Examples
 --------
 >>> from vibkit import mstmm as tm
 >>> tm.PointLoad(at=2, F=1.0)
 PointLoad(at=2, F=1.0, M=0.0)
+>>> tm.PointLoad(at=1, F=(0.0, -5.0), M=2.0)           # planar: (Fx, Fy) in global axes
+PointLoad(at=1, F=(0.0, -5.0), M=2.0)
 >>> tm.UniformLoad(element=0, q=-9.81 * 7.8)
 UniformLoad(element=0, q=-76.518)
+>>> tm.UniformLoad(element=1, q=3.0, direction="axial")
+UniformLoad(element=1, q=3.0, direction='axial')
 """
 
 from __future__ import annotations
@@ -29,10 +41,14 @@ from numbers import Number
 import numpy as np
 
 from ..errors import ModelError, NotFiniteError, ParameterError, ShapeError
-from .elements import Beam, Rod, Shaft
+from .kinds import KIND
 
-__all__ = ["PointLoad", "UniformLoad", "element_forcing", "point_jumps", "check_loads",
-           "is_time_dependent", "evaluate_loads", "amplitude_samples", "real_amplitudes"]
+__all__ = ["PointLoad", "UniformLoad", "DIRECTIONS", "element_forcing", "point_jumps", "check_loads",
+           "point_components", "field_index", "is_time_dependent", "evaluate_loads",
+           "amplitude_samples", "real_amplitudes"]
+
+#: Field a uniform load acts along, in member axes: the law of :mod:`vibkit.mstmm.fields`.
+DIRECTIONS = {"transverse": "bending", "axial": "wave"}
 
 
 def _amplitude(name: str, value):
@@ -47,6 +63,21 @@ def _amplitude(name: str, value):
     return float(v.real) if v.imag == 0 and not isinstance(value, complex) else v
 
 
+def _force(value):
+    """A point force: one amplitude (1-D chains) or a pair ``(Fx, Fy)`` (planar chains)."""
+    if isinstance(value, (tuple, list)) or (isinstance(value, np.ndarray) and value.ndim):
+        if len(value) != 2:
+            raise ParameterError(f"PointLoad F must be a number (complex allowed), a callable of t, "
+                                 f"or a pair (Fx, Fy) for a planar chain; got {value!r} "
+                                 f"({len(value)} entries)")
+        return tuple(_amplitude(f"PointLoad F[{i}]", v) for i, v in enumerate(value))
+    try:
+        return _amplitude("PointLoad F", value)
+    except ParameterError:
+        raise ParameterError(f"PointLoad F must be a number (complex allowed), a callable of t, or a "
+                             f"pair (Fx, Fy) for a planar chain; got {value!r}") from None
+
+
 def _index(name: str, value) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
         raise ParameterError(f"{name} must be an integer >= 0; got {value!r}")
@@ -55,10 +86,12 @@ def _index(name: str, value) -> int:
 
 @dataclass(frozen=True)
 class PointLoad:
-    """A force ``F`` [N] (+y, +x, or torque [N m] in a torsional chain) and a moment ``M`` [N m]
-    (counter-clockwise; transverse chains only) at connection point ``at``.
+    """A force ``F`` [N] and a counter-clockwise moment ``M`` [N m] at connection point ``at``.
 
-    Point ``j`` is the input of element ``j``; 0 is the left end, ``len(elements)`` the right end.
+    ``F``: along +y (transverse), +x (longitudinal), a torque [N m] about +x (torsional), or
+    the pair ``(Fx, Fy)`` in global axes (planar chains).  ``M``: transverse and planar
+    chains only.  Each amplitude is a number or a callable of t.  Point ``j`` is the input
+    of element ``j``; 0 is the left end, ``len(elements)`` the right end.
     """
 
     at: int
@@ -67,21 +100,83 @@ class PointLoad:
 
     def __post_init__(self):
         object.__setattr__(self, "at", _index("PointLoad at", self.at))
-        object.__setattr__(self, "F", _amplitude("PointLoad F", self.F))
+        object.__setattr__(self, "F", _force(self.F))
         object.__setattr__(self, "M", _amplitude("PointLoad M", self.M))
 
+    def amplitudes(self) -> tuple:
+        """``((label, value), ...)``: every amplitude of the load, labelled as its argument."""
+        if isinstance(self.F, tuple):
+            return (("F[0]", self.F[0]), ("F[1]", self.F[1]), ("M", self.M))
+        return (("F", self.F), ("M", self.M))
 
-@dataclass(frozen=True)
+    def with_amplitudes(self, values) -> PointLoad:
+        """The same load with its amplitudes (in :meth:`amplitudes` order) replaced."""
+        values = tuple(values)
+        if isinstance(self.F, tuple):
+            return PointLoad(self.at, values[:2], values[2])
+        return PointLoad(self.at, values[0], values[1])
+
+
+@dataclass(frozen=True, repr=False)
 class UniformLoad:
-    """A uniform distributed load ``q`` [N/m] (+y; +x on a rod; torque per length on a shaft)
-    over the whole of element ``element`` (a Beam, Rod or Shaft)."""
+    """A uniform distributed load ``q`` [N/m] over the whole of member ``element`` (a Beam, Rod
+    or Shaft), in the member's own axes.
+
+    ``direction``: ``"transverse"`` (the bending field, local +v; +y for a member along x) or
+    ``"axial"`` (local +u: along a rod or planar beam, torque per length on a shaft); None
+    picks the transverse field of a beam and the only field of a rod or shaft.
+    """
 
     element: int
     q: complex
+    direction: str | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "element", _index("UniformLoad element", self.element))
         object.__setattr__(self, "q", _amplitude("UniformLoad q", self.q))
+        if self.direction is not None and self.direction not in DIRECTIONS:
+            raise ParameterError(f"UniformLoad direction must be one of {list(DIRECTIONS)} or None; "
+                                 f"got {self.direction!r}")
+
+    def __repr__(self) -> str:
+        extra = "" if self.direction is None else f", direction={self.direction!r}"
+        return f"UniformLoad(element={self.element!r}, q={self.q!r}{extra})"
+
+    def amplitudes(self) -> tuple:
+        return (("q", self.q),)
+
+    def with_amplitudes(self, values) -> UniformLoad:
+        (q,) = tuple(values)
+        return UniformLoad(self.element, q, self.direction)
+
+
+def field_index(chain, ld: UniformLoad) -> int:
+    """Index of the member field (:meth:`~vibkit.mstmm.members.Member.fields`) a uniform load
+    acts along; ModelError if the member has no such field."""
+    e = chain.elements[ld.element]
+    laws = [f.law for f in e.fields(chain.kind)]
+    if ld.direction is None:
+        return len(laws) - 1
+    law = DIRECTIONS[ld.direction]
+    if law not in laws:
+        have = [d for d, lw in DIRECTIONS.items() if lw in laws]
+        raise ModelError(f"UniformLoad direction={ld.direction!r}: a {type(e).__name__} in a "
+                         f"{chain.kind} chain carries no {ld.direction} field; expected one of {have}")
+    return laws.index(law)
+
+
+def point_components(kind: str, ld: PointLoad) -> tuple:
+    """The generalised forces of a point load on the displacement components of ``kind``:
+    ``((component, value, label), ...)`` (zero amplitudes left out)."""
+    k = KIND[kind]
+    if k.planar:
+        F = ld.F if isinstance(ld.F, tuple) else (0.0, 0.0)
+        parts = ((0, F[0], "F[0]"), (1, F[1], "F[1]"), (2, ld.M, "M"))
+    elif k.nc == 2:
+        parts = ((0, ld.F, "F"), (1, ld.M, "M"))
+    else:
+        parts = ((0, ld.F, "F"),)
+    return tuple(p for p in parts if callable(p[1]) or p[1] != 0)
 
 
 def check_loads(chain, loads) -> tuple:
@@ -91,7 +186,9 @@ def check_loads(chain, loads) -> tuple:
     ------
     ModelError
         A point outside ``0 .. len(elements)``, an element index out of range or not a
-        Beam/Rod/Shaft, a moment on a 2-state chain, or an object that is not a load.
+        member (Beam, Rod, Shaft), a direction the member does not carry, a moment on a
+        2-state chain, a scalar force in a planar chain or a pair in a 1-D one, or an object
+        that is not a load.
     """
     if loads is None:
         return ()
@@ -102,6 +199,7 @@ def check_loads(chain, loads) -> tuple:
     except TypeError:
         raise ModelError(f"loads must be a sequence of PointLoad/UniformLoad; got {loads!r}") from None
     n = len(chain.elements)
+    planar = KIND[chain.kind].planar
     for i, ld in enumerate(loads):
         if isinstance(ld, PointLoad):
             if ld.at > n:
@@ -110,14 +208,25 @@ def check_loads(chain, loads) -> tuple:
             if chain.state_size == 2 and (callable(ld.M) or ld.M != 0):
                 raise ModelError(f"loads[{i}]: a {chain.kind} chain carries no bending moment; "
                                  f"PointLoad M must be 0, got {ld.M!r}")
+            pair = isinstance(ld.F, tuple)
+            if planar and not pair and (callable(ld.F) or ld.F != 0):
+                raise ModelError(f"loads[{i}]: PointLoad F in a planar chain must be a pair (Fx, Fy) "
+                                 f"in global axes [N]; got the scalar {ld.F!r}")
+            if pair and not planar:
+                raise ModelError(f"loads[{i}]: PointLoad F={ld.F!r} is a pair (Fx, Fy), which only a "
+                                 f"planar chain takes; a {chain.kind} chain needs one number")
         elif isinstance(ld, UniformLoad):
             if ld.element >= n:
                 raise ModelError(f"loads[{i}]: UniformLoad element={ld.element} but the chain has "
                                  f"elements 0 .. {n - 1}")
             e = chain.elements[ld.element]
-            if not isinstance(e, (Beam, Rod, Shaft)):
+            if not e.is_member:
                 raise ModelError(f"loads[{i}]: UniformLoad needs a Beam, Rod or Shaft, but element "
                                  f"{ld.element} is a {type(e).__name__}")
+            try:
+                field_index(chain, ld)
+            except ModelError as exc:
+                raise ModelError(f"loads[{i}]: {exc}") from None
         else:
             raise ModelError(f"loads[{i}] must be a PointLoad or UniformLoad; got {type(ld).__name__}")
     return loads
@@ -170,7 +279,7 @@ def amplitude_samples(value, times, label: str) -> np.ndarray:
 def real_amplitudes(loads, where: str) -> None:
     """Refuse a complex number amplitude in ``loads`` (``where`` names the function)."""
     for i, ld in enumerate(loads):
-        for name, v in zip(("F", "M") if isinstance(ld, PointLoad) else ("q",), _values(ld)):
+        for name, v in ld.amplitudes():
             if not callable(v) and complex(v).imag != 0:
                 raise ParameterError(
                     f"{where} needs real load amplitudes; loads[{i}].{name} = {v!r} is complex "
@@ -183,7 +292,7 @@ def is_time_dependent(loads) -> bool:
 
 
 def _values(ld):
-    return (ld.F, ld.M) if isinstance(ld, PointLoad) else (ld.q,)
+    return tuple(v for _, v in ld.amplitudes())
 
 
 def _constant(loads, where: str):
@@ -194,32 +303,25 @@ def _constant(loads, where: str):
 
 def evaluate_loads(loads, t: float) -> tuple:
     """The loads with every callable amplitude replaced by its value at time ``t``."""
-    out = []
-    for ld in loads:
-        if isinstance(ld, PointLoad):
-            F = ld.F(t) if callable(ld.F) else ld.F
-            M = ld.M(t) if callable(ld.M) else ld.M
-            out.append(PointLoad(ld.at, F, M))
-        else:
-            out.append(UniformLoad(ld.element, ld.q(t) if callable(ld.q) else ld.q))
-    return tuple(out)
+    return tuple(ld.with_amplitudes(v(t) if callable(v) else v for v in _values(ld)) for ld in loads)
 
 
 def point_jumps(chain, loads) -> np.ndarray:
     """Jump of the state at every point caused by point loads, shape ``(n_points, s)``.
 
-    Transverse ``[0, 0, -M, F]``; 2-state ``[0, F]``.
+    The force conjugate to each displacement jumps by ``sign *`` the load on it
+    (:mod:`vibkit.mstmm.kinds`): transverse ``[0, 0, -M, F]``, 2-state ``[0, F]``, planar
+    ``[0, 0, 0, -M, Fx, Fy]``.
     """
     loads = check_loads(chain, loads)
     _constant(loads, "this function")
-    s = chain.state_size
+    k = KIND[chain.kind]
     vals = [v for ld in loads for v in _values(ld)]
-    J = np.zeros((chain.n_points, s), dtype=np.result_type(float, *vals) if vals else float)
+    J = np.zeros((chain.n_points, k.s), dtype=np.result_type(float, *vals) if vals else float)
     for ld in loads:
         if isinstance(ld, PointLoad):
-            J[ld.at, s - 1] += ld.F
-            if s == 4:
-                J[ld.at, 2] -= ld.M
+            for comp, v, _ in point_components(chain.kind, ld):
+                J[ld.at, k.conjugate[comp]] += k.sign[comp] * v
     return J
 
 
@@ -233,5 +335,6 @@ def element_forcing(chain, omega, loads) -> np.ndarray:
     f = np.zeros((len(chain.elements),) + w.shape + (s,), dtype=np.result_type(float, *qs) if qs else float)
     for ld in loads:
         if isinstance(ld, UniformLoad):
-            f[ld.element] += ld.q * chain.elements[ld.element].uniform_load_state(w)
+            e = chain.elements[ld.element]
+            f[ld.element] += ld.q * e.uniform_load_state(w, kind=chain.kind, direction=field_index(chain, ld))
     return f
