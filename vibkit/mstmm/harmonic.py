@@ -37,11 +37,9 @@ import numpy as np
 from .._checks import finite_array, positive_int, readonly, scalar, time_grid
 from ..errors import ModelError, ParameterError, ShapeError
 from .chain import Chain
-from .elements import Beam, Rod, Shaft
-from .loads import (PointLoad, UniformLoad, amplitude_samples, check_loads, is_time_dependent,
-                    point_jumps, real_amplitudes)
+from .loads import amplitude_samples, check_loads, is_time_dependent, point_jumps, real_amplitudes
 from .shooting import MAX_PHASE, RESONANCE_RCOND, RESONANCE_WINDOW, check_frequencies, check_resonance, \
-    check_restrained, entries, is_damped, member_ends, member_state, solve
+    check_restrained, entries, is_damped, member_ends, member_loads, member_state, solve
 
 __all__ = ["StateResponse", "Reaction", "static_response", "steady_state", "periodic_steady_state",
            "MAX_PHASE", "RESONANCE_WINDOW", "RESONANCE_RCOND"]
@@ -51,15 +49,49 @@ __all__ = ["StateResponse", "Reaction", "static_response", "steady_state", "peri
 class Reaction:
     """Reaction of a support on the structure at connection ``point``.
 
-    ``force`` [N] along +y (+x; torque [N m] about +x in a torsional chain) and ``moment``
-    [N m] counter-clockwise (transverse chains; 0 otherwise), exerted *on* the structure.
-    Scalars (complex for steady state) or arrays over time (periodic).
+    ``components`` maps each displacement the support holds (``chain.kind_info
+    .displacement_names``) to the generalised force it exerts *on* the structure along it: a
+    force [N] along +y / +x (a torque [N m] about +x in a torsional chain), a moment [N m]
+    counter-clockwise for ``Theta``.  ``force`` and ``moment`` are the same numbers: in 1-D
+    chains ``force`` is the translational (or torsional) reaction and ``moment`` the one on
+    ``Theta`` (transverse; 0 otherwise); in planar chains ``force`` is the array
+    ``[Rx, Ry]`` in global axes.  Scalars (complex for steady state) or arrays over time
+    (periodic) or frequency (sweep).
     """
 
     point: int
     where: str
     force: complex
     moment: complex
+    components: dict
+
+
+def _reaction(chain, point: int, where: str, held, values) -> tuple:
+    """``(point, where, {name: value})`` of the held components ``held`` (generalised forces)."""
+    names = chain.kind_info.displacement_names
+    return point, where, {names[c]: values[c] for c in held}
+
+
+def _reactions(chain: Chain, z: np.ndarray, jumps: np.ndarray) -> list:
+    """Reactions at the ends that hold something and at every Support, from the point states.
+
+    By the sign rule of :mod:`vibkit.mstmm.kinds` the force conjugate to a held displacement
+    ``c`` carries ``sign[c] *`` the generalised reaction on it: the state just right of the
+    left end (loads at point 0 removed), minus it just left of the right end (loads at the
+    last point added), and the jump across a Support not caused by the loads there.
+    """
+    kd, n = chain.kind_info, len(chain.elements)
+    sign, conj = np.array(kd.sign), np.array(kd.conjugate)
+    out = []
+    if kd.fixed(chain.left):
+        out.append(_reaction(chain, 0, "left", kd.fixed(chain.left), sign * (z[0] - jumps[0])[conj]))
+    for i in chain.supports:
+        jump = jumps[i + 1] if i + 1 < n else 0.0
+        out.append(_reaction(chain, i, f"Support (element {i})", chain.elements[i].fixed_components(chain.kind),
+                             sign * (z[i + 1] - z[i] - jump)[conj]))
+    if kd.fixed(chain.right):
+        out.append(_reaction(chain, n, "right", kd.fixed(chain.right), -sign * (z[n] + jumps[n])[conj]))
+    return out
 
 
 def _harmonic(chain: Chain, Omega: float, loads, ent, damped: bool) -> tuple[np.ndarray, list]:
@@ -71,18 +103,7 @@ def _harmonic(chain: Chain, Omega: float, loads, ent, damped: bool) -> tuple[np.
     rows, cols, vals, b = ent
     s, n = chain.state_size, len(chain.elements)
     z = solve(rows, cols, vals, b, Omega, damped=damped).reshape(n + 1, s)
-    jumps = point_jumps(chain, loads)
-    reactions = []
-    if chain.left != "free":
-        zw = z[0] - jumps[0]
-        reactions.append((0, "left", zw[s - 1], -zw[2] if s == 4 else 0.0))
-    for i in chain.supports:
-        jump = jumps[i + 1, s - 1] if i + 1 < n else 0.0
-        reactions.append((i, f"Support (element {i})", z[i + 1, s - 1] - z[i, s - 1] - jump, 0.0))
-    if chain.right != "free":
-        za = z[n] + jumps[n]
-        reactions.append((n, "right", -za[s - 1], za[2] if s == 4 else 0.0))
-    return z, reactions
+    return z, _reactions(chain, z, point_jumps(chain, loads))
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -93,8 +114,8 @@ class StateResponse:
     ----------
     chain : Chain
     kind : {"static", "steady_state", "sweep", "periodic"}
-    x : ndarray, shape (n_points,)
-        Axial position of each connection point [m].
+    x : ndarray, shape (n_points,) or (n_points, 2)
+        Position of each connection point [m]: axial (1-D kinds) or ``(x, y)`` (planar).
     states : ndarray
         ``(n_points, s)`` (static: real; steady state: complex amplitudes of ``e^{i Omega t}``)
         or ``(n_points, s, nt)`` (periodic: real, over ``t``) or ``(n_points, s, nW)``
@@ -102,7 +123,8 @@ class StateResponse:
         just right of point ``j`` (after its point loads), the last point the state just left
         of the right end.  Components in ``chain.state_names`` order, also available by name:
         ``r.Y``, ``r.Theta``, ``r.M``, ``r.Q`` (transverse), ``r.X``, ``r.Qx``, ``r.Theta_x``,
-        ``r.Mx``, each of shape ``(n_points,)`` or ``(n_points, nt)``.
+        ``r.Mx``; planar ``r.X``, ``r.Y``, ``r.Theta``, ``r.M``, ``r.Qx``, ``r.Qy`` (global
+        axes), each of shape ``(n_points,)`` or ``(n_points, nt)``.
     Omega : float or ndarray
         Load frequency [rad/s] (0 for statics; the fundamental 2 pi / period for periodic;
         the 1-D array of frequencies, shape ``(nW,)``, for a sweep).
@@ -121,9 +143,8 @@ class StateResponse:
     reactions: tuple
     _zin: np.ndarray        # (n_elements, s, H) state at each element's input, per harmonic
     _zout: np.ndarray       # (n_elements, s, H) state at each element's output
-    _q: np.ndarray          # (n_elements, H) uniform load per harmonic
+    _q: dict                # {element: (H, n_fields)} uniform load along each field, per harmonic
     _omegas: np.ndarray     # (H,)
-    _lam: np.ndarray        # (n_elements, H) beta L / kappa L per harmonic
     _E: np.ndarray | None   # (H, nt) time combination (periodic)
 
     def __getattr__(self, name):
@@ -142,12 +163,12 @@ class StateResponse:
         return np.real(z) if self.kind == "static" else z.astype(complex)
 
     def at(self, element: int, x) -> np.ndarray:
-        """State inside a Beam, Rod or Shaft at distance ``x`` [m] from its input.
+        """State inside a member (Beam, Rod, Shaft) at distance ``x`` [m] from its input.
 
         Returns an array of shape ``(s,) + x.shape`` (``+ (nt,)`` for periodic), components
-        in ``chain.state_names`` order, so ``Y, Theta, M, Q = r.at(2, x)`` (a sweep adds a
-        trailing frequency axis, ``+ (nW,)``).  Includes the
-        particular solution of a uniform load.
+        in ``chain.state_names`` order (global axes), so ``Y, Theta, M, Q = r.at(2, x)`` (a
+        sweep adds a trailing frequency axis, ``+ (nW,)``).  Includes the particular
+        solution of a uniform load.
 
         Raises
         ------
@@ -160,28 +181,32 @@ class StateResponse:
         if isinstance(element, bool) or not isinstance(element, (int, np.integer)) or not 0 <= element < len(els):
             raise ModelError(f"element must be an index in 0 .. {len(els) - 1}; got {element!r}")
         e = els[element]
-        if not isinstance(e, (Beam, Rod, Shaft)):
+        if not e.is_member:
             raise ModelError(f"element {element} is a {type(e).__name__}; states inside are only "
                              "defined for Beam, Rod and Shaft (use the point states)")
         xa = e._x(x)
-        zx = member_state(e, self._omegas, self._lam[element], self._zin[element].T,
-                          self._zout[element].T, self._q[element], xa)     # x.shape + (H, s)
+        nf = len(e.fields(self.chain.kind))
+        q = self._q.get(element, np.zeros((self._omegas.size, nf)))
+        zx = member_state(e, self.chain.kind, self._omegas, self._zin[element].T,
+                          self._zout[element].T, q, xa)                   # x.shape + (H, s)
         out = self._combine(np.moveaxis(zx, -2, -1))                  # x.shape + (s,) [+ (nt,)]
         return np.moveaxis(out, xa.ndim, 0)
 
     def along(self, n_per_element: int = 40) -> tuple[np.ndarray, np.ndarray]:
         """Sample the state along the whole chain for plotting a continuous line.
 
-        Returns ``(x, states)``: positions [m] and states of shape ``(s, nx)`` (``+ (nt,)``),
-        ``n_per_element`` samples inside every Beam/Rod/Shaft and the point states elsewhere.
+        Returns ``(x, states)``: positions [m] (``(nx,)``, or ``(nx, 2)`` in the plane) and
+        states of shape ``(s, nx)`` (``+ (nt,)``), ``n_per_element`` samples inside every
+        member and the point states elsewhere.
         """
         n_per_element = positive_int("n_per_element", n_per_element)
         xs, parts = [], []
         x0 = self.x
         for i, e in enumerate(self.chain.elements):
-            if isinstance(e, (Beam, Rod, Shaft)):
+            if e.is_member:
                 loc = np.linspace(0.0, e.L, n_per_element + 1)
-                xs.append(x0[i] + loc)
+                step = np.asarray(e.span(self.chain.kind), float) / e.L
+                xs.append(x0[i] + (loc[:, None] * step if x0.ndim == 2 else loc))
                 parts.append(self.at(i, loc))
             else:
                 xs.append(x0[i:i + 2])
@@ -219,25 +244,24 @@ def _check_chain(chain):
 def _build(chain, kind, omegas, per_harmonic_loads, E, t, Omega):
     """Solve each harmonic and assemble the StateResponse."""
     omegas = np.asarray(omegas, float)
-    lam = check_frequencies(chain, omegas, "the harmonic h Omega_0" if kind == "periodic" else "Omega")
     name = "the harmonic h Omega_0" if kind == "periodic" else "Omega"
+    check_frequencies(chain, omegas, name)
     if np.any(omegas == 0):
         check_restrained(chain)
     check_resonance(chain, omegas, name)
     damped = is_damped(chain)
-    n = len(chain.elements)
     zs, ins, outs, rs, qs = [], [], [], [], []
     pre = {}
     if kind == "sweep":             # same loads at every frequency: entries in blocks of 256
         for k0 in range(0, len(omegas), 256):
             sl = slice(k0, k0 + 256)
-            rows, cols, vals, b = entries(chain, omegas[sl], per_harmonic_loads[0], lam[:, sl])
+            rows, cols, vals, b = entries(chain, omegas[sl], per_harmonic_loads[0])
             for k in range(vals.shape[0]):
                 pre[k0 + k] = (rows, cols, vals[k], b[k])
     for i, (w, lds) in enumerate(zip(omegas, per_harmonic_loads)):
         ent = pre.pop(i, None)
         if ent is None:
-            rows, cols, vals, b = entries(chain, omegas[i:i + 1], lds, lam[:, i:i + 1])
+            rows, cols, vals, b = entries(chain, omegas[i:i + 1], lds)
             ent = (rows, cols, vals[0], b[0])
         z, r = _harmonic(chain, float(w), lds, ent, damped)
         zin, zout = member_ends(chain, z, lds)
@@ -245,26 +269,35 @@ def _build(chain, kind, omegas, per_harmonic_loads, E, t, Omega):
         ins.append(zin)
         outs.append(zout)
         rs.append(r)
-        q = np.zeros(n, dtype=complex)
-        for ld in lds:
-            if isinstance(ld, UniformLoad):
-                q[ld.element] += ld.q
-        qs.append(q)
+        qs.append(member_loads(chain, lds))
+    loaded = sorted({j for qh in qs for j in qh})          # {member: (H, n_fields)}
+    q = {j: np.stack([qh[j] if j in qh else np.zeros(len(chain.elements[j].fields(chain.kind)), complex)
+                      for qh in qs]) for j in loaded}
     zall = np.stack(zs, -1)                                            # (n_points, s, H)
     resp = StateResponse.__new__(StateResponse)
     fields = dict(chain=chain, kind=kind, x=readonly(chain.point_positions()), Omega=Omega,
                   t=None if t is None else readonly(t.copy()), _zin=np.stack(ins, -1),
-                  _zout=np.stack(outs, -1), _q=np.stack(qs, -1), _omegas=omegas, _lam=lam,
+                  _zout=np.stack(outs, -1), _q=q, _omegas=omegas,
                   _E=E, states=None, reactions=())
     for k, v in fields.items():
         object.__setattr__(resp, k, v)
     states = resp._combine(zall)
     reactions = []
+    names = chain.kind_info.displacement_names
     for idx in range(len(rs[0])):
-        point, where = rs[0][idx][:2]
-        F = resp._combine(np.array([r[idx][2] for r in rs], dtype=complex))
-        Mo = resp._combine(np.array([r[idx][3] for r in rs], dtype=complex))
-        reactions.append(Reaction(point, where, F if np.ndim(F) else F.item(), Mo if np.ndim(Mo) else Mo.item()))
+        point, where, _ = rs[0][idx]
+        comps = {}
+        for name in rs[0][idx][2]:
+            v = resp._combine(np.array([r[idx][2][name] for r in rs], dtype=complex))
+            comps[name] = v if np.ndim(v) else v.item()
+        zero = 0.0 * next(iter(comps.values()))
+        if chain.kind_info.planar:
+            force = np.array([comps.get("X", zero), comps.get("Y", zero)])
+            moment = comps.get("Theta", zero)
+        else:
+            force = comps.get(names[0], zero)
+            moment = comps.get(names[1], zero) if len(names) > 1 else zero
+        reactions.append(Reaction(point, where, force, moment, comps))
     object.__setattr__(resp, "states", readonly(np.ascontiguousarray(states)))
     object.__setattr__(resp, "reactions", tuple(reactions))
     return resp
@@ -314,10 +347,6 @@ def static_response(chain, *, loads=()) -> StateResponse:
                              "callable of t (use periodic_steady_state or transient_response)")
     real_amplitudes(loads, "static_response")
     return _build(chain, "static", np.array([0.0]), [loads], None, None, 0.0)
-
-
-def _values(ld):
-    return (ld.F, ld.M) if isinstance(ld, PointLoad) else (ld.q,)
 
 
 def _frequency_argument(Omega):
@@ -478,8 +507,7 @@ def periodic_steady_state(chain, t, *, loads, period, n_harmonics: int = 16,
     samples = []                      # per load, per amplitude: coefficients c_0 .. c_H
     for i, ld in enumerate(loads):
         coef = []
-        names = ("F", "M") if isinstance(ld, PointLoad) else ("q",)
-        for name, v in zip(names, _values(ld)):
+        for name, v in ld.amplitudes():
             if callable(v):
                 vals = amplitude_samples(v, ts, f"loads[{i}].{name}")
                 coef.append(np.fft.fft(vals)[:H + 1] / N)
@@ -490,13 +518,8 @@ def periodic_steady_state(chain, t, *, loads, period, n_harmonics: int = 16,
         samples.append(coef)
     per_h = []
     for h in range(H + 1):
-        lds = []
-        for ld, coef in zip(loads, samples):
-            if isinstance(ld, PointLoad):
-                lds.append(PointLoad(ld.at, complex(coef[0][h]), complex(coef[1][h])))
-            else:
-                lds.append(UniformLoad(ld.element, complex(coef[0][h])))
-        per_h.append(tuple(lds))
+        per_h.append(tuple(ld.with_amplitudes(complex(c[h]) for c in coef)
+                           for ld, coef in zip(loads, samples)))
     # harmonics without load content (|c_h| <= 1e-13 of the largest) are skipped: they add
     # nothing, and skipping them lets a load avoid a resonance it does not excite
     scale = max([float(np.max(np.abs(c))) for cs in samples for c in cs] + [0.0])

@@ -2,13 +2,17 @@ r"""The multiple-shooting equations of a loaded chain at real frequencies, and t
 
 The states at all connection points are unknowns, one block of ``s`` equations per element
 (:meth:`~vibkit.mstmm.Chain.point_entries`): ``z_{j+1} - U_j z_j = f_j + jump_{j+1}``.  A
-beam's block is written in one of two exact forms, chosen per frequency by its
-``lambda = beta L``:
+member's block (:func:`member_blocks`) is written field by field in the member's own axes
+(:meth:`~vibkit.mstmm.members.Member.fields`) and turned to global axes by the member's
+rotation, ``z_local = R^T z`` (entries at most 1, so nothing grows): a wave field (rod,
+shaft, the axial part of a planar beam) in the transfer form ``[-U, I]`` (entries
+``cos``, ``sin``: bounded at any frequency); a bending field in one of two exact forms,
+chosen per frequency by its ``lambda = beta L``:
 
 ``lambda <= WAVE_LAMBDA`` (transfer form)
     ``[-U, I]`` with the transfer matrix ``U`` (entries at most ``cosh 2``).
 ``lambda > WAVE_LAMBDA`` (wave form, exponentially scaled)
-    In the scaled state ``zh = [Y, Theta/b, M/(EI b^2), Q/(EI b^3)]`` the four waves
+    In the scaled state ``zh = [v, theta/b, M/(EI b^2), Q/(EI b^3)]`` the four waves
     ``e^{b x}, e^{-b x}, e^{+-i b x}`` are the eigenvectors ``[1, r, r^2, r^3]``,
     ``r = 1, -1, +-i``, and their amplitudes ``e = [1,1,1,1].zh``, ``d = [1,-1,1,-1].zh``,
     ``p = [1,0,-1,0].zh``, ``r = [0,-1,0,1].zh`` obey, over the beam (``E = e^{-lambda}``)::
@@ -18,7 +22,10 @@ beam's block is written in one of two exact forms, chosen per frequency by its
     Every coefficient is at most 1 whatever ``lambda``: the growing wave is referred to the
     beam's output, the decaying one to its input, so nothing of size ``e^lambda`` is formed.
     The cost per beam does not depend on ``lambda`` and no beam is cut into pieces.  A
-    uniform load adds the particular solution ``Y = -q / (rhoA Omega^2)``.
+    uniform load adds the particular solution ``v = -q / (rhoA Omega^2)``.
+
+A planar beam thus keeps both properties at once: its axial equations and its bending
+equations are each exact and bounded, and the rotation only combines their columns.
 
 The assembled band matrix is equilibrated (rows, then columns), factorised with partial
 pivoting (LAPACK ``gbtrf``) and refined iteratively, so every component is accurate to
@@ -42,9 +49,14 @@ Examples
 >>> import numpy as np
 >>> from vibkit import mstmm as tm
 >>> b = tm.Beam(EI=1.0, rhoA=1.0, L=1.0)
->>> R0, RL, _ = beam_blocks(b, np.array([1e6]))           # lambda = 1000: wave form
+>>> R0, RL, _ = member_blocks(b, "transverse", np.array([1e6]))     # lambda = 1000: wave form
 >>> print(float(np.abs(R0).max()), float(np.abs(RL).max()))
 1.0 1.0
+>>> p = tm.Beam(EI=1.0, rhoA=1.0, L=1.0, EA=1e3, angle=0.3)          # planar: rotated blocks
+>>> R0, RL, _ = member_blocks(p, "planar", np.array([1e6]))
+>>> bend = [1, 2, 3, 5]                  # bending rows: entries <= 1, rotated (<= sqrt 2)
+>>> bool(np.abs(R0[0, bend]).max() <= 2**0.5 and np.abs(RL[0, bend]).max() <= 2**0.5)
+True
 """
 
 from __future__ import annotations
@@ -52,12 +64,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError, SingularStiffnessError
-from .elements import Beam, Rod, Shaft, Support
-from .loads import UniformLoad, point_jumps
+from . import fields as fl
+from .kinds import KIND
+from .loads import PointLoad, UniformLoad, field_index, point_jumps
+from .members import piece_phase, rotation
 
 __all__ = ["WAVE_LAMBDA", "MAX_PHASE", "RESONANCE_WINDOW", "RESONANCE_RCOND", "REFINEMENT_STEPS", "phases",
            "check_frequencies", "check_restrained", "check_resonance", "is_damped",
-           "beam_blocks", "entries", "solve", "member_state"]
+           "member_blocks", "member_loads", "entries", "solve", "member_state"]
 
 #: Beams with lambda = beta L above this are written in the exponentially scaled wave form.
 WAVE_LAMBDA = 2.0
@@ -91,17 +105,14 @@ _W_INV = _W.T / np.array([4.0, 4.0, 2.0, 2.0])       # rows of _W are orthogonal
 
 
 def phases(chain, omegas: np.ndarray) -> np.ndarray:
-    """``beta L`` (beams) or ``kappa L`` (rods, shafts) of every element, ``(n_el, nW)``; 0 else.
-
-    Written without ``omega^2`` so that it cannot overflow.
-    """
-    out = np.zeros((len(chain.elements), omegas.size))
+    """Largest field parameter (``beta L`` of bending, ``kappa L`` of a wave field) of every
+    member, ``(n_el, nW)``; 0 for point elements (:func:`~vibkit.mstmm.members.piece_phase`,
+    written without ``omega^2`` so that it cannot overflow)."""
+    w = np.asarray(omegas, float)
+    out = np.zeros((len(chain.elements), w.size))
     for i, e in enumerate(chain.elements):
-        if isinstance(e, Beam):
-            out[i] = e.L * (e.rhoA ** 0.25 / e.EI ** 0.25) * np.sqrt(omegas)
-        elif isinstance(e, (Rod, Shaft)):
-            S, rho = e._params()
-            out[i] = e.L * (np.sqrt(rho) / np.sqrt(S)) * omegas
+        if e.is_member:
+            out[i] = piece_phase([e], np.array([e.L]), w, chain.kind)[..., 0]
     return out
 
 
@@ -122,75 +133,115 @@ def check_frequencies(chain, omegas: np.ndarray, name: str = "Omega") -> np.ndar
     return lam
 
 
-def beam_blocks(beam: Beam, omegas: np.ndarray, lam: np.ndarray | None = None):
-    """The beam's block ``R0 z_in + RL z_out = q * rq`` at every frequency.
-
-    Returns ``R0, RL`` of shape ``(nW, 4, 4)`` and ``rq`` of shape ``(nW, 4)`` (the right-hand
-    side of a unit uniform load): the transfer form ``[-U, I]`` for ``lambda <= WAVE_LAMBDA``,
-    the wave form (module docstring) above.
-    """
-    w = np.asarray(omegas, float)
-    if lam is None:
-        lam = beam.L * (beam.rhoA ** 0.25 / beam.EI ** 0.25) * np.sqrt(w)
+def _bending_blocks(f, ell: float, w: np.ndarray):
+    """Block ``R0 z_in + RL z_out = q rq`` of a bending field (module docstring), ``(nW, 4, 4)``
+    twice and ``(nW, 4)``: transfer form up to ``WAVE_LAMBDA``, wave form above."""
+    lam = fl.phase("bending", f.S, f.rho, ell, w)
     wave = lam > WAVE_LAMBDA
     ws = np.where(wave, 0.0, w)                       # the transfer form only where it is used
-    R0 = -beam.transfer(ws, "transverse")
+    R0 = -fl.transfer("bending", f.S, f.rho, ell, ws)
     RL = np.broadcast_to(np.eye(4), w.shape + (4, 4)).copy()
-    rq = beam.uniform_load_state(ws)
+    rq = fl.load_state("bending", f.S, f.rho, ell, ws)
     if np.any(wave):
         lw, ww = lam[wave], w[wave]
-        EI, b = beam.EI, lam[wave] / beam.L
+        b = lw / ell
         E, c, s = np.exp(-lw)[:, None], np.cos(lw)[:, None], np.sin(lw)[:, None]
         A0 = np.stack([np.broadcast_to(_ONE, (lw.size, 4)), E * _ALT, -c * _U + s * _V,
                        -s * _U - c * _V], 1)
         AL = np.stack([-E * _ONE, np.broadcast_to(-_ALT, (lw.size, 4)),
                        np.broadcast_to(_U, (lw.size, 4)), np.broadcast_to(_V, (lw.size, 4))], 1)
-        D = np.stack([np.ones_like(b), 1 / b, 1 / (EI * b**2), 1 / (EI * b**3)], -1)[:, None, :]
+        D = _bending_scale(f.S, b)[:, None, :]
         R0[wave], RL[wave] = A0 * D, AL * D
         zp = np.zeros((lw.size, 4))
-        zp[:, 0] = -1.0 / (beam.rhoA * ww**2)
+        zp[:, 0] = -1.0 / (f.rho * ww**2)
         rq[wave] = np.einsum("kij,kj->ki", R0[wave] + RL[wave], zp)
     return R0, RL, rq
 
 
-def entries(chain, omegas: np.ndarray, loads, lam: np.ndarray):
-    """:meth:`Chain.point_entries` at ``omegas`` (nW,) with every Beam block in the form of
-    :func:`beam_blocks`.  Returns ``(rows, cols, vals (nW, nnz), b (nW, N))``.
+def _bending_scale(S, b):
+    """``[1, 1/b, 1/(S b^2), 1/(S b^3)]``: the scaled bending state ``zh = D z``."""
+    return np.stack([np.ones_like(b), 1 / b, 1 / (S * b**2), 1 / (S * b**3)], -1)
+
+
+def member_blocks(member, kind: str, omegas: np.ndarray):
+    """The member's block ``R0 z_in + RL z_out = sum_f q_f rq[:, f]`` at every frequency.
+
+    Returns ``R0, RL`` of shape ``(nW, s, s)`` (acting on global states) and ``rq`` of shape
+    ``(nW, n_fields, s)`` (the right-hand sides of a unit uniform load along each field of
+    :meth:`~vibkit.mstmm.members.Member.fields`).  Each field's equations fill its own rows
+    (in member axes) and act on its state components of ``z_local = R^T z``.
+    """
+    k = KIND[kind]
+    w = np.asarray(omegas, float)
+    flds = member.fields(kind)
+    R0 = np.zeros(w.shape + (k.s, k.s))
+    RL = np.zeros(w.shape + (k.s, k.s))
+    rq = np.zeros(w.shape + (len(flds), k.s))
+    for i, f in enumerate(flds):
+        if f.law == "bending":
+            r0, rl, q = _bending_blocks(f, member.L, w)
+        else:
+            r0 = -fl.transfer(f.law, f.S, f.rho, member.L, w)
+            rl = np.broadcast_to(np.eye(2), w.shape + (2, 2))
+            q = fl.load_state(f.law, f.S, f.rho, member.L, w)
+        st = np.array(f.state)
+        R0[..., st[:, None], st] = r0
+        RL[..., st[:, None], st] = rl
+        rq[..., i, st] = q
+    angle = member.angle_in(kind)
+    if angle != 0.0:
+        Rt = rotation(angle, kind).T                  # z_local = R^T z
+        R0, RL = R0 @ Rt, RL @ Rt
+    return R0, RL, rq
+
+
+def member_loads(chain, loads) -> dict:
+    """Uniform-load amplitude along every field of every loaded member: ``{element: (n_fields,)}``."""
+    q = {}
+    for ld in loads:
+        if isinstance(ld, UniformLoad):
+            e = chain.elements[ld.element]
+            arr = q.setdefault(ld.element, np.zeros(len(e.fields(chain.kind)), dtype=complex))
+            arr[field_index(chain, ld)] += ld.q
+    return q
+
+
+def entries(chain, omegas: np.ndarray, loads):
+    """:meth:`Chain.point_entries` at ``omegas`` (nW,) with every member block in the form of
+    :func:`member_blocks`.  Returns ``(rows, cols, vals (nW, nnz), b (nW, N))``.
 
     Raises ParameterError if a term (such as ``m Omega^2``) overflows double precision.
     """
     w = np.asarray(omegas, float)
     els, kind, s = chain.elements, chain.kind, chain.state_size
-    n, half = len(els), s // 2
-    beams = [i for i, e in enumerate(els) if isinstance(e, Beam)]
-    on_beam = {i for i in beams}
-    plain = tuple(ld for ld in loads if not (isinstance(ld, UniformLoad) and ld.element in on_beam))
-    q = {i: 0.0 for i in beams}
-    for ld in loads:
-        if isinstance(ld, UniformLoad) and ld.element in on_beam:
-            q[ld.element] = q[ld.element] + ld.q
+    half = s // 2
+    members = [i for i, e in enumerate(els) if e.is_member]
+    plain = tuple(ld for ld in loads if isinstance(ld, PointLoad))    # uniform loads: on members
+    q = member_loads(chain, loads)
     with np.errstate(over="ignore", invalid="ignore"):
-        mats = [None if isinstance(e, Support) else
-                (np.zeros(w.shape + (s, s)) if isinstance(e, Beam) else e.transfer(w, kind))
+        mats = [None if e.fixed_components(kind) else
+                (np.zeros(w.shape + (s, s)) if e.is_member else e.transfer(w, kind))
                 for e in els]
         rows, cols, vals, b = chain.point_entries(w, plain, matrices=mats)
-        if beams:
+        if members:
             N = b.shape[-1]
-            in_beam = np.zeros(N, bool)
+            in_member = np.zeros(N, bool)
             extra_r, extra_c, extra_v = [], [], []
             a = np.arange(s)
-            dtype = np.result_type(vals, b, *q.values())
+            dtype = np.result_type(vals, b, *[v for v in q.values() if np.any(v.imag)] or [float])
             b = b.astype(dtype)
-            for i in beams:
+            for i in members:
                 r0, c0 = half + s * i, s * i
-                in_beam[r0:r0 + s] = True
-                R0, RL, rq = beam_blocks(els[i], w, lam[i])
+                in_member[r0:r0 + s] = True
+                R0, RL, rq = member_blocks(els[i], kind, w)
                 jump = b[:, r0:r0 + s].copy()          # jump_{i+1} (the loads at point i+1)
-                b[:, r0:r0 + s] = np.einsum("kij,kj->ki", RL, jump) + q[i] * rq
+                b[:, r0:r0 + s] = np.einsum("kij,kj->ki", RL, jump)
+                if i in q:
+                    b[:, r0:r0 + s] += np.einsum("f,kfi->ki", q[i] if dtype.kind == "c" else q[i].real, rq)
                 extra_r.append(np.repeat(r0 + a, 2 * s))
                 extra_c.append(np.tile(np.concatenate([c0 + a, c0 + s + a]), s))
                 extra_v.append(np.concatenate([R0, RL], -1).reshape(w.shape + (2 * s * s,)))
-            keep = ~in_beam[rows]
+            keep = ~in_member[rows]
             rows = np.concatenate([rows[keep]] + extra_r)
             cols = np.concatenate([cols[keep]] + extra_c)
             vals = np.concatenate([vals[..., keep]] + extra_v, -1).astype(dtype)
@@ -228,8 +279,8 @@ def check_restrained(chain) -> None:
 
 
 def is_damped(chain) -> bool:
-    """True if any spring of the chain has a damper (``c > 0``)."""
-    return any(getattr(e, "c", 0.0) > 0 for e in chain.elements)
+    """True if any spring of the chain has a damper (``c > 0``, :meth:`Element.springs`)."""
+    return any(c > 0 for e in chain.elements for _, _, c, _ in e.springs(chain.kind))
 
 
 def check_resonance(chain, omegas: np.ndarray, name: str = "Omega") -> None:
@@ -325,31 +376,47 @@ def member_ends(chain, z: np.ndarray, loads) -> tuple[np.ndarray, np.ndarray]:
     return z[:-1], zout
 
 
-def member_state(e, omegas: np.ndarray, lam: np.ndarray, zin: np.ndarray, zout: np.ndarray,
+def member_state(e, kind: str, omegas: np.ndarray, zin: np.ndarray, zout: np.ndarray,
                  q: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """State inside member ``e`` at ``x`` for every frequency: ``x.shape + (H, s)``.
+    """State (global axes) inside member ``e`` at ``x`` for every frequency: ``x.shape + (H, s)``.
 
-    ``zin``, ``zout``: ``(H, s)`` states at the member's input and output; ``q``: ``(H,)``
-    uniform load.  Rods, shafts, and beams up to ``beta x = WAVE_LAMBDA`` from the input,
-    propagate the input state (entries at most ``cosh 2``); farther into a beam in wave form
-    the two ends are combined (every factor at most 1).
+    ``zin``, ``zout``: ``(H, s)`` states at the member's input and output; ``q``:
+    ``(H, n_fields)`` uniform load along each field.  Field by field in member axes: a wave
+    field, and a bending field up to ``beta x = WAVE_LAMBDA`` from the input, propagate the
+    input state (entries at most ``cosh 2``); farther into a bending field in wave form the
+    two ends are combined (every factor at most 1).
     """
     w = np.asarray(omegas, float)
+    R = rotation(e.angle_in(kind), kind)
+    zin_l, zout_l = zin @ R, zout @ R                            # z_local = R^T z (rows)
+    flds = e.fields(kind)
+    parts = [(_field_state(f, e.L, w, zin_l[:, list(f.state)], zout_l[:, list(f.state)], q[:, i], x), f)
+             for i, f in enumerate(flds)]
+    dtype = np.result_type(*[p for p, _ in parts])
+    out = np.zeros(x.shape + (w.size, KIND[kind].s), dtype=dtype)
+    for p, f in parts:
+        out[..., list(f.state)] = p
+    return out @ R.T
+
+
+def _field_state(f, ell, w, zin, zout, q, x):
+    """One field's state at ``x``: ``x.shape + (H, n)`` (see :func:`member_state`)."""
     xs = x[..., None]                                            # x.shape + (1,)
-    if isinstance(e, Beam):
-        b = lam / e.L                                            # (H,)
+    if f.law == "bending":
+        lam = fl.phase("bending", f.S, f.rho, ell, w)            # (H,)
+        b = lam / ell
         far = (lam > WAVE_LAMBDA) & (b * xs > WAVE_LAMBDA)       # x.shape + (H,)
     else:
         far = np.zeros(np.broadcast_shapes(xs.shape, w.shape), bool)
     ws = np.where(far, 0.0, w)
-    U = e.transfer_at(ws, xs)                                    # x.shape + (H, s, s)
-    out = np.einsum("...hij,hj->...hi", U, zin) + q[:, None] * e.uniform_load_state(ws, xs)
+    U = fl.transfer(f.law, f.S, f.rho, xs, ws)                   # x.shape + (H, n, n)
+    out = np.einsum("...hij,hj->...hi", U, zin) + q[:, None] * fl.load_state(f.law, f.S, f.rho, xs, ws)
     if np.any(far):
         k = np.flatnonzero(np.any(far.reshape(-1, w.size), axis=0))   # harmonics in wave form
-        bk, EI = b[k], e.EI
-        D = np.stack([np.ones_like(bk), 1 / bk, 1 / (EI * bk**2), 1 / (EI * bk**3)], -1)  # (K, 4)
+        bk = b[k]
+        D = _bending_scale(f.S, bk)                              # (K, 4)
         zp = np.zeros((k.size, 4), dtype=np.result_type(q, float))
-        zp[:, 0] = -q[k] / (e.rhoA * w[k] ** 2)
+        zp[:, 0] = -q[k] / (f.rho * w[k] ** 2)
         a0 = (D * (zin[k] - zp)) @ _W.T                          # amplitudes at the input
         aL = (D * (zout[k] - zp)) @ _W.T                         # and at the output
         bx = np.minimum(bk * xs, lam[k])                         # x.shape + (K,)
