@@ -119,7 +119,7 @@ def test_wrong_vectors_break_orthogonality():
     m = tm.modes(tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0)]), n=3)
     from vibkit.mstmm.augmented import AugmentedEigenvector, orthogonality
 
-    mix = AugmentedEigenvector(m.chain, m[0].omega, m[0].stations + 0.1 * m[1].stations, m[0].system)
+    mix = AugmentedEigenvector(m.chain, m[0].omega, m[0].stations + 0.1 * m[1].stations, m[0].layout)
     assert orthogonality([mix, m[1]]).error > 1e-2
 
 

@@ -38,78 +38,89 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import ModelError, ParameterError
-from .elements import (
-    Beam,
-    Disk,
-    GroundSpring,
-    LumpedMass,
-    RigidBody,
-    Rod,
-    RotationalSpring,
-    Shaft,
-    Spring,
-)
-from .frequency_equation import _piece_transfer
+from .kinds import KIND
+from .members import to_local
+from .scaled_shooting import member_transfer, primary_components
 
-__all__ = ["N_GAUSS", "AugmentedEigenvector", "AugmentedOrthogonality", "orthogonality"]
+__all__ = ["N_GAUSS", "ENERGY_SLOT", "ModeLayout", "AugmentedEigenvector", "AugmentedOrthogonality",
+           "orthogonality"]
 
 #: Gauss-Legendre points per member piece.
 N_GAUSS = 16
 _GL = np.polynomial.legendre.leggauss(N_GAUSS)
+#: Position, in a field's state, of the stress resultant whose square over ``S`` is the
+#: strain energy density: the moment ``M`` (bending, ``M^2 / EI``), the force ``N`` (wave).
+ENERGY_SLOT = {"bending": 2, "wave": 1}
 
 
-class _Layout:
-    """Quadrature and discrete-coordinate layout of a shooting system (shared by vectors)."""
+class ModeLayout:
+    """Where the augmented products of a chain's modes are evaluated (shared by its vectors).
 
-    def __init__(self, sysm):
-        self.sysm = sysm
-        chain = sysm.chain
+    Built once per :class:`~vibkit.mstmm.ChainModes` from its shooting system
+    (:class:`~vibkit.mstmm.scaled_shooting.ScaledShooting`), from the element protocol only.
+
+    Attributes
+    ----------
+    system : ScaledShooting
+    pieces : list of ``(step, position in step, element, x0, length)``
+        Member pieces, :data:`N_GAUSS` Gauss points each: offsets ``gx`` and weights ``gw``
+        (``(P, N_GAUSS)``).
+    fields : arrays ``piece, slot, rho, S, energy``
+        One entry per field of every piece: its displacement's slot in the member-axes state,
+        ``rho`` and ``S``, and the slot of its energy resultant (:data:`ENERGY_SLOT`).
+    bodies, body_factors : lists
+        Point elements with mass: ``(element, M)`` on its input displacements, and the
+        factors ``(W, C)`` with ``M = C^T diag(W) C`` (from the element's own structure: no
+        eigen-decomposition of a matrix mixing kg and kg m^2).
+    springs : list of ``(element, component, k, to_ground)``
+        Every spring with ``k > 0`` (dampers store no energy).
+    """
+
+    def __init__(self, system):
+        self.system = system
+        chain = system.chain
+        self.kind = kind = chain.kind
+        self.nc = KIND[kind].nc
+        self.primary = primary_components(kind)
         els = chain.elements
+        self.pieces = system.member_pieces()
+        self.P = len(self.pieces)
+        self.members = [els[p[2]] for p in self.pieces]
         xg, wg = _GL
-        self.pieces = []                      # (k, q, element j, x0, ell)
-        for k, st in enumerate(sysm.steps):
-            for q, (j, x0, ell, _) in enumerate(st):
-                if ell:
-                    self.pieces.append((k, q, j, x0, ell))
-        P = len(self.pieces)
-        self.P = P
-        if P:
-            ell = np.array([p[4] for p in self.pieces])
-            self.gx = (0.5 * (xg[None, :] + 1.0)) * ell[:, None]      # offsets inside piece
-            self.gw = 0.5 * wg[None, :] * ell[:, None]
-            e0 = [els[p[2]] for p in self.pieces]
-            self.rho = np.array([e.rhoJ if isinstance(e, Shaft) else e.rhoA for e in e0])
-            self.stiff = np.array([e.EI if isinstance(e, Beam) else (e.EA if isinstance(e, Rod) else e.GJ)
-                                   for e in e0])
-            self.gel = [e for e in e0 for _ in range(N_GAUSS)]
-        # discrete bodies: (point index, 2x2 or 1x1 mass matrix on displacement comps), and
-        # its factors (W, C), M = C^T diag(W) C, from the body's own structure (a rigid body
-        # is its mass at the centre, Y + a Theta, plus J on the rotation): no eigen-decomposition
-        # of a matrix mixing kg and kg m^2, so the rows are exact in every unit system
-        self.bodies = []
-        self.body_factors = []
-        nc = 2 if chain.kind == "transverse" else 1
+        ell = np.array([p[4] for p in self.pieces])
+        self.gx = (0.5 * (xg[None, :] + 1.0)) * ell[:, None]      # offsets inside each piece
+        self.gw = 0.5 * wg[None, :] * ell[:, None]
+        ent = [(p, f.state[0], f.rho, f.S, f.state[ENERGY_SLOT[f.law]])
+               for p, m in enumerate(self.members) for f in m.fields(kind)]
+        cols = list(zip(*ent)) if ent else [(), (), (), (), ()]
+        self.fields = tuple(np.array(c, dtype=int if i in (0, 1, 4) else float) for i, c in enumerate(cols))
+        self.bodies, self.body_factors, self.springs = [], [], []
         for j, e in enumerate(els):
-            if isinstance(e, LumpedMass):
-                self.bodies.append((j, np.diag([e.m, e.J]) if nc == 2 else np.array([[e.m]])))
-                self.body_factors.append((np.array([e.m, e.J]), np.eye(2)) if nc == 2 else
-                                         (np.array([e.m]), np.eye(1)))
-            elif isinstance(e, Disk):
-                self.bodies.append((j, np.array([[e.J]])))
-                self.body_factors.append((np.array([e.J]), np.eye(1)))
-            elif isinstance(e, RigidBody):
-                m, J, a = e.m, e.J, e.a
-                self.bodies.append((j, np.array([[m, m * a], [m * a, m * a * a + J]])))
-                self.body_factors.append((np.array([m, J]), np.array([[1.0, a], [0.0, 1.0]])))
-        self.nc = nc
+            if e.is_member:
+                continue
+            mf = e.mass_factors(kind)
+            if mf is not None:
+                W, C = mf
+                self.bodies.append((j, C.T @ (W[:, None] * C)))
+                self.body_factors.append((W, C))
+            self.springs += [(j, comp, k, ground) for comp, k, _, ground in e.springs(kind) if k > 0]
+
+    def piece_transfer(self, w: float) -> np.ndarray:
+        """Transfer matrices over every whole piece at ``w``: ``(P, s, s)``."""
+        return member_transfer(self.members, [p[4] for p in self.pieces], self.kind, np.array(w))
+
+    def gauss_transfer(self, w: float) -> np.ndarray:
+        """Matrices from each piece's start to its Gauss points: ``(P, N_GAUSS, s, s)``."""
+        s = KIND[self.kind].s
+        U = member_transfer([m for m in self.members for _ in range(N_GAUSS)], self.gx.ravel(),
+                            self.kind, np.array(w))
+        return U.reshape(self.P, N_GAUSS, s, s)
 
 
-def _layout(sysm) -> _Layout:
-    lay = getattr(sysm, "_layout", None)
-    if lay is None:
-        lay = _Layout(sysm)
-        sysm._layout = lay
-    return lay
+def _layout(system) -> ModeLayout:
+    """A layout of ``system`` (compatibility for :mod:`vibkit.mstmm.transient`, which should
+    read :attr:`ChainModes.layout`)."""
+    return ModeLayout(system)
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -123,14 +134,17 @@ class AugmentedEigenvector:
         Natural frequency [rad/s].
     stations : ndarray, shape (n_stations, s)
         States at the multiple-shooting stations (internal; use :attr:`points`, :meth:`at`).
+    layout : ModeLayout
+        Stations, pieces and quadrature (shared by the modes of one chain).
 
     Notes
     -----
-    ``v.points`` are the states at the connection points (``[Y, Theta, M, Q]`` transverse),
-    ``v.at(j, x)`` the state inside member ``j`` at distance ``x`` from its input,
-    ``v.body(j)`` the body's coordinates (discrete bodies) or its displacement function
-    ``x -> Y(x)`` (members).  Inside a step the state is propagated over at most
-    ``lambda = GROUP_CAP = 5`` from the nearest station, so no exponential growth enters.
+    ``v.points`` are the states at the connection points (``[Y, Theta, M, Q]`` transverse,
+    ``[X, Y, Theta, M, Qx, Qy]`` planar, global axes), ``v.at(j, x)`` the state inside
+    member ``j`` at distance ``x`` from its input, ``v.body(j)`` the body's coordinates
+    (discrete bodies) or its displacement function (members).  Inside a step the state is
+    propagated over at most ``lambda = GROUP_CAP = 5`` from the nearest station, so no
+    exponential growth enters.
 
     Examples
     --------
@@ -145,36 +159,34 @@ class AugmentedEigenvector:
     chain: object
     omega: float
     stations: np.ndarray
-    system: object
+    layout: ModeLayout
+
+    @property
+    def system(self):
+        """The shooting system the stations belong to."""
+        return self.layout.system
 
     # -- propagation --------------------------------------------------------------------
     @cached_property
     def _piece_starts(self) -> dict:
-        sysm = self.system
+        sysm, lay = self.layout.system, self.layout
         w = np.array(float(self.omega))
-        els = self.chain.elements
-        starts = {}
-        lay = _layout(sysm)
         Ue = {}
         if lay.P:
-            U = _piece_transfer([els[p[2]] for p in lay.pieces], np.array([p[4] for p in lay.pieces]), w)
-            for i, p in enumerate(lay.pieces):
-                Ue[(p[0], p[1])] = U[i]
+            U = lay.piece_transfer(float(self.omega))
+            Ue = {(p[0], p[1]): U[i] for i, p in enumerate(lay.pieces)}
+        starts = {}
         for k, st in enumerate(sysm.steps):
             z = self.stations[k]
-            for q, (j, x0, ell, _) in enumerate(st):
+            for q, (j, _, ell, _) in enumerate(st):
                 starts[(k, q)] = z
-                e = els[j]
-                if ell:
-                    z = Ue[(k, q)] @ z
-                elif type(e).__name__ != "Support" and sysm.undamped[j] is not None:
-                    z = sysm.undamped[j].transfer(w, self.chain.kind) @ z
+                z = (Ue[(k, q)] if ell else sysm.point_transfer(j, w)) @ z
         return starts
 
     @cached_property
     def points(self) -> np.ndarray:
         """States at every connection point, shape ``(n_points, s)`` (point 0 = left end)."""
-        sysm = self.system
+        sysm = self.layout.system
         out = np.empty((self.chain.n_points, sysm.s))
         for j in range(self.chain.n_points - 1):
             out[j] = self._piece_starts[sysm.point_loc[j]]
@@ -183,75 +195,88 @@ class AugmentedEigenvector:
 
     @property
     def Y(self) -> np.ndarray:
-        """Displacement (Y, X or Theta_x) at every connection point."""
+        """First displacement component (Y, X or Theta_x; planar X) at every connection point."""
         return self.points[:, 0]
 
     def at(self, element: int, x) -> np.ndarray:
         """State inside member ``element`` at distance ``x`` [m] from its input.
 
         Returns shape ``(s,) + x.shape`` (components along axis 0, as
-        :meth:`vibkit.mstmm.StateResponse.at`), so ``Y, Theta, M, Q = v.at(j, x)``.
+        :meth:`vibkit.mstmm.StateResponse.at`), so ``Y, Theta, M, Q = v.at(j, x)``
+        (planar: ``X, Y, Theta, M, Qx, Qy`` in global axes).
 
         Raises
         ------
         ModelError
-            If ``element`` is not a Beam, Rod or Shaft of the chain.
+            If ``element`` is not a member (Beam, Rod, Shaft) of the chain.
         ParameterError
             If ``x`` lies outside ``[0, L]``.
         """
         e = _member(self.chain, element)
         x = e._x(x)
-        sysm = self.system
-        pcs = [(k, q, x0, ell) for k, st in enumerate(sysm.steps) for q, (j, x0, ell, _) in enumerate(st)
-               if j == element]
+        pcs = [(k, q, x0) for (k, q, j, x0, _) in self.layout.pieces if j == element]
         x0s = np.array([p[2] for p in pcs])
         idx = np.clip(np.searchsorted(x0s, x, side="right") - 1, 0, len(pcs) - 1)
-        out = np.empty(x.shape + (sysm.s,))
-        for i, (k, q, x0, ell) in enumerate(pcs):
+        out = np.empty(x.shape + (self.layout.system.s,))
+        for i, (k, q, x0) in enumerate(pcs):
             sel = idx == i
             if np.any(sel):
-                U = e.transfer_at(float(self.omega), x[sel] - x0)
+                U = e.transfer_at(float(self.omega), x[sel] - x0, self.chain.kind)
                 out[sel] = U @ self._piece_starts[(k, q)]
         return np.moveaxis(out, -1, 0)
 
     def body(self, element: int):
         """Coordinates of body ``element``.
 
-        Members (Beam, Rod, Shaft): a function ``x -> displacement`` (vectorised).  Lumped
-        masses, disks and rigid bodies: an array of the body's coordinates (``[Y, Theta]`` at
-        its input point transverse, ``[X]`` or ``[Theta_x]`` otherwise).
+        Members: a function of ``x`` (vectorised) giving the displacement ``Y(x)`` (``X``,
+        ``Theta_x``) in 1-D chains, and ``(X(x), Y(x))`` in global axes in planar chains
+        (array ``(2,) + x.shape``).  Point elements: the displacements at the input point
+        (``[Y, Theta]`` transverse, ``[X, Y, Theta]`` planar, ``[X]`` or ``[Theta_x]``
+        otherwise; a rigid body's coordinates at its input point I).
         """
         if isinstance(element, bool) or not isinstance(element, (int, np.integer)) or \
                 not 0 <= element < len(self.chain.elements):
             raise ParameterError(f"element must be an index in [0, {len(self.chain.elements)}); got {element!r}")
-        e = self.chain.elements[element]
-        if isinstance(e, (Beam, Rod, Shaft)):
-            return lambda x: self.at(element, x)[0]
-        nc = 2 if self.chain.kind == "transverse" else 1
-        return self.points[element, :nc].copy()
+        if self.chain.elements[element].is_member:
+            prim = list(self.layout.primary)
+            if len(prim) == 1:
+                return lambda x: self.at(element, x)[prim[0]]
+            return lambda x: self.at(element, x)[prim]
+        return self.points[element, :self.layout.nc].copy()
 
     # -- quadrature samples -------------------------------------------------------------
     @cached_property
-    def _samples(self):
-        """(displacement, force) at every Gauss point, shape (P, N_GAUSS) each."""
-        lay = _layout(self.system)
+    def gauss_states(self) -> np.ndarray:
+        """States (global axes) at every Gauss point of every piece, ``(P, N_GAUSS, s)``."""
+        lay = self.layout
         if not lay.P:
-            return np.zeros((0, N_GAUSS)), np.zeros((0, N_GAUSS))
-        w = np.array(float(self.omega))
-        U = _piece_transfer(lay.gel, lay.gx.ravel(), w).reshape(lay.P, N_GAUSS, self.system.s, self.system.s)
+            return np.zeros((0, N_GAUSS, lay.system.s))
+        U = lay.gauss_transfer(float(self.omega))
         Z0 = np.stack([self._piece_starts[(p[0], p[1])] for p in lay.pieces])   # (P, s)
-        Z = np.einsum("pgij,pj->pgi", U, Z0)
-        force = Z[..., 2] if self.system.s == 4 else Z[..., 1]
-        return Z[..., 0], force
+        return np.einsum("pgij,pj->pgi", U, Z0)
+
+    @cached_property
+    def local_gauss_states(self) -> np.ndarray:
+        """:attr:`gauss_states` in member axes (``[u, v, theta, M, N, Q]`` planar)."""
+        Z = self.gauss_states
+        if not self.layout.P:
+            return Z
+        return np.swapaxes(to_local(self.layout.members, np.swapaxes(Z, 0, 1), self.chain.kind), 0, 1)
+
+    @property
+    def _samples(self):
+        """(first displacement component at the Gauss points,) -- compatibility for
+        :mod:`vibkit.mstmm.transient` (1-D chains)."""
+        return (self.gauss_states[..., 0],)
 
     def scaled(self, c: float) -> AugmentedEigenvector:
         """The same mode multiplied by ``c``."""
-        return AugmentedEigenvector(self.chain, self.omega, self.stations * c, self.system)
+        return AugmentedEigenvector(self.chain, self.omega, self.stations * c, self.layout)
 
     def __repr__(self) -> str:
         with np.printoptions(precision=4, suppress=False, linewidth=100):
             return (f"AugmentedEigenvector(omega={self.omega:.10g} rad/s, "
-                    f"Y at points={self.Y})")
+                    f"{self.chain.state_names[0]} at points={self.Y})")
 
 
 def _member(chain, element):
@@ -259,7 +284,7 @@ def _member(chain, element):
             not 0 <= element < len(chain.elements):
         raise ParameterError(f"element must be an index in [0, {len(chain.elements)}); got {element!r}")
     e = chain.elements[element]
-    if not isinstance(e, (Beam, Rod, Shaft)):
+    if not e.is_member:
         raise ModelError(f"element {element} is a {type(e).__name__}, not a Beam, Rod or Shaft; "
                          "use .points (or .body(element)) for point elements and rigid bodies")
     return e
@@ -267,11 +292,14 @@ def _member(chain, element):
 
 # -- augmented operators --------------------------------------------------------------------
 def _mass_rows(v):
-    """Rows (weights, values) with <M u, v> = sum w * u_row * v_row."""
-    lay = _layout(v.system)
-    y, _ = v._samples
-    w = [(lay.gw * lay.rho[:, None]).ravel()] if lay.P else []
-    vals = [y.ravel()] if lay.P else []
+    """Rows (weights, values) with <M u, v> = sum w * u_row * v_row: every field's
+    displacement (member axes) with weight ``rho dx``, every body's ``C d`` with ``W``."""
+    lay = v.layout
+    w, vals = [], []
+    if lay.P:
+        p, slot, rho, _, _ = lay.fields
+        w.append((lay.gw[p] * rho[:, None]).ravel())
+        vals.append(v.local_gauss_states[p, :, slot].ravel())
     P = v.points
     for (j, Mb), (W, C) in zip(lay.bodies, lay.body_factors):
         w.append(W)
@@ -282,20 +310,19 @@ def _mass_rows(v):
 
 
 def _stiff_rows(v):
-    lay = _layout(v.system)
-    _, f = v._samples
-    w = [(lay.gw / lay.stiff[:, None]).ravel()] if lay.P else []
-    vals = [f.ravel()] if lay.P else []
+    """Rows with <K u, v> = sum w * u_row * v_row: every field's energy resultant (``M``,
+    ``N``) with weight ``dx / S``, every spring's stretch (connection: ``d_O - d_I`` of its
+    component; ground: ``d_I``) with ``k``."""
+    lay = v.layout
+    w, vals = [], []
+    if lay.P:
+        p, _, _, S, energy = lay.fields
+        w.append((lay.gw[p] / S[:, None]).ravel())
+        vals.append(v.local_gauss_states[p, :, energy].ravel())
     P = v.points
-    nc = lay.nc
-    for j, e in enumerate(v.chain.elements):
-        if isinstance(e, (Spring, RotationalSpring)):
-            comp = 1 if (isinstance(e, RotationalSpring) and nc == 2) else 0
-            w.append(np.array([e.k]))
-            vals.append(np.array([P[j + 1, comp] - P[j, comp]]))
-        elif isinstance(e, GroundSpring) and e.k > 0:
-            w.append(np.array([e.k]))
-            vals.append(np.array([P[j, 0]]))
+    for j, comp, k, ground in lay.springs:
+        w.append(np.array([k]))
+        vals.append(np.array([P[j, comp] if ground else P[j + 1, comp] - P[j, comp]]))
     if not w:
         return np.zeros(0), np.zeros(0)
     return np.concatenate(w), np.concatenate(vals)
@@ -319,7 +346,7 @@ def _m_orthonormal(vecs):
     out = []
     for jn in range(len(vecs)):
         Z = sum(C[i, jn] * vecs[i].stations for i in range(len(vecs)))
-        out.append(AugmentedEigenvector(vecs[0].chain, vecs[0].omega, Z, vecs[0].system))
+        out.append(AugmentedEigenvector(vecs[0].chain, vecs[0].omega, Z, vecs[0].layout))
     return out
 
 
@@ -385,17 +412,22 @@ def _refined(vecs, free, omega: float):
     out = []
     for jn in range(m):
         Zs = sum(C[i, jn] * basis[i].stations for i in range(len(basis)))
-        out.append(AugmentedEigenvector(vecs[0].chain, float(omega), Zs, vecs[0].system))
+        out.append(AugmentedEigenvector(vecs[0].chain, float(omega), Zs, vecs[0].layout))
     return out
 
 
 def _normalized(v, how: str):
-    """Unit modal mass (or max |displacement| = 1), largest displacement positive."""
-    lay = _layout(v.system)
-    y, _ = v._samples
-    disp = np.concatenate([v.points[:, 0], y.ravel()]) if lay.P else v.points[:, 0]
-    if lay.nc == 2 and not lay.P:
-        disp = np.concatenate([disp, v.points[:, 1]])
+    """Unit modal mass (or max |displacement| = 1), largest displacement positive.
+
+    The displacements compared are the translations (:func:`primary_components`) at the
+    points and inside the members; a chain without members compares every displacement
+    component at its points."""
+    lay = v.layout
+    prim = list(lay.primary)
+    if lay.P:
+        disp = np.concatenate([v.points[:, prim].T.ravel(), np.moveaxis(v.gauss_states[..., prim], -1, 0).ravel()])
+    else:
+        disp = v.points[:, :lay.nc].T.ravel()
     i = int(np.argmax(np.abs(disp) >= np.abs(disp).max() * (1 - 1e-9)))
     sign = -1.0 if disp[i] < 0 else 1.0
     if how == "mass":

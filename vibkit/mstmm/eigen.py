@@ -68,8 +68,8 @@ import numpy as np
 from .._checks import positive_int, readonly, scalar
 from ..errors import ModelError, ParameterError
 from .count import DynamicModel, _check_chain
-from .elements import Beam, Disk, GroundSpring, LumpedMass, RigidBody, Rod, RotationalSpring, Shaft, Spring
-from .frequency_equation import ShootingSystem
+from .augmented import ModeLayout
+from .scaled_shooting import ScaledShooting, primary_components
 from .roots import NOISE_RTOL, POLISH_RTOL, TIGHTEN_RTOL, illinois, tighten
 from .roots import _MAX_ROUNDS
 
@@ -110,6 +110,9 @@ class ChainModes:
         How the result was verified (count vs number found, sign changes).
     normalization : {"mass", "max"}
         ``"mass"``: unit modal mass <M V, V> = 1 (default); ``"max"``: largest |Y| = 1.
+    layout : ModeLayout
+        The shooting system (``layout.system``) and quadrature the vectors are evaluated on
+        (:class:`~vibkit.mstmm.augmented.ModeLayout`).
 
     Indexing ``m[k]`` gives the :class:`~vibkit.mstmm.AugmentedEigenvector` of mode ``k``.
 
@@ -131,12 +134,18 @@ class ChainModes:
     count_at_top: int
     verification: str
     normalization: str = "mass"
-    _system: object = field(default=None, repr=False)
+    layout: object = field(default=None, repr=False)
     _free: tuple = field(default=(), repr=False)
     _n_rigid: int = 0
 
     def __len__(self) -> int:
         return self.omega.size
+
+    @property
+    def _system(self):
+        """The shooting system (compatibility for :mod:`vibkit.mstmm.transient`; use
+        ``layout.system``)."""
+        return self.layout.system
 
     @property
     def f_hz(self) -> np.ndarray:
@@ -165,9 +174,10 @@ class ChainModes:
         """
         from .augmented import AugmentedEigenvector, _m_orthonormal, _normalized, _refined
 
-        sysm = self._system
+        lay = self.layout
+        sysm = lay.system
         n = self.omega.size
-        free = [AugmentedEigenvector(self.chain, 0.0, Z, sysm) for Z in self._free]
+        free = [AugmentedEigenvector(self.chain, 0.0, Z, lay) for Z in self._free]
         out = []
         if self._n_rigid:
             vecs = _m_orthonormal(free[len(free) - self._n_rigid:])
@@ -177,7 +187,7 @@ class ChainModes:
             m = int(self.multiplicity[k])
             w = float(self.omega[k])
             Z = sysm.null_states(w, m)
-            vecs = [AugmentedEigenvector(self.chain, w, Z[i], sysm) for i in range(m)]
+            vecs = [AugmentedEigenvector(self.chain, w, Z[i], lay) for i in range(m)]
             if m > 1 or free:
                 vecs = _refined(vecs, free, w)
             out += [_normalized(v, self.normalization) for v in vecs[:n - k]]
@@ -207,7 +217,7 @@ class ChainModes:
 
         option("normalize", how, ("mass", "max"))
         return ChainModes(self.chain, self.omega, self.rigid, self.multiplicity, self.omega_top,
-                          self.count_at_top, self.verification, how, self._system, self._free,
+                          self.count_at_top, self.verification, how, self.layout, self._free,
                           self._n_rigid)
 
     def __repr__(self) -> str:
@@ -223,7 +233,7 @@ class ChainModes:
 
 
 def _has_members(chain) -> bool:
-    return any(isinstance(e, (Beam, Rod, Shaft)) for e in chain.elements)
+    return any(e.is_member for e in chain.elements)
 
 
 def mass_rank(model) -> int:
@@ -231,26 +241,31 @@ def mass_rank(model) -> int:
     return model.mass_rank()
 
 
+#: Power of the length in a field's frequency scale: ``sqrt(S / rho) / L^n``.
+_LENGTH_POWER = {"bending": 2.0, "wave": 1.0}
+
+
 def _log_scale(chain) -> float:
     """ln of a typical natural frequency [rad/s] of the chain's parts, from its parameters.
 
-    Members: ``sqrt(EI / rhoA) / L^2`` (beams), ``sqrt(EA / rhoA) / L`` (rods, shafts); point
-    elements: ``sqrt(k / m)`` of the median stiffness and inertia.  Only the start of the
-    search (in logarithms, so nothing overflows): any unit system gives the same search.
+    Members: ``sqrt(S / rho) / L^2`` per bending field (``EI``, ``rhoA``), ``sqrt(S / rho) / L``
+    per wave field (``EA`` or ``GJ``); point elements: ``sqrt(k / m)`` of the median spring
+    stiffness and inertia acting on the translations (:func:`primary_components`).  Only
+    the start of the search (in logarithms, so nothing overflows): any unit system gives
+    the same search.
     """
+    kind = chain.kind
+    prim = primary_components(kind)
     logs, ks, ms = [], [], []
     for e in chain.elements:
-        if isinstance(e, Beam):
-            logs.append(0.5 * (log(e.EI) - log(e.rhoA)) - 2.0 * log(e.L))
-        elif isinstance(e, (Rod, Shaft)):
-            S, rho = (e.EA, e.rhoA) if isinstance(e, Rod) else (e.GJ, e.rhoJ)
-            logs.append(0.5 * (log(S) - log(rho)) - log(e.L))
-        elif isinstance(e, (Spring, RotationalSpring)) or (isinstance(e, GroundSpring) and e.k > 0):
-            ks.append(log(e.k))
-        elif isinstance(e, (LumpedMass, RigidBody)):
-            ms.append(log(e.m))
-        elif isinstance(e, Disk):
-            ms.append(log(e.J))
+        if e.is_member:
+            logs += [0.5 * (log(f.S) - log(f.rho)) - _LENGTH_POWER[f.law] * log(e.length)
+                     for f in e.fields(kind)]
+            continue
+        ks += [log(k) for comp, k, _, _ in e.springs(kind) if k > 0]
+        mf = e.mass_factors(kind)
+        if mf is not None:
+            ms += [log(w) for w, row in zip(*mf) if w > 0 and any(row[c] for c in prim)]
     if ks and ms:
         logs.append(0.5 * (float(np.median(ks)) - float(np.median(ms))))
     return float(np.mean(logs)) if logs else 0.0
@@ -411,7 +426,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
                 f"MAX_MODES={MAX_MODES} per call (the work grows as n^2); lower omega_max or "
                 "pass n")
     fine = DynamicModel(chain, omega_top)
-    sysm = ShootingSystem(chain, omega_top, coarse.redundant_supports)
+    sysm = ScaledShooting(chain, omega_top, coarse.redundant_supports)
     c_top = int(fine.count(np.array(omega_top)))
     target = c_top if n is None else min(n, c_top)
     target = max(target, 0)
@@ -433,7 +448,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
     if not ok:                                   # pragma: no cover - would be a bug
         raise ModelError(f"internal inconsistency in the mode count ({verification})")
     return ChainModes(chain, readonly(omega), readonly(rigid), readonly(multiplicity),
-                      float(omega_top), c_top, verification, "mass", sysm,
+                      float(omega_top), c_top, verification, "mass", ModeLayout(sysm),
                       _free_states(chain, sysm, coarse.motions), r)
 
 

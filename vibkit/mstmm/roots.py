@@ -1,7 +1,7 @@
 """Polishing isolated natural frequencies of an MSTMM chain (internal to :func:`~vibkit.mstmm.modes`).
 
 * :func:`illinois` -- the Illinois (modified regula falsi) method on the scaled
-  multiple-shooting determinant (:class:`~vibkit.mstmm.frequency_equation.ShootingSystem`),
+  multiple-shooting determinant (:class:`~vibkit.mstmm.scaled_shooting.ScaledShooting`),
   vectorised over brackets, each accepted only where the determinant changes sign across
   ``omega (1 -+ VERIFY_RTOL)``;
 * :func:`tighten` -- bisection on the exact Wittrick-Williams count.

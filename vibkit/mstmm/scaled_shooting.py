@@ -1,0 +1,482 @@
+r"""The wavelength-scaled multiple-shooting matrix of a free chain: determinant, null vectors.
+
+The unknowns are the states at *stations*: the connection points plus cuts inside long
+members.  Consecutive member pieces are grouped into steps whose summed frequency parameter
+(``beta l``, ``kappa l``) is at most :data:`GROUP_CAP` at a design frequency; every point
+element is a step of its own, so a soft spring or a heavy mass never sits inside a
+propagation.  The rows are the left boundary, ``z_{k+1} - U_k z_k = 0`` per step (a support
+replaces the rows of the forces conjugate to its held components by ``d_k[c] = 0``) and the
+right boundary.  Every algorithm reads the elements through their protocol
+(:mod:`vibkit.mstmm.base`): pieces from ``is_member`` and ``phase``, step matrices from
+:func:`~vibkit.mstmm.members.piece_transfer` and ``transfer``, held components from
+``fixed_components``.
+
+State scaling (``z_scaled = sigma z`` per station) makes every block O(1) and the scaled
+determinant a smooth function of ``omega``:
+
+* a station near a member takes the scales of the nearest member's fields
+  (:func:`vibkit.mstmm.fields.scale`: ``[1, 1/beta, 1/(EI beta^2), 1/(EI beta^3)]`` for
+  bending, ``[1, 1/(EA kappa)]`` for the wave law) at the state slots of each field;
+  components that a member rotation mixes (planar ``X, Y`` and ``Qx, Qy``) share one scale,
+  the root mean square of their fields' scales (isotropic, so the scaling does not depend on
+  the member's angle, and analytic in ``omega``): ``X, Y`` get 1, ``Qx, Qy`` get
+  ``sqrt((1/(EA kappa)^2 + 1/(EI beta^3)^2) / 2)``;
+* a chain without members uses reference values from its point elements
+  (:func:`_point_references`).
+
+Rows are equilibrated (each divided by its largest entry) before the banded LU with partial
+pivoting; the factors are returned so the unequilibrated determinant can be recovered.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from . import fields as fl
+from .base import frequencies
+from .kinds import KIND
+from .members import piece_transfer, rotation
+
+__all__ = ["GROUP_CAP", "ScaledShooting", "banded_slogdet", "member_transfer", "primary_components"]
+
+#: Largest summed frequency parameter (beta l, kappa l) of one multiple-shooting step.
+GROUP_CAP = 5.0
+
+
+def primary_components(kind: str) -> tuple:
+    """Displacement components conjugate to a force (sign +1 in :mod:`vibkit.mstmm.kinds`):
+    the translations ``Y`` / ``X, Y`` (transverse / planar), the only displacement of the
+    1-D kinds.  The others (``Theta`` of bending kinds) are rotations, conjugate to ``M``."""
+    k = KIND[kind]
+    return tuple(i for i in range(k.nc) if k.sign[i] > 0)
+
+
+def member_transfer(members, x, kind, w):
+    """Transfer matrices of member pieces over lengths ``x`` at frequencies ``w``, in global
+    axes: ``w.shape + (P, s, s)``; pieces of different field layouts are batched separately."""
+    x = np.asarray(x, float)
+    w = np.asarray(w, float)
+    s = KIND[kind].s
+    out = np.empty(w.shape + (x.size, s, s))
+    groups = {}
+    for p, m in enumerate(members):
+        groups.setdefault(tuple(f.law for f in m.fields(kind)), []).append(p)
+    for idx in groups.values():
+        out[..., idx, :, :] = piece_transfer([members[p] for p in idx], x[idx], kind, w=w)
+    return out
+
+
+def banded_slogdet(Ab: np.ndarray, l: int, u: int):
+    """``(sign, log|det|)`` of banded matrices by LU with partial pivoting, vectorised.
+
+    ``Ab[..., r, k] = A[r, r - l + k]`` (``k = 0 .. l + u``), stacked over the leading axis.
+    """
+    nw, N, _ = Ab.shape
+    w = l + u + 1
+    pad = np.zeros((nw, N + l + 1, w + l))          # rows padded with identity, fill columns
+    pad[:, :N, :w] = Ab
+    pad[:, N:, l] = 1.0
+    # window rows i .. i+l, columns i .. i+l+u (+ fill up to l+u)
+    W = np.zeros((nw, l + 1, l + u + 1))
+    for r in range(l + 1):
+        W[:, r, :u + r + 1] = pad[:, r, l - r:l + u + 1]
+    sgn = np.ones(nw)
+    logd = np.zeros(nw)
+    prod = np.ones(nw)
+    zero = np.zeros(nw, bool)
+    ar = np.arange(nw)
+    for i in range(N):
+        col = W[:, :, 0]
+        piv = np.argmax(np.abs(col), axis=1)
+        if piv.any():
+            top = W[ar, piv]
+            W[ar, piv] = W[:, 0]
+            W[:, 0] = top
+            sgn[piv != 0] *= -1.0
+        p = W[:, 0, 0]
+        z = p == 0
+        if z.any():
+            zero |= z
+            p = np.where(z, 1.0, p)
+        prod *= p
+        if i % 64 == 63:                       # keep the running product in range
+            logd += np.log(np.abs(prod))
+            sgn *= np.sign(prod)
+            prod[:] = 1.0
+        f = W[:, 1:, 0] / p[:, None]
+        W[:, :l, :l + u] = W[:, 1:, 1:] - f[:, :, None] * W[:, 0:1, 1:]
+        W[:, :l, l + u] = 0.0
+        W[:, l, :] = pad[:, i + l + 1, :l + u + 1]
+    logd += np.log(np.abs(prod))
+    sgn *= np.sign(prod)
+    sgn[zero] = 0.0
+    logd[zero] = -np.inf
+    return sgn, logd
+
+
+class ScaledShooting:
+    """The scaled multiple-shooting matrix of a chain at frequencies near ``omega_design``.
+
+    Parameters
+    ----------
+    chain : Chain
+    omega_design : float
+        Members are cut so that every step has summed ``lambda <= GROUP_CAP`` here [rad/s].
+    passive_supports : iterable
+        Supports whose held components are already fixed (by a boundary or another support):
+        element indices (all components) or ``(element, component)`` pairs.  They add no row
+        (theirs would repeat one), their forces pass unchanged.
+
+    Attributes
+    ----------
+    steps : list of lists of ``(element, x0, length, lambda)``
+        The pieces of every step (point elements: one piece of length 0).
+    n_st, N : int
+        Number of stations and of unknowns (``n_st * s``).
+    point_loc : dict
+        Connection point ``j`` -> ``(step, number of pieces of that step before it)``.
+    undamped : tuple
+        Each element without its dampers (natural frequencies are those of the undamped
+        chain); None for a pure damper, which then does nothing.
+    """
+
+    def __init__(self, chain, omega_design: float = 0.0, passive_supports=()):
+        self.chain = chain
+        self.kind = chain.kind
+        kd = KIND[self.kind]
+        self.s, self.h = kd.s, kd.nc
+        self.passive = self._passive_components(passive_supports)
+        self.undamped = tuple(_undamped(e, self.kind) for e in chain.elements)
+        self.steps = self._group(self._pieces(float(omega_design)))
+        self.n_st = len(self.steps) + 1
+        self.N = self.s * self.n_st
+        self.point_loc = self._point_locations()
+        self.ref = self._station_members()
+        self._groups = _isotropic_groups(self.kind)
+        self._point_ref = _point_references(chain)
+        # wavelength scaling floor: 1 / (total member length), i.e. the static wavelength
+        self._ltot = float(sum(e.length for e in chain.elements if e.is_member)) or 1.0
+
+    # -- phases of the construction ----------------------------------------------------
+    def _passive_components(self, passive):
+        out = set()
+        for p in passive:
+            if isinstance(p, tuple):
+                out.add(p)
+            else:
+                out.update((p, c) for c in self.chain.elements[p].fixed_components(self.kind))
+        return frozenset(out)
+
+    def _pieces(self, wd):
+        """(element, x0, length, lambda at design) of every piece, members cut at GROUP_CAP."""
+        pieces = []
+        for j, e in enumerate(self.chain.elements):
+            if e.is_member:
+                lam = float(e.phase(wd, self.kind))
+                n = max(1, int(np.ceil(lam / GROUP_CAP)))
+                pieces += [(j, p * e.length / n, e.length / n, lam / n) for p in range(n)]
+            else:
+                pieces.append((j, 0.0, 0.0, 0.0))
+        return pieces
+
+    @staticmethod
+    def _group(pieces):
+        """Member pieces grouped up to GROUP_CAP; every point element is its own step."""
+        steps, cur, acc = [], [], 0.0
+        for pc in pieces:
+            member = pc[2] > 0
+            if cur and (not member or not cur[-1][2] or acc + pc[3] > GROUP_CAP):
+                steps.append(cur)
+                cur, acc = [], 0.0
+            cur.append(pc)
+            acc += pc[3]
+        steps.append(cur)
+        return steps
+
+    def _point_locations(self):
+        loc = {}
+        for k, st in enumerate(self.steps):
+            for q, (j, x0, _, _) in enumerate(st):
+                if x0 == 0.0 and j not in loc:
+                    loc[j] = (k, q)
+        loc[len(self.chain.elements)] = (len(self.steps), 0)
+        return loc
+
+    def _station_members(self):
+        """The member whose fields scale each station (the nearest by element index), or None."""
+        els = self.chain.elements
+        cont = [i for i, e in enumerate(els) if e.is_member]
+        out = []
+        for k in range(self.n_st):
+            j = self.steps[min(k, len(self.steps) - 1)][0][0]
+            out.append(els[min(cont, key=lambda c: abs(c - j))] if cont else None)
+        return out
+
+    # -- scaling ------------------------------------------------------------------------
+    def scales(self, w):
+        """State scales sigma per station, shape ``w.shape + (n_st, s)`` (z_scaled = sigma z)."""
+        w = np.asarray(w, float)
+        out = np.empty(w.shape + (self.n_st, self.s))
+        cache = {}
+        for k, e in enumerate(self.ref):
+            if id(e) not in cache:
+                cache[id(e)] = self._point_scales(w) if e is None else self._member_scales(e, w)
+            out[..., k, :] = cache[id(e)]
+        return out
+
+    def _member_scales(self, e, w):
+        sig = np.ones(w.shape + (self.s,))
+        for f in e.fields(self.kind):
+            sig[..., list(f.state)] = fl.scale(f.law, f.S, f.rho, w, self._ltot)
+        for g in self._groups:                     # components a rotation mixes: one scale
+            sig[..., list(g)] = np.sqrt(np.mean(sig[..., list(g)] ** 2, axis=-1))[..., None]
+        return sig
+
+    def _point_scales(self, w):
+        """Translations 1, rotations L; their forces 1/k_r and 1/(k_r L), k_r = k + omega^2 m."""
+        k_ref, m_ref, L = self._point_ref
+        kr = k_ref + w**2 * m_ref                  # smooth in omega
+        kd = KIND[self.kind]
+        prim = primary_components(self.kind)
+        sig = np.empty(w.shape + (self.s,))
+        for c in range(kd.nc):
+            length = 1.0 if c in prim else L
+            sig[..., c] = length
+            sig[..., kd.conjugate[c]] = 1.0 / (kr * length)
+        return sig
+
+    # -- step matrices ------------------------------------------------------------------
+    def member_pieces(self):
+        """``(step, position in step, element, x0, length)`` of every member piece."""
+        return [(k, q, j, x0, ell) for k, st in enumerate(self.steps)
+                for q, (j, x0, ell, _) in enumerate(st) if ell]
+
+    def point_transfer(self, j, w):
+        """Undamped transfer matrix of point element ``j`` (identity for a support or a pure
+        damper: a support's rows are written by :meth:`band`)."""
+        e = self.undamped[j]
+        if e is None or e.fixed_components(self.kind):
+            return np.broadcast_to(np.eye(self.s), np.shape(w) + (self.s, self.s))
+        return e.transfer(w, self.kind)
+
+    def step_matrices(self, w):
+        """Unscaled transfer matrix of every step, a list of ``w.shape + (s, s)`` arrays.
+
+        The matrices of all member pieces are computed in one vectorised call per layout.
+        """
+        w = np.asarray(w, float)
+        els = self.chain.elements
+        cont = self.member_pieces()
+        piece_U = {}
+        if cont:
+            Ue = member_transfer([els[c[2]] for c in cont], [c[4] for c in cont], self.kind, w)
+            piece_U = {(c[0], c[1]): Ue[..., i, :, :] for i, c in enumerate(cont)}
+        out = []
+        for k, st in enumerate(self.steps):
+            U = None
+            for q, (j, _, ell, _) in enumerate(st):
+                Uj = piece_U[(k, q)] if ell else self.point_transfer(j, w)
+                U = Uj if U is None else Uj @ U
+            out.append(U)
+        return out
+
+    # -- the matrix ---------------------------------------------------------------------
+    def _held(self, k):
+        """``(held component, its force row)`` of a support at step ``k`` (passive ones left out)."""
+        j = self.steps[k][0][0]
+        kd = KIND[self.kind]
+        return [(c, kd.conjugate[c]) for c in self.chain.elements[j].fixed_components(self.kind)
+                if (j, c) not in self.passive]
+
+    def band(self, w, *, row_log: bool = False):
+        """Band storage of the scaled multiple-shooting matrix at frequencies ``w`` (1-D).
+
+        The rows are equilibrated (divided by their largest entry); with ``row_log=True``
+        the sum of the logarithms of those factors is returned too, shape ``w.shape``.
+        """
+        w = np.asarray(w, float)
+        s, h, N = self.s, self.h, self.N
+        l, u = h + s - 1, s + h - 1
+        kd = KIND[self.kind]
+        sig = self.scales(w)                            # (nw, n_st, s)
+        Ab = np.zeros(w.shape + (N, l + u + 1))
+        for r, c in enumerate(kd.boundaries[self.chain.left]):
+            Ab[:, r, l + c - r] = 1.0
+        for k, U in enumerate(self.step_matrices(w)):
+            held = dict((f, c) for c, f in self._held(k))
+            Us = sig[:, k + 1, :, None] * U / sig[:, k, None, :]
+            c0 = s * k
+            for i in range(s):
+                r = h + c0 + i
+                if i in held:                           # held displacement at the support = 0
+                    Ab[:, r, l + c0 + held[i] - r] = 1.0
+                    continue
+                Ab[:, r, l + c0 - r: l + c0 - r + s] = -Us[:, i, :]     # -Us[i, :] on z_k
+                Ab[:, r, l + c0 + s + i - r] = 1.0                       # identity on z_{k+1}
+        for r, c in enumerate(kd.boundaries[self.chain.right]):
+            row = N - h + r
+            Ab[:, row, l + (N - s + c) - row] = 1.0
+        # row equilibration (a positive factor per row: roots, signs and null space unchanged)
+        rmax = np.abs(Ab).max(axis=-1, keepdims=True)
+        Ab /= rmax
+        if row_log:
+            return Ab, l, u, np.log(rmax[..., 0]).sum(axis=-1)
+        return Ab, l, u
+
+    def slogdet(self, w):
+        """``(sign, log|det|)`` of the scaled, equilibrated matrix at each frequency (any shape)."""
+        w = frequencies(w)
+        shape = w.shape
+        Ab, l, u = self.band(w.ravel())
+        sg, ld = banded_slogdet(Ab, l, u)
+        return sg.reshape(shape), ld.reshape(shape)
+
+    def log_envelope(self, w):
+        r"""``log G(omega)`` of :func:`~vibkit.mstmm.characteristic`, shape ``w.shape``:
+        ``G = cosh(sum of the bending fields' lambda) / 2`` times
+        ``prod sqrt(1 + ||P_j - I||_F^2)`` over the point elements' scaled matrices ``P_j``
+        (wave fields oscillate and need no factor)."""
+        w = np.asarray(w, float)
+        lam = np.zeros(w.shape)
+        for e in self.chain.elements:
+            if e.is_member:
+                for f in e.fields(self.kind):
+                    if f.law == "bending":
+                        lam = lam + fl.phase(f.law, f.S, f.rho, e.length, w)
+        g = np.logaddexp(lam, -lam) - np.log(4.0)          # log(cosh / 2), no overflow
+        sig = self.scales(w)
+        eye = np.eye(self.s)
+        for k, st in enumerate(self.steps):
+            j, _, ell, _ = st[0]
+            e = self.undamped[j]
+            if ell or e is None or e.fixed_components(self.kind):
+                continue
+            P = sig[..., k, :, None] * e.transfer(w, self.kind) / sig[..., k, None, :]
+            g = g + 0.5 * np.log1p(((P - eye) ** 2).sum(axis=(-2, -1)))
+        return g
+
+    # -- null vectors ---------------------------------------------------------------------
+    def residuals(self, w: float, Z: np.ndarray) -> np.ndarray:
+        """Relative residuals ``|A z| / (max|A| |z|)`` of unscaled station states ``Z`` (m, n_st, s)."""
+        Ab, l, u = self.band(np.array([float(w)]))
+        Ab = Ab[0]
+        N = self.N
+        sig = self.scales(np.array([float(w)]))[0]
+        X = (Z * sig[None]).reshape(Z.shape[0], N)
+        Xp = np.zeros((Z.shape[0], N + l + u))
+        Xp[:, l:l + N] = X
+        # (A x)[r] = sum_k Ab[r, k] x[r - l + k]
+        idx = np.arange(N)[:, None] + np.arange(l + u + 1)[None, :]
+        y = np.einsum("rk,mrk->mr", Ab, Xp[:, idx])
+        return np.linalg.norm(y, axis=1) / (np.abs(Ab).max() * np.linalg.norm(X, axis=1))
+
+    def null_states(self, w: float, m: int = 1, *, rng_seed: int = 0) -> np.ndarray:
+        """Unscaled states at every station spanning the ``m``-dim null space at ``w``.
+
+        Banded inverse iteration on the scaled matrix (LU with partial pivoting); returns an
+        array ``(m, n_st, s)``.
+        """
+        from scipy.linalg import LinAlgError, qr, solve_banded
+
+        Ab, l, u = self.band(np.array([float(w)]))
+        Ab = Ab[0]
+        N = self.N
+        # LAPACK band layout: ab[u + r - c, c] = A[r, c]
+        ab = np.zeros((l + u + 1, N))
+        for k in range(l + u + 1):
+            off = k - l                                 # c = r + off
+            r = np.arange(max(0, -off), min(N, N - off))
+            ab[u - off, r + off] = Ab[r, k]
+        norm = np.abs(Ab).max()
+        rng = np.random.default_rng(rng_seed)
+        X = rng.standard_normal((N, m))
+        shift = 0.0
+        for _ in range(3):
+            try:
+                abs_ = ab.copy()
+                abs_[u] += shift
+                X = solve_banded((l, u), abs_, X, check_finite=False)
+            except (LinAlgError, ValueError):
+                shift = 1e-14 * norm if shift == 0 else shift * 10
+                continue
+            if not np.all(np.isfinite(X)):
+                shift = 1e-14 * norm if shift == 0 else shift * 10
+                X = rng.standard_normal((N, m))
+                continue
+            X, _ = qr(X, mode="economic")
+        sig = self.scales(np.array([float(w)]))[0]        # (n_st, s)
+        return X.T.reshape(m, self.n_st, self.s) / sig[None]
+
+
+def _isotropic_groups(kind):
+    """Sets of state components that a member rotation mixes (planar: X, Y and Qx, Qy)."""
+    R = rotation(1.0, kind) != 0
+    groups, seen = [], set()
+    for i in range(R.shape[0]):
+        if i in seen:
+            continue
+        g = sorted(set(np.flatnonzero(R[i] | R[:, i])) | {i})
+        seen.update(g)
+        if len(g) > 1:
+            groups.append(tuple(int(c) for c in g))
+    return tuple(groups)
+
+
+def _undamped(e, kind):
+    """The element without its dampers; None for a pure damper (every spring row k = 0)."""
+    rows = () if e.is_member else e.springs(kind)
+    if not any(c for _, _, c, _ in rows):
+        return e
+    if all(k == 0.0 for _, k, _, _ in rows):
+        return None
+    return replace(e, c=0.0)
+
+
+def _point_references(chain):
+    """Reference stiffness, inertia and length ``(k, m, L)`` of stations without a member.
+
+    Dimensionally consistent, so the scaled system is the same in every unit system: the
+    stiffness acts on the translations (:func:`primary_components`: N/m of springs and ground
+    springs; rotational springs divided by the length squared; torsional chains: N m/rad),
+    the inertia is a mass (a disk's J in torsion) and the length is the median distance
+    between a rigid body's points, else a radius of gyration sqrt(J/m), else
+    sqrt(k_theta/k).  Medians of the chain's own values (springs from ``springs``, inertia
+    from the weights of ``mass_factors`` whose rows move a translation); a missing reference
+    follows from the others (omega = 1 rad/s only when the chain has no stiffness or no
+    inertia at all: then it has no elastic mode).
+    """
+    kind = chain.kind
+    prim = primary_components(kind)
+    med = (lambda v: float(np.median(v)) if v else None)
+    k_tr, k_rot, masses, inertias, lengths = [], [], [], [], []
+    for e in chain.elements:
+        if e.is_member:
+            continue
+        for comp, k, _, _ in e.springs(kind):
+            if k > 0:
+                (k_tr if comp in prim else k_rot).append(k)
+        mf = e.mass_factors(kind)
+        if mf is not None:
+            W, C = mf
+            for wi, row in zip(W, C):
+                if wi > 0:
+                    (masses if any(row[c] for c in prim) else inertias).append(float(wi))
+        span = float(np.hypot(*e.span(kind)))
+        if span > 0:
+            lengths.append(span)
+    k_tr, k_rot, m, J, L = med(k_tr), med(k_rot), med(masses), med(inertias), med(lengths)
+    if L is None and J is not None and m is not None:
+        L = float(np.sqrt(J / m))
+    if L is None and k_rot is not None and k_tr is not None:
+        L = float(np.sqrt(k_rot / k_tr))
+    if L is None:
+        L = 1.0                       # no length scale at all: translations and rotations never interact
+    if k_tr is None and k_rot is not None:
+        k_tr = k_rot / L**2
+    if k_tr is None:
+        k_tr = m if m is not None else 1.0
+    if m is None:
+        m = k_tr
+    return k_tr, m, L
