@@ -8,7 +8,7 @@ r"""Guaranteed natural frequencies and augmented eigenvectors of an MSTMM chain.
    ``0.0``, flagged, with exact shapes.  No small number decides it: a ground spring of
    1e-14 N/m or a joint of 1e12 N m/rad is elastic.  The count confirms it, ``J(0+) =
    n_rigid``, or a :class:`~vibkit.errors.ModelError` is raised
-   (:meth:`~vibkit.mstmm.count.DynamicModel.check_rest`).
+   (:meth:`~vibkit.mstmm.dynamic_stiffness.DynamicStiffness.check_rest`).
 1. **Bracketing with the exact count.**  :func:`~vibkit.mstmm.count_below` (Wittrick-Williams)
    gives the exact number of natural frequencies below any trial ``omega``; elastic roots are
    bracketed above zero.  Bisection on the count, vectorised (all open brackets are halved in
@@ -67,7 +67,8 @@ import numpy as np
 
 from .._checks import positive_int, readonly, scalar
 from ..errors import ModelError, ParameterError
-from .count import DynamicModel, _check_chain
+from .count import _check_chain
+from .dynamic_stiffness import DynamicStiffness
 from .augmented import ModeLayout
 from .scaled_shooting import ScaledShooting, primary_components
 from .roots import NOISE_RTOL, POLISH_RTOL, TIGHTEN_RTOL, illinois, tighten
@@ -343,7 +344,18 @@ def _free_states(chain, sysm, motions):
     from .rigid import positions
 
     X = positions(chain)
-    st = [X[j] + Fraction(x0) for (j, x0, _, _) in (step[0] for step in sysm.steps)] + [X[-1]]
+    els = chain.elements
+
+    def station(j, x0):
+        if not x0:
+            return X[j]
+        if not isinstance(X[j], tuple):
+            return X[j] + Fraction(x0)
+        t = x0 / els[j].length                     # a cut at x0 along the member's span
+        dx, dy = els[j].span(chain.kind)
+        return (X[j][0] + Fraction(t * dx), X[j][1] + Fraction(t * dy))
+
+    st = [station(j, x0) for (j, x0, _, _) in (step[0] for step in sysm.steps)] + [X[-1]]
     return tuple(motions.states(v, st, sysm.s) for v in motions.free)
 
 
@@ -405,7 +417,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
             f"n={n} is more than MAX_MODES={MAX_MODES} modes per call: the work grows as n^2 "
             "(n = 1000 takes minutes); ask for fewer modes" +
             (" (the chain has beams, rods or shafts, so it has infinitely many)" if members else ""))
-    coarse = DynamicModel(chain, 0.0)
+    coarse = DynamicStiffness(chain, 0.0)
     r = coarse.n_rigid
     log_s = _log_scale(chain)
     if not members:
@@ -425,7 +437,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
                 f"omega_max={omega_max:g} rad/s lies above {c_max} natural frequencies, more than "
                 f"MAX_MODES={MAX_MODES} per call (the work grows as n^2); lower omega_max or "
                 "pass n")
-    fine = DynamicModel(chain, omega_top)
+    fine = DynamicStiffness(chain, omega_top)
     sysm = ScaledShooting(chain, omega_top, coarse.redundant_supports)
     c_top = int(fine.count(np.array(omega_top)))
     target = c_top if n is None else min(n, c_top)

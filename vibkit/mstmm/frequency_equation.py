@@ -35,6 +35,7 @@ import numpy as np
 from ..errors import ParameterError
 from .base import frequencies
 from .count import _check_chain
+from .dofs import redundant_supports
 from .scaled_shooting import ScaledShooting, banded_slogdet
 
 __all__ = ["SignChanges", "characteristic", "naive_determinant", "scan_sign_changes"]
@@ -231,9 +232,7 @@ def characteristic(chain, omega) -> np.ndarray:
     """
     chain = _check_chain(chain)
     w = frequencies(omega)
-    from .count import DynamicModel
-
-    passive = DynamicModel(chain, 0.0).redundant_supports if chain.supports else ()
+    passive = redundant_supports(chain) if chain.supports else {}
     flat = w.ravel()
     out = np.zeros(flat.shape)
     if flat.size == 0:

@@ -124,9 +124,10 @@ class ScaledShooting:
     chain : Chain
     omega_design : float
         Members are cut so that every step has summed ``lambda <= GROUP_CAP`` here [rad/s].
-    passive_supports : iterable
+    passive_supports : dict or iterable
         Supports whose held components are already fixed (by a boundary or another support):
-        element indices (all components) or ``(element, component)`` pairs.  They add no row
+        ``{element: components}`` (:func:`~vibkit.mstmm.dofs.redundant_supports`), or element
+        indices (all components) or ``(element, component)`` pairs.  They add no row
         (theirs would repeat one), their forces pass unchanged.
 
     Attributes
@@ -161,6 +162,8 @@ class ScaledShooting:
 
     # -- phases of the construction ----------------------------------------------------
     def _passive_components(self, passive):
+        if isinstance(passive, dict):                # {element: held components}
+            return frozenset((j, c) for j, comps in passive.items() for c in comps)
         out = set()
         for p in passive:
             if isinstance(p, tuple):
