@@ -228,10 +228,13 @@ class StateResponse:
         lines = [f"StateResponse: {head} of a {self.chain.kind} chain ({self.chain.n_points} points)"]
         if self.kind in ("static", "steady_state"):
             names = self.chain.state_names
-            lines.append("  point      x [m]  " + "  ".join(f"{n:>22}" for n in names))
+            planar = self.x.ndim == 2
+            where = "  point      x [m]      y [m]  " if planar else "  point      x [m]  "
+            lines.append(where + "  ".join(f"{n:>22}" for n in names))
             fmt = (lambda v: f"{v.real:22.6g}") if self.kind == "static" else (lambda v: f"{complex(v):22.4g}")
             for j in range(self.chain.n_points):
-                lines.append(f"  {j:5d} {self.x[j]:10.4g}  " + "  ".join(fmt(v) for v in self.states[j]))
+                xj = " ".join(f"{v:10.4g}" for v in np.atleast_1d(self.x[j]))
+                lines.append(f"  {j:5d} {xj}  " + "  ".join(fmt(v) for v in self.states[j]))
         return "\n".join(lines)
 
 

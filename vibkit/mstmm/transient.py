@@ -4,7 +4,8 @@ With unit-modal-mass augmented eigenvectors ``V^k`` (:func:`vibkit.mstmm.modes`)
 dynamics equations decouple into ``q_k'' + c_k q_k' + omega_k^2 q_k = f_k(t)``, with
 
 * the generalised force ``f_k(t) = <f, V^k> = sum F(t) Y^k(point) + C(t) Theta^k(point)
-  + sum q(t) int Y^k dx`` (point forces, counter-clockwise point moments, uniform loads);
+  + sum q(t) int Y^k dx`` (point forces, counter-clockwise point moments, uniform loads;
+  planar ``Fx X^k + Fy Y^k + C Theta^k`` and ``int q v^k dx`` along the loaded member field);
 * initial conditions projected with the augmented mass operator,
   ``q_k(0) = <M u_0, V^k>``, ``q_k'(0) = <M v_0, V^k>``;
 * the response ``u(x, t) = sum_k V^k(x) q_k(t)`` (states too: ``M``, ``Q`` are superposed
@@ -23,8 +24,9 @@ Damping (the chapter's four treatments), ``damping=``:
 ``None``
     undamped.
 ``"diagonal"`` or ``{"kind": "diagonal"}``
-    ``C_kp = <C V^k, V^p>`` from the dampers ``c`` of Spring, RotationalSpring and
-    GroundSpring elements; only the diagonal ``c_k = C_kk`` is kept (off-diagonal dropped).
+    ``C_kp = <C V^k, V^p>`` from the dampers ``c`` of the elements' spring rows (Spring,
+    RotationalSpring, GroundSpring; :meth:`~vibkit.mstmm.base.Element.springs`); only the
+    diagonal ``c_k = C_kk`` is kept (off-diagonal dropped).
 ``{"kind": "rayleigh", "alpha": a, "beta": b}``
     proportional damping ``C = a M + b K``: ``c_k = a + b omega_k^2`` (exactly decoupled).
     Both keys are required (write ``0.0`` for a term you do not want) [a: 1/s, b: s].
@@ -61,10 +63,8 @@ import numpy as np
 
 from .._checks import finite_array, option, positive_int, readonly, time_grid
 from ..errors import ModelError, NotFiniteError, OptionError, ParameterError, ShapeError
-from .augmented import N_GAUSS, _layout, _mass_rows
 from .count import _check_chain
-from .elements import (Beam, Disk, GroundSpring, LumpedMass, RigidBody, Rod, RotationalSpring, Shaft,
-                       Spring)
+from .members import to_local
 from .modal_integration import duhamel_increments, integrate
 
 __all__ = ["DAMPING_KINDS", "TransientResponse", "transient_response"]
@@ -88,7 +88,8 @@ class TransientResponse:
     damping : str
         The damping treatment used.
     states : ndarray, shape (n_points, s, nt)
-        State at every connection point over time (``[Y, Theta, M, Q]`` transverse).
+        State at every connection point over time (``[Y, Theta, M, Q]`` transverse), also by
+        name: ``r.X``, ``r.Theta``, ``r.Qy``, ... (``chain.state_names``), ``(n_points, nt)``.
     """
 
     chain: object
@@ -99,16 +100,30 @@ class TransientResponse:
     damping: str
     states: np.ndarray
 
+    def __getattr__(self, name):
+        names = object.__getattribute__(self, "chain").state_names
+        if name in names:
+            return self.states[:, names.index(name)]
+        raise AttributeError(f"{type(self).__name__} has no attribute {name!r}; state components "
+                             f"are {names}")
+
     @property
     def Y(self) -> np.ndarray:
-        """Displacement (Y, X or Theta_x) at every connection point, shape ``(n_points, nt)``."""
-        return self.states[:, 0, :]
+        """Displacement ``Y`` at every connection point, shape ``(n_points, nt)`` (the chain's
+        displacement ``X`` or ``Theta_x`` in longitudinal and torsional chains)."""
+        names = self.chain.state_names
+        return self.states[:, names.index("Y") if "Y" in names else 0, :]
 
     @property
     def velocity(self) -> np.ndarray:
-        """Velocity of the displacement at every point, shape ``(n_points, nt)``."""
-        Yk = np.stack([v.points[:, 0] for v in self.modes], 1)
-        return Yk @ self.qdot
+        """Velocity of the displacements at every point: ``(n_points, nt)`` in 1-D chains (of
+        the first displacement, as :attr:`Y`), ``(n_points, 3, nt)`` (``X, Y, Theta``) planar."""
+        nc = self.chain.kind_info.nc
+        Pk = np.stack([v.points[:, :nc] for v in self.modes], -1)          # (n_points, nc, n)
+        out = Pk @ self.qdot
+        if self.chain.kind_info.planar:
+            return out
+        return out[:, self.chain.state_names.index("Y") if "Y" in self.chain.state_names else 0]
 
     def at(self, element: int, x) -> np.ndarray:
         """State inside member ``element`` at ``x`` [m] over time, shape ``(s,) + x.shape + (nt,)``."""
@@ -175,18 +190,16 @@ def _damping_spec(damping):
 
 
 def _damper_rows(v):
-    """Rows (c, values) with <C u, v> = sum c * u_row * v_row (dampers of springs)."""
-    P = v.points
-    nc = 2 if v.chain.kind == "transverse" else 1
+    """Rows (c, values) with <C u, v> = sum c * u_row * v_row: every spring row with ``c > 0``
+    (:meth:`~vibkit.mstmm.base.Element.springs`), on ``d_O - d_I`` of its component or, to
+    ground, on ``d_I``."""
+    P, kind = v.points, v.chain.kind
     c, vals = [], []
     for j, e in enumerate(v.chain.elements):
-        if isinstance(e, (Spring, RotationalSpring)) and e.c > 0:
-            comp = 1 if (isinstance(e, RotationalSpring) and nc == 2) else 0
-            c.append(e.c)
-            vals.append(P[j + 1, comp] - P[j, comp])
-        elif isinstance(e, GroundSpring) and e.c > 0:
-            c.append(e.c)
-            vals.append(P[j, 0])
+        for comp, _, cc, ground in e.springs(kind):
+            if cc > 0:
+                c.append(cc)
+                vals.append(P[j, comp] if ground else P[j + 1, comp] - P[j, comp])
     return np.array(c), np.array(vals)
 
 
@@ -199,48 +212,76 @@ def _modal_damping_matrix(vecs):
 
 
 # -- projections --------------------------------------------------------------------------
-def _field_rows(chain, lay, field, name):
-    """Values of a displacement field on the augmented mass rows (same order as _mass_rows)."""
-    vals = []
+def _mass_rows(lay, local, points):
+    """Rows ``(weights, values)`` with ``<M u, v> = sum w u_row v_row`` on the quadrature of
+    ``lay`` (:class:`~vibkit.mstmm.augmented.ModeLayout`): every member field's displacement
+    in member axes (``local``, ``(P, N_GAUSS, s)``) with weight ``rho dx``, every body's
+    ``C d`` (``points``, ``(n_points, >= nc)``) with ``W``."""
+    w, vals = [], []
     if lay.P:
-        ys = np.empty((lay.P, N_GAUSS))
-        for i, (k, q, j, x0, ell) in enumerate(lay.pieces):
-            ys[i] = _field_member(field, j, x0 + lay.gx[i], name)
-        vals.append(ys.ravel())
-    for (j, Mb), (_, C) in zip(lay.bodies, lay.body_factors):
-        c = _field_point(field, chain, j, Mb.shape[0], name)
-        vals.append(C @ c)
-    return np.concatenate(vals) if vals else np.zeros(0)
+        p, slot, rho, _, _ = lay.fields
+        w.append((lay.gw[p] * rho[:, None]).ravel())
+        vals.append(local[p, :, slot].ravel())
+    for (j, Mb), (W, C) in zip(lay.bodies, lay.body_factors):
+        w.append(W)
+        vals.append(C @ points[j, :Mb.shape[0]])
+    if not w:
+        return np.zeros(0), np.zeros(0)
+    return np.concatenate(w), np.concatenate(vals)
 
 
-def _field_member(field, j, x, name):
-    if isinstance(field, dict):
-        f = field.get(j)
-        if f is None:
-            return np.zeros_like(x)
-        if not callable(f):
-            raise ParameterError(f"{name}[{j}] must be a callable of x for a member; got {f!r}")
-        try:
-            raw = f(x)
-        except Exception as exc:  # noqa: BLE001 - re-raised with the argument named
-            raise ParameterError(f"{name}[{j}](x) raised {type(exc).__name__}: {exc} (it is called "
-                                 f"with an array of positions x [m] inside element {j})") from exc
-        y = np.asarray(raw)
-        if y.dtype.kind == "c":
-            raise ParameterError(f"{name}[{j}](x) must return real displacements; got complex values")
-        if y.dtype.kind not in "iuf":
-            raise ShapeError(f"{name}[{j}](x) must return real numbers; got {raw!r}")
-        if y.shape != x.shape:
-            if y.ndim != 0:
-                raise ShapeError(f"{name}[{j}](x) must return one displacement per position: shape "
-                                 f"{x.shape} for x of shape {x.shape} (or one number); got shape "
-                                 f"{y.shape}")
-            y = np.broadcast_to(y, x.shape)
-        y = y.astype(float)
-        if not np.all(np.isfinite(y)):
-            raise NotFiniteError(f"{name}[{j}](x) must be finite")
-        return y
-    return np.asarray(field.at(j, x))[0].real
+def _field_local(chain, lay, field, name):
+    """A displacement field at the Gauss points of ``lay``, in member axes: ``(P, N_GAUSS, s)``
+    (state slots other than the displacements are zero), and its point coordinates
+    ``(n_points, nc)``."""
+    kd = chain.kind_info
+    pts = np.zeros((chain.n_points, kd.nc))
+    for j, e in enumerate(chain.elements):
+        if not e.is_member and e.mass_factors(chain.kind) is not None:
+            pts[j] = _field_point(field, chain, j, kd.nc, name)
+    if not lay.P:
+        return np.zeros((0, 0, kd.s)), pts
+    Z = np.zeros((lay.P, lay.gx.shape[1], kd.s))
+    for i, (_, _, j, x0, _) in enumerate(lay.pieces):
+        Z[i, :, :] = _field_member(field, chain, lay, j, x0 + lay.gx[i], name).T
+    return np.swapaxes(to_local(lay.members, np.swapaxes(Z, 0, 1), chain.kind), 0, 1), pts
+
+
+def _field_member(field, chain, lay, j, x, name):
+    """Global state ``(s, nx)`` of ``field`` inside member ``j`` (displacements only for a
+    dict: 1-D a callable returning the displacement, planar ``(X(x), Y(x))``)."""
+    s = chain.state_size
+    prim = list(lay.primary)
+    if not isinstance(field, dict):
+        return np.asarray(field.at(j, x)).real
+    out = np.zeros((s, x.size))
+    f = field.get(j)
+    if f is None:
+        return out
+    if not callable(f):
+        raise ParameterError(f"{name}[{j}] must be a callable of x for a member; got {f!r}")
+    try:
+        raw = f(x)
+    except Exception as exc:  # noqa: BLE001 - re-raised with the argument named
+        raise ParameterError(f"{name}[{j}](x) raised {type(exc).__name__}: {exc} (it is called "
+                             f"with an array of positions x [m] inside element {j})") from exc
+    y = np.asarray(raw)
+    if y.dtype.kind == "c":
+        raise ParameterError(f"{name}[{j}](x) must return real displacements; got complex values")
+    if y.dtype.kind not in "iuf":
+        raise ShapeError(f"{name}[{j}](x) must return real numbers; got {raw!r}")
+    want = (len(prim),) + x.shape if len(prim) > 1 else x.shape
+    what = "(X(x), Y(x)) in global axes" if len(prim) > 1 else "one displacement per position"
+    if y.shape != want:
+        if y.ndim != 0 and not (len(prim) > 1 and y.shape == (len(prim),)):
+            raise ShapeError(f"{name}[{j}](x) must return {what}: shape {want} for x of shape "
+                             f"{x.shape} (or constants); got shape {y.shape}")
+        y = np.broadcast_to(y.reshape(y.shape + (1,) * (len(want) - y.ndim)), want)
+    y = y.astype(float)
+    if not np.all(np.isfinite(y)):
+        raise NotFiniteError(f"{name}[{j}](x) must be finite")
+    out[prim] = y.reshape(len(prim), -1)
+    return out
 
 
 def _field_point(field, chain, j, nc, name):
@@ -248,7 +289,7 @@ def _field_point(field, chain, j, nc, name):
         f = field.get(j)
         if f is None:
             return np.zeros(nc)
-        what = "Y, Theta" if nc == 2 else chain.state_names[0]
+        what = ", ".join(chain.kind_info.displacement_names)
         raw = np.asarray(f) if not callable(f) else None
         if raw is None or raw.dtype.kind not in "iufc":
             raise ShapeError(f"{name}[{j}] must hold the {nc} coordinate(s) [{what}] of element {j} "
@@ -270,9 +311,6 @@ def _field_point(field, chain, j, nc, name):
     return np.asarray(pts)[j, :nc].real
 
 
-_BODIES = (Beam, Rod, Shaft, LumpedMass, Disk, RigidBody)
-
-
 def _check_field(chain, field, name):
     if field is None:
         return None
@@ -282,7 +320,7 @@ def _check_field(chain, field, name):
                 raise ParameterError(f"{name} keys must be element indices in [0, {len(chain.elements)}); "
                                      f"got {key!r}")
             e = chain.elements[key]
-            if not isinstance(e, _BODIES):
+            if not e.is_member and e.mass_factors(chain.kind) is None:
                 raise ParameterError(
                     f"{name}[{key}]: element {key} is a {type(e).__name__}, which has no mass and no "
                     "coordinates of its own; give the field of the bodies (a callable of x for a "
@@ -308,23 +346,26 @@ def _check_field(chain, field, name):
 def _load_terms(chain, loads, vecs, lay):
     """The generalised forces ``f_k(t) = sum P_k * amplitude(t)``: ``(constant (n,), callables)``.
 
+    A point load works on the displacements of its point (its generalised forces,
+    :func:`~vibkit.mstmm.loads.point_components`); a uniform load on the displacement of its
+    member field, ``int q v^k dx`` on the quadrature of ``lay`` (member axes).
     ``callables`` is a list of ``(P, f, label)``; the constant part sums the number amplitudes
     (real: a load in time is real; complex amplitudes are refused by name).
     """
-    from .loads import PointLoad, amplitude_samples
+    from .loads import PointLoad, amplitude_samples, field_index, point_components
 
     const = np.zeros(len(vecs))
     terms = []
-    nc = 2 if chain.kind == "transverse" else 1
     for i, ld in enumerate(loads):
         if isinstance(ld, PointLoad):
-            parts = [(np.array([v.points[ld.at, 0] for v in vecs]), ld.F, f"loads[{i}].F")]
-            if nc == 2 and (callable(ld.M) or ld.M != 0):
-                parts.append((np.array([v.points[ld.at, 1] for v in vecs]), ld.M, f"loads[{i}].M"))
+            parts = [(np.array([v.points[ld.at, comp] for v in vecs]), amp, f"loads[{i}].{label}")
+                     for comp, amp, label in point_components(chain.kind, ld)]
         else:
+            e = chain.elements[ld.element]
+            slot = e.fields(chain.kind)[field_index(chain, ld)].state[0]
             sel = [p for p, pc in enumerate(lay.pieces) if pc[2] == ld.element]
-            parts = [(np.array([np.sum(lay.gw[sel] * v._samples[0][sel]) for v in vecs]), ld.q,
-                      f"loads[{i}].q")]
+            parts = [(np.array([np.sum(lay.gw[sel] * v.local_gauss_states[sel, :, slot]) for v in vecs]),
+                      ld.q, f"loads[{i}].q")]
         for P, amp, label in parts:
             if callable(amp):
                 terms.append((P, amp, label))
@@ -354,8 +395,9 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
         :class:`~vibkit.mstmm.StateResponse` (e.g. ``static_response(chain, loads=...)``, the
         deflection released at ``t[0]``), an :class:`~vibkit.mstmm.AugmentedEigenvector`, or a
         dict ``{element: value}`` with a callable ``x -> displacement`` for members (Beam, Rod,
-        Shaft) and the coordinates (``[Y, Theta]`` or ``[X]``) for lumped masses, disks and
-        rigid bodies.  Default: at rest.
+        Shaft; planar: ``x -> (X(x), Y(x))`` in global axes, an array ``(2,) + x.shape``) and
+        the coordinates (``[Y, Theta]``, ``[X]``; planar ``[X, Y, Theta]``) for lumped masses,
+        disks and rigid bodies.  Default: at rest.
     loads : sequence of PointLoad / UniformLoad, optional
         Amplitudes are real numbers (constant from ``t[0]``) or callables ``f(t)`` [N, N m,
         N/m] returning one real number for a float ``t``; a callable is a function of
@@ -417,7 +459,7 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
     loads = check_loads(chain, loads)
     real_amplitudes(loads, "transient_response")
     bps = _breakpoints(breakpoints, t)
-    if any(isinstance(e, (Beam, Rod, Shaft)) for e in chain.elements):
+    if any(e.is_member for e in chain.elements):
         am = _modes(chain, n=n_modes)      # infinitely many modes: n_modes is always available
     else:
         try:
@@ -429,13 +471,18 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
                              f"(one ratio per superposed mode, n_modes={n_modes}); got "
                              f"{par['zeta'].size}")
     vecs = list(am.vectors)
-    lay = _layout(am._system)
+    lay = am.layout
     omega = np.asarray(am.omega, float)
-    W = _mass_rows(vecs[0])[0]
-    Xm = np.stack([_mass_rows(v)[1] for v in vecs], 1)
-    x0 = np.zeros(len(vecs)) if initial is None else Xm.T @ (W * _field_rows(chain, lay, initial, "initial"))
-    v0 = np.zeros(len(vecs)) if initial_velocity is None else \
-        Xm.T @ (W * _field_rows(chain, lay, initial_velocity, "initial_velocity"))
+    W = _mass_rows(lay, vecs[0].local_gauss_states, vecs[0].points)[0]
+    Xm = np.stack([_mass_rows(lay, v.local_gauss_states, v.points)[1] for v in vecs], 1)
+
+    def project(field, name):
+        """``<M u, V^k>`` of a displacement (or velocity) field, all modes: ``(n,)``."""
+        if field is None:
+            return np.zeros(len(vecs))
+        return Xm.T @ (W * _mass_rows(lay, *_field_local(chain, lay, field, name))[1])
+
+    x0, v0 = project(initial, "initial"), project(initial_velocity, "initial_velocity")
     const, terms = _load_terms(chain, loads, vecs, lay)
     f = np.repeat(const[:, None], t.size, 1)
     cdamp = np.zeros(len(vecs))
