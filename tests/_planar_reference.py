@@ -50,6 +50,21 @@ def _num(x):
     return mpf(x)
 
 
+def _check_chain(members, boundaries, joint_mass=None):
+    """One check of the chain arguments for the exact solver and the FEM (clear messages)."""
+    if not members:
+        raise ValueError("members: expected at least one member, found none")
+    for i, d in enumerate(members):
+        missing = [k for k in ("EI", "EA", "rhoA", "L", "angle") if k not in d]
+        if missing:
+            raise ValueError(f"members[{i}]: expected keys EI, EA, rhoA, L, angle, missing {missing}")
+    if len(boundaries) != 2 or any(b not in BOUNDARIES for b in boundaries):
+        raise ValueError(f"boundaries: expected (left, right) from {BOUNDARIES}, found {boundaries!r}")
+    bad = [j for j in (joint_mass or {}) if not 0 <= j <= len(members)]
+    if bad:
+        raise ValueError(f"joint_mass: expected joints 0..{len(members)}, found {bad}")
+
+
 def _rat(x):
     """An exact sympy number (floats read as their decimal text)."""
     return sp.Rational(repr(x)) if isinstance(x, float) else sp.nsimplify(x, rational=False)
@@ -154,12 +169,8 @@ class _Frame:
     """A serial chain joint0 - member0 - joint1 - ... parsed at the current precision."""
 
     def __init__(self, members, boundaries, joint_mass):
-        if not members:
-            raise ValueError("members: expected at least one member, found none")
+        _check_chain(members, boundaries, joint_mass)
         left, right = boundaries
-        for b in (left, right):
-            if b not in BOUNDARIES:
-                raise ValueError(f"boundaries: expected one of {BOUNDARIES}, found {b!r}")
         self.m = [{k: _num(d[k]) for k in ("EI", "EA", "rhoA", "L", "angle")} for d in members]
         self.cs = [(cos(d["angle"]), sin(d["angle"])) for d in self.m]
         nj = len(members) + 1
@@ -247,9 +258,8 @@ def frame_count_mp(members, boundaries, omega, dps=30, joint_mass=None):
 
 def negative_eigenvalues(K):
     """Number of negative eigenvalues of a real symmetric matrix (mp matrix or list of rows of
-    mpf): the signs of the LDL^T
-    pivots (Sylvester's law of inertia); a pivot below 1e-(dps-5) of the largest entry falls
-    back to the eigenvalues (mp.eigsy)."""
+    mpf): the signs of the LDL^T pivots (Sylvester's law of inertia); a pivot below
+    1e-(dps-5) of the largest entry falls back to the eigenvalues (mp.eigsy)."""
     A0 = K.tolist() if isinstance(K, mp.matrix) else K
     A = [list(r) for r in A0]
     n = len(A)
@@ -376,7 +386,9 @@ def _frame_reference(description, members, boundaries, n, dps):
 @functools.lru_cache(maxsize=None)
 def l_frame(n=10, dps=30):
     """(b) L-frame: clamped base at (0, 0), member 1 up (angle pi/2, L = 1) to the corner,
-    member 2 along +x (angle 0, L = 0.8) to the free tip; EI = 2.0, EA = 400.0, rhoA = 1.5."""
+    member 2 along +x (angle 0, L = 0.8) to the free tip; EI = 2.0, EA = 400.0, rhoA = 1.5.
+    The angles in ``data`` are sympy numbers (exact here; float() them for a double model,
+    which moves the frequencies by ~1e-16 relative); the frequencies are mpf, 30 digits."""
     props = dict(EI=2.0, EA=400.0, rhoA=1.5)
     members = [dict(props, L=1.0, angle=sp.pi / 2), dict(props, L=0.8, angle=0)]
     return _frame_reference("L-frame, clamped base, free tip (exact dynamic stiffness)",
@@ -405,6 +417,8 @@ def rigid_body_lagrange(m, J, cm, out, springs, dps=30):
     kt), "out": (kx, ky, kt)} (either key may be missing).  Returns (M, K, omegas): exact sympy
     matrices (the Hessians of T and V) and the frequencies [rad/s] as mpf, ascending.
     """
+    if not springs or any(key not in ("in", "out") for key in springs):
+        raise ValueError(f"springs: expected keys 'in' and/or 'out', found {list(springs)!r}")
     X, Y, Th, Xd, Yd, Thd = sp.symbols("X Y Theta Xd Yd Thetad", real=True)
     m, J = _rat(m), _rat(J)
     cx, cy = (_rat(v) for v in cm)
@@ -454,17 +468,28 @@ def l_frame_castigliano(Fx, Fy, M0, EI1=2.0, EA1=400.0, L1=1.0, EI2=2.0, EA2=400
     Returns exact sympy numbers {X, Y, Theta, M_base, Rx, Ry}: M_base, Rx, Ry the moment and
     forces the clamp applies to the frame (M_base = -M1(0)).
     """
-    fx, fy, m0, s, t = sp.symbols("F_x F_y M_0 s t", real=True)
-    EI1, EA1, L1, EI2, EA2, L2 = (_rat(v) for v in (EI1, EA1, L1, EI2, EA2, L2))
+    fx, fy, m0 = _LOADS
+    tip, M1_base = _castigliano_l_frame(*(_rat(v) for v in (EI1, EA1, L1, EI2, EA2, L2)))
+    sub = {fx: _rat(Fx), fy: _rat(Fy), m0: _rat(M0)}
+    out = {name: d.subs(sub) for name, d in zip(("X", "Y", "Theta"), tip)}
+    out["M_base"] = -M1_base.subs(sub)
+    out["Rx"], out["Ry"] = -sub[fx], -sub[fy]
+    return out
+
+
+_LOADS = sp.symbols("F_x F_y M_0", real=True)
+
+
+@functools.lru_cache(maxsize=None)
+def _castigliano_l_frame(EI1, EA1, L1, EI2, EA2, L2):
+    """dU/dFx, dU/dFy, dU/dM0 (symbolic in the loads) and the moment M1 at the base."""
+    fx, fy, m0 = _LOADS
+    s, t = sp.symbols("s t", real=True)
     M2 = m0 + (L2 - s) * fy
     M1 = m0 + L2 * fy - (L1 - t) * fx
     U = (sp.integrate(M2**2 / (2 * EI2), (s, 0, L2)) + sp.integrate(M1**2 / (2 * EI1), (t, 0, L1))
          + fx**2 * L2 / (2 * EA2) + fy**2 * L1 / (2 * EA1))
-    sub = {fx: _rat(Fx), fy: _rat(Fy), m0: _rat(M0)}
-    out = {name: sp.diff(U, v).subs(sub) for name, v in (("X", fx), ("Y", fy), ("Theta", m0))}
-    out["M_base"] = -M1.subs(t, 0).subs(sub)
-    out["Rx"], out["Ry"] = -sub[fx], -sub[fy]
-    return out
+    return tuple(sp.diff(U, v) for v in (fx, fy, m0)), M1.subs(t, 0)
 
 
 # --------------------------------------------------------------------------- FEM
@@ -505,6 +530,7 @@ class FrameFEM:
     """
 
     def __init__(self, members, boundaries, n_el, joint_mass=None, axial="linear"):
+        _check_chain(members, boundaries, joint_mass)
         n_el = [n_el] * len(members) if np.ndim(n_el) == 0 else list(n_el)
         nodes = 1 + sum(n_el)
         extra = sum(n_el) if axial == "quadratic" else 0

@@ -195,12 +195,16 @@ def test_single_line_chains_against_closed_forms(case):
         pf = [findroot(lambda x: mp.tan(x) - mp.tanh(x), (k + mpf(1) / 4) * mp.pi) for k in range(1, 9)]
         pp = [k * mp.pi for k in range(1, 9)]
     n = 8
+    whole, half = range(1, 9), [k - mpf(1) / 2 for k in range(1, 9)]
+
+    def union(lams, multiples, count):
+        return _closed_form_union(lams, 1, 100, 1, 1, multiples, count)
     members, bc, ref = {
-        "cc": (one, ("clamped", "clamped"), _closed_form_union(cc, 1, 100, 1, 1, range(1, 9), n)),
-        "cc-split": (two, ("clamped", "clamped"), _closed_form_union(cc, 1, 100, 1, 1, range(1, 9), n)),
-        "pp": (one, ("pinned", "pinned"), _closed_form_union(pp, 1, 100, 1, 1, range(1, 9), n)),
-        "ff-split": (two, ("free", "free"), [0] * 3 + _closed_form_union(cc, 1, 100, 1, 1, range(1, 9), n - 3)),
-        "pf": (two, ("pinned", "free"), [0] + _closed_form_union(pf, 1, 100, 1, 1, [k - mpf(1) / 2 for k in range(1, 9)], n - 1)),
+        "cc": (one, ("clamped", "clamped"), union(cc, whole, n)),
+        "cc-split": (two, ("clamped", "clamped"), union(cc, whole, n)),
+        "pp": (one, ("pinned", "pinned"), union(pp, whole, n)),
+        "ff-split": (two, ("free", "free"), [0] * 3 + union(cc, whole, n - 3)),
+        "pf": (two, ("pinned", "free"), [0] + union(pf, half, n - 1)),
     }[case]
     got = frame_frequencies_mp(members, bc, n)
     for g, r in zip(got, ref):
@@ -227,7 +231,7 @@ def test_tip_mass_cantilever_against_its_boundary_value_problem():
                     [-EI * b**3 * s - m * w2 * c, EI * b**3 * c - m * w2 * s,
                      -EI * b**3 * S - m * w2 * C, -EI * b**3 * C - m * w2 * S]]
             return mp.det(mp.matrix(rows))
-        grid = [mpf(k) / 50 for k in range(1, 50 * 16)]
+        grid = [mpf(k) / 20 for k in range(1, 20 * 16)]       # roots ~pi apart
         vals = [bend(x) for x in grid]
         lams = [findroot(bend, (a, b), solver="anderson") for a, b, fa, fb in
                 zip(grid, grid[1:], vals, vals[1:]) if fa * fb < 0]
@@ -282,16 +286,19 @@ def test_exact_frequencies_are_the_richardson_limit_of_fem(name):
 
 @pytest.mark.parametrize("name", FRAMES)
 def test_count_equals_fem_eigenvalues_below_each_midpoint(name):
-    # Reference: the FEM (quadratic axial, 32 elements per member; frequency errors <= 2e-6
-    # relative, 100x smaller than the closest gap, 0.29 % between modes 9 and 10 of the
-    # portal): its number of eigenvalues below w is the inertia of K - w^2 M.  At each midpoint
-    # between consecutive exact frequencies, both counts must equal the index (exact integers).
+    # Reference: the FEM with quadratic axial elements; its frequencies are upper bounds
+    # (consistent mass) with errors <= 2.9e-6 (32 elements per member) and <= 4.6e-5 (16)
+    # relative, >= 60x below the closest half-gap (0.14 %, modes 9 and 10 of the portal).
+    # At each midpoint between consecutive exact frequencies, the Wittrick-Williams count, the
+    # number of FEM eigenvalues (32 elements) below it and the inertia of K - w^2 M
+    # (16 elements) must all equal the index (exact integers).
     _, data, ref = FRAMES[name]()
-    fe = frame_fem(data["members"], data["boundaries"], 32, axial="quadratic")
+    fine = _fem_frequencies(name, "quadratic", 32)
+    fe = frame_fem(data["members"], data["boundaries"], 16, axial="quadratic")
     for k in range(1, 10):
         mid = (ref[k - 1] + ref[k]) / 2
         assert frame_count_mp(data["members"], data["boundaries"], mid) == k
-        assert fe.count_below(float(mid)) == k
+        assert np.sum(fine < float(mid)) == k and fe.count_below(float(mid)) == k
 
 
 def test_reference_data_as_briefed():
@@ -303,7 +310,8 @@ def test_reference_data_as_briefed():
     _, data, fp = portal_frame()
     assert [float(m["angle"]) for m in data["members"]] == [math.pi / 2, 0.0, -math.pi / 2]
     assert [m["L"] for m in data["members"]] == [1.0, 1.2, 1.0] and data["boundaries"] == ("clamped",) * 2
-    assert len(fl) == len(fp) == 10 and all(a < b for a, b in zip(fl, fl[1:])) and all(a < b for a, b in zip(fp, fp[1:]))
+    assert len(fl) == len(fp) == 10
+    assert all(a < b for a, b in zip(fl, fl[1:])) and all(a < b for a, b in zip(fp, fp[1:]))
 
 
 # ----------------------------------------------------------------- rigid body (Lagrange)
@@ -350,7 +358,8 @@ def test_rigid_body_mass_matrix_and_point_limits():
     M, _, _ = rigid_body_lagrange(2, sp.Rational(1, 10), (sp.Rational(3, 10), sp.Rational(-1, 5)),
                                   (1, 0), {"in": (1, 1, 0), "out": (0, 1, 0)})
     cx, cy = sp.Rational(3, 10), sp.Rational(-1, 5)
-    assert M == sp.Matrix([[2, 0, -2 * cy], [0, 2, 2 * cx], [-2 * cy, 2 * cx, sp.Rational(1, 10) + 2 * (cx**2 + cy**2)]])
+    assert M == sp.Matrix([[2, 0, -2 * cy], [0, 2, 2 * cx],
+                           [-2 * cy, 2 * cx, sp.Rational(1, 10) + 2 * (cx**2 + cy**2)]])
 
 
 # ----------------------------------------------------------------- statics (Castigliano)
@@ -369,7 +378,8 @@ def test_castigliano_l_frame_against_fem_statics(load, n_el):
     tip = [float(ref[k]) for k in ("X", "Y", "Theta")]
     scale = max(abs(v) for v in tip)
     assert np.max(np.abs(u[2] - tip)) <= 1e-11 * scale
-    assert np.max(np.abs(R[:3] - [float(ref[k]) for k in ("Rx", "Ry", "M_base")])) <= 1e-11 * max(map(abs, load))
+    reactions = [float(ref[k]) for k in ("Rx", "Ry", "M_base")]
+    assert np.max(np.abs(R[:3] - reactions)) <= 1e-11 * max(map(abs, load))
 
 
 def test_castigliano_closed_form_as_printed():
@@ -381,7 +391,8 @@ def test_castigliano_closed_form_as_printed():
         assert r["X"] == (Fx * L1**3 / 3 - (M0 + L2 * Fy) * L1**2 / 2) / EI1 + Fx * L2 / EA2
         assert r["Y"] == ((M0 * L2**2 / 2 + Fy * L2**3 / 3) / EI2
                           + ((M0 + L2 * Fy) * L1 * L2 - Fx * L1**2 * L2 / 2) / EI1 + Fy * L1 / EA1)
-        assert r["Theta"] == (M0 * L2 + Fy * L2**2 / 2) / EI2 + ((M0 + L2 * Fy) * L1 - Fx * L1**2 / 2) / EI1
+        assert r["Theta"] == ((M0 * L2 + Fy * L2**2 / 2) / EI2
+                              + ((M0 + L2 * Fy) * L1 - Fx * L1**2 / 2) / EI1)
         assert r["M_base"] == -(M0 + L2 * Fy - L1 * Fx) and (r["Rx"], r["Ry"]) == (-Fx, -Fy)
 
 
@@ -394,3 +405,9 @@ def test_bad_boundary_and_empty_chain_are_refused():
         frame_frequencies_mp([], ("clamped", "free"), 2)
     with pytest.raises(ValueError, match="axial"):
         frame_fem([dict(MEMBER, angle=0)], ("clamped", "free"), 2, axial="cubic")
+    with pytest.raises(ValueError, match=r"members\[0\].*angle"):
+        frame_fem([MEMBER], ("clamped", "free"), 2)
+    with pytest.raises(ValueError, match="joint_mass"):
+        frame_frequencies_mp([dict(MEMBER, angle=0)], ("clamped", "free"), 2, joint_mass={2: (1, 1)})
+    with pytest.raises(ValueError, match="springs"):
+        rigid_body_lagrange(1, 1, (0, 0), (1, 0), {"tip": (1, 1, 1)})
