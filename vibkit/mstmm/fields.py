@@ -157,7 +157,9 @@ def clamped_count(law, lam):
     """Natural frequencies of a piece clamped at both ends strictly below ``lam``: ``lam.shape``.
 
     Bending ``i - [1 - (-1)^i sgn(1 - cosh lam cos lam)] / 2`` with ``i = floor(lam / pi)``;
-    wave: the number of ``n pi`` strictly below ``lam``.
+    wave: the number of ``n pi`` strictly below ``lam``, on which side of the nearest ``n pi``
+    decided by the sign of the same ``sin(pi x)``, ``x = lam / pi``, that :func:`stiffness`
+    divides by (``np.sinc``), so at a pole the two agree (the count stays exact there).
     """
     from .dynamic_stiffness import beam_stiffness_entries
 
@@ -166,7 +168,9 @@ def clamped_count(law, lam):
         d = beam_stiffness_entries(lam)[-1]
         sg = np.where(d >= 0, 1.0, -1.0)
         return i - (1 - (-1.0) ** i * sg) / 2
-    return np.maximum(np.ceil(lam / np.pi) - 1, 0)
+    x = lam / np.pi
+    n = np.round(x)
+    return np.where((-1.0) ** n * np.sin(np.pi * x) > 0, n, np.maximum(n - 1, 0))
 
 
 def rigid_forces(law, S, ell, lam):
