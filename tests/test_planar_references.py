@@ -333,7 +333,8 @@ def test_rigid_bar_on_two_springs_is_the_textbook_two_dof_bar():
 def test_rigid_body_off_line_against_centre_of_mass_coordinates():
     # Reference: a second derivation in centre-of-mass coordinates (numpy): M = diag(m, m, J),
     # a spring at r from the cm moves by B q, B = [[1, 0, -r_y], [0, 1, r_x]], K = sum B^T k B
-    # + kt; eigenvalues by scipy.  Tolerance 1e-12 relative (double precision, cond ~ 1e2).
+    # + kt; eigenvalues by scipy.  Tolerance 1e-12 relative (double precision, cond(K) = 7;
+    # measured 3.5e-16).
     import scipy.linalg
     _, d, w = rigid_body_reference()
     m, J, c = d["m"], d["J"], np.array(d["cm"])
@@ -370,8 +371,9 @@ LOADS = [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), (3.0, -2.0, 0.5)]
 @pytest.mark.parametrize("n_el", [1, 5])
 def test_castigliano_l_frame_against_fem_statics(load, n_el):
     # Reference: the frame FEM (Hermite bending and linear axial elements are nodally exact
-    # for end loads, any mesh).  Tolerance 1e-11 of the largest tip displacement: double
-    # rounding times the condition number of K (<= 1e4 for these meshes).
+    # for end loads, any mesh).  Tolerance 1e-11 of the largest tip displacement (reactions:
+    # of the largest load): double rounding times the condition number of K; measured
+    # <= 6.4e-13 with either BLAS thread count.
     _, data, _ = l_frame()
     ref = l_frame_castigliano(*load)
     u, R = FrameFEM(data["members"], data["boundaries"], n_el).static({2: load})
