@@ -17,9 +17,9 @@ inertia (a transverse chain of point masses without rotary inertia, free to turn
 ``det(K - omega^2 M)`` vanish identically and is refused with a :class:`ModelError`.
 
 The same analysis without the ground springs gives the *free* motions (boundaries and
-supports only): :class:`~vibkit.mstmm.count.DynamicModel` deflates them exactly from the
-dynamic stiffness, so rigid-body modes and modes carried by soft ground springs are counted
-without rounding.
+supports only): :class:`~vibkit.mstmm.dynamic_stiffness.DynamicStiffness` deflates them
+exactly from the dynamic stiffness, so rigid-body modes and modes carried by soft ground
+springs are counted without rounding.
 
 Examples
 --------
@@ -44,7 +44,7 @@ import numpy as np
 from ..errors import ModelError
 from .kinds import KIND
 
-__all__ = ["RigidMotions", "rigid_motions", "exact_rank", "null_space", "mass_rank"]
+__all__ = ["RigidMotions", "rigid_motions", "exact_rank", "null_space"]
 
 _ZERO = Fraction(0)
 
@@ -263,22 +263,3 @@ def _describe_motion(kind, v, ref) -> str:
     cx, cy = ref[0] - v[1] / v[2], ref[1] + v[0] / v[2]
     return f"a rotation of the whole chain about (x, y) = ({float(cx):.6g}, {float(cy):.6g}) m"
 
-
-def mass_rank(model) -> int:
-    """Rank of the mass matrix of a chain without members, exactly (structural): its number
-    of modes.  Each point element's inertia rows (:meth:`Element.inertia_directions`),
-    expressed in the degrees of freedom of a :class:`~vibkit.mstmm.count.DynamicModel` through
-    its exact (rational) substitutions."""
-    rows = []
-    for j, e in enumerate(model.chain.elements):
-        node = model.point_node[j]
-        if node is None or e.is_member:
-            continue
-        for _, coeffs in e.inertia_directions(model.kind):
-            row = {}
-            for c, cv in enumerate(coeffs):
-                if cv:
-                    for d, v in model._exact[node][c].items():
-                        row[d] = row.get(d, 0) + Fraction(cv) * v
-            rows.append(row)
-    return exact_rank(rows)
