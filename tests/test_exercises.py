@@ -60,13 +60,13 @@ def _status(fb: Feedback, status: str, pattern: str | None = None):
 
 
 def test_every_part_accepts_vibkits_own_answer_and_has_a_title():
-    """Self-consistency (all 35 parts of the seven exercises): the expected value passes its
-    own comparison.  The registry is exactly the set of parts the notebooks check (7 exercises:
-    5 + 4 + 5 + 5 + 3 + 7 + 6 parts)."""
+    """Self-consistency (all 42 parts of the eight exercises): the expected value passes its
+    own comparison.  The registry is exactly the set of parts the notebooks check (8 exercises:
+    5 + 4 + 5 + 5 + 3 + 7 + 6 + 7 parts)."""
     ids = vx.exercise_ids()
     used = {pid for path in NOTEBOOKS
             for pid in re.findall(r'check\(\\?"(ex\d\d\.\w+)', path.read_text())}
-    assert len(ids) == len(set(ids)) == 35
+    assert len(ids) == len(set(ids)) == 42
     assert set(ids) == used
     for pid in ids:
         part = vx._part(pid)

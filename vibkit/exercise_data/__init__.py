@@ -13,7 +13,7 @@ __all__ = ["MODULES", "registry", "given"]
 
 #: Exercise modules, in course order.
 MODULES = ("ex01_chain", "ex02_eigen", "ex03_free", "ex04_freight", "ex05_harmonic",
-           "ex06_rigid_bar", "ex07_transfer")
+           "ex06_rigid_bar", "ex07_transfer", "ex08_planar")
 
 _REGISTRY: dict = {}
 _GIVEN: dict = {}

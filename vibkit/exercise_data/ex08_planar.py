@@ -198,7 +198,7 @@ def _diagnose_elements(elements) -> tuple[str, list]:
     try:
         chain = _chain(elements)
     except ModelError as exc:
-        if "EA" in str(exc):
+        if "EA=" in str(exc):
             return "incorrect", [_EA_HINT]
         raise InvalidAnswer(f"these elements do not make a planar chain: {exc}") from None
     w = _frequencies_of(chain)
@@ -218,7 +218,8 @@ def _diagnose_elements(elements) -> tuple[str, list]:
 @dataclass(frozen=True, eq=False)
 class ModelPart(Part):
     """A part whose answer is a model (the frame's elements or its Chain), judged by the
-    model's first natural frequencies against the frame's and those of typical slips."""
+    model's first natural frequencies against the frame's and those of typical slips;
+    ``expected()`` returns the model itself."""
 
     chain_answer: bool = False
 
@@ -396,7 +397,10 @@ def _fem_mistakes():
              "omega_FEM / omega - 1 >= 0"),
         (e * w, "these are absolute errors in rad/s: divide by the exact omega_4"),
         (100.0 * e, "give the relative error as a fraction, not in percent"),
-        (fem_errors(0), "that is mode 1 (omega[0]); the part asks for mode 4 (omega[3])"),
+        # mode 1 on 8 elements is 8e-9, within 1e3 of the eigen solver's rounding: compare
+        # the coarser meshes only
+        (lambda a: a.shape == e.shape and close(a[:-1], fem_errors(0)[:-1], RTOL, elementwise=True),
+         "that is mode 1 (omega[0]); the part asks for mode 4 (omega[3])"),
         (fem_errors(meshes=[2 * n for n in GIVEN["meshes"]]), "elements_per_member counts the "
          "elements of EACH member: use 1, 2, 4, 8 (yours are twice as many)"),
     ]
@@ -413,14 +417,13 @@ _ORDER = {
 }
 
 PARTS = [
-    ModelPart(f"{EXERCISE}.members", "the frame's elements, base to lamp (judged by the first "
-              "four frequencies of the clamped-free planar chain)", "frequencies",
-              expected=lambda: frame_modes().omega, symbol="members", generic=False,
+    ModelPart(f"{EXERCISE}.members", "the frame's elements, base to lamp (column, arm, lamp)",
+              "frequencies", expected=lambda: list(frame().elements), symbol="members",
+              generic=False,
               note="Each member's angle is the direction from its input point to its output "
                    "point, in radians, counter-clockwise from global x."),
-    ModelPart(f"{EXERCISE}.chain", "the lamp post as a planar chain (judged by its first four "
-              "natural frequencies)", "frequencies", expected=lambda: frame_modes().omega,
-              symbol="frame", generic=False, chain_answer=True),
+    ModelPart(f"{EXERCISE}.chain", "the lamp post as a planar chain with its boundaries",
+              "frequencies", expected=frame, symbol="frame", generic=False, chain_answer=True),
     Part(f"{EXERCISE}.omega", "first four natural frequencies omega [rad/s] of the frame",
          "frequencies", expected=lambda: frame_modes().omega, symbol="omega", unit="rad/s",
          mistakes=_omega_mistakes, elementwise=True,
