@@ -17,7 +17,7 @@ from vibkit import fem
 from vibkit import mstmm as tm
 from vibkit.errors import ModelError, ParameterError
 
-from _planar_reference import l_frame_castigliano
+from _planar_reference import l_frame_castigliano, member_dynamic_stiffness_mp
 
 EI, EA, RHOA = 2.0, 400.0, 1.5
 
@@ -60,34 +60,36 @@ def test_fem_planar_cantilever_at_any_angle_is_the_union_of_bending_and_rod(angl
 
 def test_fem_planar_point_chain_matches_hand_written_lagrange_matrices():
     # reference: the kinetic and potential energy written by hand in the coordinates
-    # q = (X0, Theta0, X4, Theta6) left after the roller Y6 = 0 (which makes Y0 = -dx Theta0):
+    # q = (X0, Theta0, X5, Theta7) left after the roller Y7 = 0 (which makes Y0 = -dx Theta0):
     #   rigid body: centre of mass velocity (X0' - cy Th0', Y0' + cx Th0'), J about it;
-    #   point masses at p4 (X4, Y4 = Y0 + dx Th0 = 0, Th0) and p6 (X4, 0, Th6);
-    #   springs k1 X0^2, k2 Y0^2 (to ground), k3 (X4 - X0 + dy Th0)^2, k4 (Th6 - Th0)^2;
+    #   point masses at p5 (X5, Y5 = Y0 + dx Th0 = 0, Th0) and p7 (X5, 0, Th7);
+    #   springs k1 X0^2, k2 Y0^2, kt Th0^2 (to ground), k3 (X5 - X0 + dy Th0)^2, k4 (Th7 - Th0)^2;
     #   dampers c1 on X0, c3 on the X spring.
     # Tolerance 1e-14 relative: both are sums of a few products of the data (rounding only).
     m, J, (dx, dy), (cx, cy) = 2.0, 0.3, (0.5, 0.2), (0.2, -0.1)
-    k1, k2, k3, k4, c1, c3 = 50.0, 80.0, 40.0, 30.0, 0.3, 0.2
+    k1, k2, k3, k4, kt, c1, c3 = 50.0, 80.0, 40.0, 30.0, 9.0, 0.3, 0.2
     m2, J2, m3, J3 = 0.7, 0.05, 0.4, 0.02
     chain = tm.Chain([tm.GroundSpring(k=k1, c=c1, component="X"), tm.GroundSpring(k=k2, component="Y"),
-                      tm.RigidBody(m=m, J=J, out=(dx, dy), cm=(cx, cy)),
+                      tm.GroundSpring(k=kt, component="Theta"), tm.RigidBody(m=m, J=J, out=(dx, dy), cm=(cx, cy)),
                       tm.Spring(k=k3, c=c3, component="X"), tm.LumpedMass(m=m2, J=J2),
                       tm.RotationalSpring(k=k4), tm.LumpedMass(m=m3, J=J3),
                       tm.Support(components=("Y",))], left="free", right="free", kind="planar")
     mdl = fem.from_chain(chain)
-    names = ("X@p0", "Theta@p0", "X@p4", "Theta@p6")
+    names = ("X@p0", "Theta@p0", "X@p5", "Theta@p7")
     assert sorted(mdl.dofs) == sorted(names)
     # Jacobians of each body's velocities (rows) on q
     B_cm = np.array([[1.0, -cy, 0, 0], [0, cx - dx, 0, 0]])         # Y0 + cx Th0 = (cx - dx) Th0
     B_th0 = np.array([[0, 1.0, 0, 0]])
-    B_p4 = np.array([[0, 0, 1.0, 0]])                               # Y4 = 0
+    B_p4 = np.array([[0, 0, 1.0, 0]])                               # Y5 = 0
     B_th6 = np.array([[0, 0, 0, 1.0]])
     M = m * B_cm.T @ B_cm + (J + J2) * B_th0.T @ B_th0 + (m2 + m3) * B_p4.T @ B_p4 + J3 * B_th6.T @ B_th6
     s_x0 = np.array([1.0, 0, 0, 0])
     s_y0 = np.array([0, -dx, 0, 0])
     s_3 = np.array([-1.0, dy, 1.0, 0])
     s_4 = np.array([0, -1.0, 0, 1.0])
-    K = k1 * np.outer(s_x0, s_x0) + k2 * np.outer(s_y0, s_y0) + k3 * np.outer(s_3, s_3) + k4 * np.outer(s_4, s_4)
+    s_t0 = np.array([0, 1.0, 0, 0])
+    K = (k1 * np.outer(s_x0, s_x0) + k2 * np.outer(s_y0, s_y0) + kt * np.outer(s_t0, s_t0)
+         + k3 * np.outer(s_3, s_3) + k4 * np.outer(s_4, s_4))
     C = c1 * np.outer(s_x0, s_x0) + c3 * np.outer(s_3, s_3)
     perm = [mdl.dofs.index(nm) for nm in names]
     for got, want in ((mdl.M, M), (mdl.K, K), (mdl.C, C)):
@@ -165,6 +167,27 @@ def test_planar_chain_along_x_with_axial_motion_held_is_the_transverse_chain(kin
     za = a.states[[0, 1, 3]][:, [1, 2, 3, 5]]             # Y, Theta, M, Qy at the beam ends
     np.testing.assert_allclose(za, b.states, rtol=0, atol=1e-12 * np.abs(b.states).max())
     np.testing.assert_allclose(a.X, 0.0, atol=1e-14)
+
+
+@pytest.mark.parametrize("lam", [1.3, 3.1, 30.0, 200.0, 2000.0])
+def test_steady_state_of_a_planar_beam_at_an_angle_in_transfer_and_wave_form(lam):
+    # reference: the exact 6x6 dynamic stiffness of the member in mpmath (60 digits,
+    # tests/_planar_reference.py): tip displacements d = K_OO^-1 [Fx, Fy, M] of a cantilever
+    # at angle 0.7.  beta L = lam spans the transfer form (<= 2) and the wave form (> 2) of the
+    # bending rows, rotated together with the axial rows.  Tolerance 50 eps (1 + lam) of the
+    # largest displacement: the phase lam carries the rounding of the data (absolute error
+    # ~eps lam; measured 3.8e-16, 2.6e-16, 2.5e-15, 1.3e-14, 1.2e-13, both BLAS settings).
+    from mpmath import lu_solve, matrix, mp
+
+    ang, F = 0.7, (0.4, -1.0, 0.3)
+    chain = tm.Chain([tm.Beam(EI=EI, rhoA=RHOA, L=1.0, EA=EA, angle=ang)], kind="planar")
+    W = float(lam**2 * np.sqrt(EI / RHOA))
+    s = tm.steady_state(chain, W, loads=[tm.PointLoad(at=1, F=F[:2], M=F[2])])
+    with mp.workdps(60):
+        K = member_dynamic_stiffness_mp(EI, EA, RHOA, 1.0, ang, W, dps=50)
+        ref = np.array([float(v) for v in lu_solve(K[3:, 3:], matrix(list(F)))])
+    got = s.states[-1, :3]
+    np.testing.assert_allclose(got, ref, rtol=0, atol=50 * np.finfo(float).eps * (1 + lam) * np.abs(ref).max())
 
 
 def _damped_point_chain(c=(0.3, 0.2, 0.5)):
