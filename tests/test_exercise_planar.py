@@ -69,9 +69,10 @@ def _exact(col="pi/2", arm="pi/6", n=5, boundaries=("clamped", "free")):
 # ---------------------------------------------------------------- expected answers
 def test_frequencies_against_exact_dynamic_stiffness():
     ref = _exact()
-    # reference: exact dynamic stiffness in mpmath; rtol 1e-10: tm.modes polishes roots to
-    # ~1e-13 relative (its verification), the reference is good to 25 digits
-    assert np.allclose(ex.frame_modes().omega, ref[:4], rtol=1e-10, atol=0)
+    # reference: exact dynamic stiffness in mpmath (good to 25 digits); rtol 1e-12: roots
+    # polished on the shooting determinant to a few ulps (measured 7e-16 with one BLAS thread
+    # and with the default)
+    assert np.allclose(ex.frame_modes().omega, ref[:4], rtol=1e-12, atol=0)
     _status(vx.check("ex08.omega", ref[:4]), "correct", "count guarantees")
     _status(vx.check("ex08.omega", ref[:4].round(4)), "correct")      # typed from a printout
     # the count sees exactly four frequencies below omega_4 (1 + 1e-6), none below omega_1
@@ -307,8 +308,9 @@ def test_fem_error_and_order():
     ratio = e[:-1] / e[1:]
     assert 12 < ratio[-1] < 20                         # h^4: 16 per halving (measured 15.5)
     # reference FEM vs vibkit's from_chain: the same elements, so agreement to the eigen
-    # solvers' rounding (eps lambda_max / lambda_4 ~ 1e-11), far inside the check's 2e-3
-    assert np.allclose(ex.fem_errors(), e, rtol=1e-4, atol=0)
+    # solvers' rounding (eps lambda_max / lambda_4 ~ 1e-11 in omega, 3e-7 relative in the
+    # smallest error 4.2e-5; measured 6.7e-9 under both BLAS settings), inside the check's 2e-3
+    assert np.allclose(ex.fem_errors(), e, rtol=1e-5, atol=0)
     _status(vx.check("ex08.fem_error", e), "correct")
     _status(vx.check("ex08.fem_order", "b"), "correct", "h\\^4")
     for letter in "acd":
