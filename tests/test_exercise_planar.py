@@ -121,7 +121,7 @@ def test_members_right_answers_pass(members):
     ([tm.Beam(EI=2 * G["EI"], rhoA=G["rhoA"], L=G["L1"], EA=G["EA"], angle=np.pi / 2),
       *_members()[1:]], r"your elements give the first 4 frequencies \[.*check each Beam"),
     ([tm.Beam(EI=2 * G["EI"], rhoA=G["rhoA"], L=G["L1"], EA=G["EA"], angle=90.0),
-      *_members()[1:]], r"column's angle=90 is 90 rad|angle=90 is 90 rad"),
+      *_members()[1:]], r"in radians: an angle of 90 is more than a whole turn"),
 ], ids=["degrees", "column-degrees", "arm-degrees", "from-vertical", "arm-reversed",
         "arm-down", "column-reversed", "lengths-swapped", "no-J", "no-lamp", "lamp-at-corner",
         "no-EA", "unrecognised", "unrecognised-with-degrees"])

@@ -207,9 +207,10 @@ def _diagnose_elements(elements) -> tuple[str, list]:
     hints = [h for name, _, h in _MEMBER_SLIPS if _same(w, _slip_omega(name))]
     if hints:
         return "incorrect", hints
-    angles = [getattr(e, "angle", 0.0) for e in elements]
-    if any(abs(a) > 2 * np.pi for a in angles):
-        hints.append(_MEMBER_SLIPS[0][2])
+    big = [a for a in (getattr(e, "angle", 0.0) for e in elements) if abs(a) > 2 * np.pi]
+    if big:
+        hints.append(_DEG + f"an angle of {big[0]:g} is more than a whole turn; give each "
+                     "member's direction in radians (np.deg2rad(degrees))")
     return "incorrect", hints + [f"between a clamped base and a free lamp your elements give the "
                                  f"first {N} frequencies {_fmt(w)}, not the lamp post's: check "
                                  "each Beam (EI, rhoA, L, EA, angle) and the lamp (m, J)"]
