@@ -187,3 +187,47 @@ def test_random_mixed_chains_are_orthogonal_and_verified(spec, left, right):
     assert np.all(np.sign(lo) * np.sign(hi) < 0)
     o = m.orthogonality()
     assert o.error < 1e-10 and o.rayleigh_error < 1e-10
+
+
+# A chain whose every mass moves rigidly (bodies on ground springs, free ends): the null
+# vector's displacements lie in the span of the free rigid motions, so the Rayleigh-Ritz
+# refinement has nothing to add.  It must return the null vector itself (forces included),
+# not a rounding-level remainder blown up to unit mass (orthogonality error was 0.13).
+_BODY_ON_SPRINGS = {
+    # (chain, body element, K, M): K and M written by hand on the body's coordinates
+    "mass on Y and Theta ground springs": (
+        tm.Chain([tm.GroundSpring(k=4.0), tm.LumpedMass(m=1.0, J=0.5),
+                  tm.GroundSpring(k=3.0, component="Theta")], left="free", right="free",
+                 kind="transverse"),
+        1, np.diag([4.0, 3.0]), np.diag([1.0, 0.5])),
+    "rigid bar on two springs": (
+        tm.Chain([tm.GroundSpring(k=3.0), tm.RigidBody(m=2.0, J=0.4, L=1.5, a=0.6),
+                  tm.GroundSpring(k=5.0)], left="free", right="free"),
+        1, np.array([[8.0, 7.5], [7.5, 11.25]]),                 # k1 + k2, k2 L, k2 L^2
+        np.array([[2.0, 1.2], [1.2, 2.0 * 0.36 + 0.4]])),        # m, m a, m a^2 + J
+    "two masses on ground springs": (
+        tm.Chain([tm.GroundSpring(k=2.0), tm.LumpedMass(m=1.0), tm.Spring(k=3.0),
+                  tm.LumpedMass(m=2.0), tm.GroundSpring(k=1.0)], left="free", right="free"),
+        None, np.array([[5.0, -3.0], [-3.0, 4.0]]), np.diag([1.0, 2.0])),
+}
+
+
+@pytest.mark.parametrize("name", sorted(_BODY_ON_SPRINGS))
+def test_bodies_on_ground_springs_have_exact_orthogonal_vectors(name):
+    """Frequencies and body coordinates vs the hand-written K, M (scipy eigh, rel 1e-12: both
+    within ~10 eps); augmented orthogonality <= 1e-12 (exact to rounding: no quadrature); the
+    states satisfy every element's transfer matrix to 1e-12 of their largest entry."""
+    from scipy.linalg import eigh
+
+    chain, body, K, M = _BODY_ON_SPRINGS[name]
+    lam, X = eigh(K, M)
+    m = tm.modes(chain)
+    np.testing.assert_allclose(m.omega, np.sqrt(lam), rtol=1e-12)
+    assert m.orthogonality().error <= 1e-12
+    for k, v in enumerate(m):
+        q = v.body(body) if body is not None else v.points[[1, 3], 0]
+        assert abs(abs(q @ M @ X[:, k]) - 1.0) <= 1e-12            # unit modal mass, same shape
+        for j, e in enumerate(chain.elements):
+            U = e.transfer(v.omega, chain.kind)
+            res = np.abs(v.points[j + 1] - U @ v.points[j]).max()
+            assert res <= 1e-12 * np.abs(v.points).max()

@@ -376,20 +376,35 @@ def _refined(vecs, free, omega: float):
     Xk = np.stack([r[1] for r in krows], 1) if krows[0][1].size else None
     eps = np.finfo(float).eps
 
-    def orthonormal(C):
-        """M-orthonormal combinations (columns over ``basis``) of the columns C, massless dropped."""
+    def orthonormal(C, ref=0.0):
+        """M-orthonormal combinations (columns over ``basis``) of the columns C, massless
+        dropped: mass below rounding of the largest, or below ``ref`` (a mass the columns
+        had before a projection)."""
         V = X @ C
         G = V.T @ (W[:, None] * V)
         lam, Q = eigh(0.5 * (G + G.T))
-        keep = lam > C.shape[1] * eps * max(lam.max(), 0.0)
+        keep = lam > max(C.shape[1] * eps * max(lam.max(), 0.0), ref)
         return C @ (Q[:, keep] / np.sqrt(lam[keep]))
+
+    def gram(C, Xr, Wr):
+        V = Xr @ C
+        return V.T @ (Wr[:, None] * V)
 
     E = np.eye(len(basis))
     F = orthonormal(E[:, m:]) if free else np.zeros((len(basis), 0))
     Z = E[:, :m]
+    Zo = Z
     if F.shape[1]:
-        Z = Z - F @ ((X @ F).T @ (W[:, None] * (X @ Z)))        # parts M-orthogonal to F
-    C = np.concatenate([orthonormal(Z), F], 1)
+        Yu = (X @ F).T @ (W[:, None] * (X @ Z))                 # the null vectors' parts along F
+        Z = Z - F @ Yu                                            # parts M-orthogonal to F
+        # a remainder within the rounding of the null vectors' own values (relative amplitude
+        # 16 sqrt(rows) eps) carries no information: the null vectors lie in the span of the
+        # free motions (a chain whose every mass moves rigidly, e.g. a body on ground springs)
+        floor = (16 * np.sqrt(W.size) * eps) ** 2 * float(np.max(np.diag(gram(E[:, :m], X, W))))
+        Zo = orthonormal(Z, floor)
+        if Zo.shape[1] < m:
+            return _within_free(vecs, basis, F, Yu, X, W, krows, omega, gram)
+    C = np.concatenate([Zo, F], 1)
     V = X @ C
     G = V.T @ (W[:, None] * V)
     H = np.zeros_like(G)
@@ -401,10 +416,7 @@ def _refined(vecs, free, omega: float):
     # (a soft mode's Ritz values ~1e-14 beside an elastic part's ~1e2), and only relative
     # to each row's own size are the small values resolved (a plain eigh of H is accurate to
     # eps * |H| only, and would mix a rigid-body mode with a soft mode)
-    A = 0.5 * (H + H.T) - omega**2 * 0.5 * (G + G.T)
-    d = 1.0 / np.sqrt(np.abs(np.diag(H)) + omega**2 * np.abs(np.diag(G)))
-    _, _, Vt = np.linalg.svd(d[:, None] * A * d)
-    Y = d[:, None] * Vt[-m:].T
+    Y = _galerkin_null(H, G, omega, m)
     if m > 1:                 # a multiple root: M-orthonormal, K-diagonal basis of its space
         _, R = eigh(Y.T @ (0.5 * (H + H.T)) @ Y, Y.T @ (0.5 * (G + G.T)) @ Y)
         Y = Y @ R
@@ -414,6 +426,35 @@ def _refined(vecs, free, omega: float):
         Zs = sum(C[i, jn] * basis[i].stations for i in range(len(basis)))
         out.append(AugmentedEigenvector(vecs[0].chain, float(omega), Zs, vecs[0].layout))
     return out
+
+
+def _galerkin_null(H, G, omega, m):
+    """The ``m``-dimensional null space of ``H - omega^2 G`` (columns), after the symmetric
+    scaling by ``1/sqrt(H_ii + omega^2 G_ii)`` (see :func:`_refined`)."""
+    A = 0.5 * (H + H.T) - omega**2 * 0.5 * (G + G.T)
+    d = 1.0 / np.sqrt(np.abs(np.diag(H)) + omega**2 * np.abs(np.diag(G)))
+    _, _, Vt = np.linalg.svd(d[:, None] * A * d)
+    return d[:, None] * Vt[-m:].T
+
+
+def _within_free(vecs, basis, F, Yu, X, W, krows, omega, gram):
+    """Refined null vectors whose displacements lie in the span of the free motions ``F``.
+
+    The Galerkin condition within ``F`` gives the mode's displacements ``F y``; each null
+    vector ``u`` (whose forces are the mode's, the free motions carry none) keeps its
+    component along ``y`` and loses its other components along ``F``:
+    ``u - F (I - y y^T) F^T M u``.  A multiple root is then made M-orthonormal and
+    K-diagonal among the corrected vectors.
+    """
+    m = len(vecs)
+    H = gram(F, np.stack([r[1] for r in krows], 1), krows[0][0]) if krows[0][1].size else \
+        np.zeros((F.shape[1], F.shape[1]))
+    Y, _ = np.linalg.qr(_galerkin_null(H, np.eye(F.shape[1]), omega, m))
+    C = np.eye(len(basis))[:, :m] - F @ (Yu - Y @ (Y.T @ Yu))
+    out = [AugmentedEigenvector(vecs[0].chain, float(omega),
+                                sum(C[i, jn] * basis[i].stations for i in range(len(basis))), vecs[0].layout)
+           for jn in range(m)]
+    return _refined(out, (), omega) if m > 1 else out
 
 
 def _normalized(v, how: str):

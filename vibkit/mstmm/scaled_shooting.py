@@ -34,6 +34,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..errors import ModelError
 from . import fields as fl
 from .base import frequencies
 from .kinds import KIND
@@ -378,37 +379,47 @@ class ScaledShooting:
     def null_states(self, w: float, m: int = 1, *, rng_seed: int = 0) -> np.ndarray:
         """Unscaled states at every station spanning the ``m``-dim null space at ``w``.
 
-        Banded inverse iteration on the scaled matrix (LU with partial pivoting); returns an
-        array ``(m, n_st, s)``.
+        Inverse iteration on ``A^T A`` of the scaled matrix ``A`` (a banded LU with partial
+        pivoting of ``A`` and of ``A^T``): it converges to the right singular vectors of the
+        smallest singular values, monotonically, whatever the Jordan structure of ``A`` at
+        its zero eigenvalue (plain inverse iteration on a non-normal ``A`` can alternate
+        between the null vector and a vector 1e-5 off: measured on a rigid bar on two
+        ground springs).  Returns an array ``(m, n_st, s)``.
         """
         from scipy.linalg import LinAlgError, qr, solve_banded
 
         Ab, l, u = self.band(np.array([float(w)]))
         Ab = Ab[0]
         N = self.N
-        # LAPACK band layout: ab[u + r - c, c] = A[r, c]
+        # LAPACK band layout: ab[u + r - c, c] = A[r, c]; abT the same of A^T (bandwidths swapped)
         ab = np.zeros((l + u + 1, N))
+        abT = np.zeros((l + u + 1, N))
         for k in range(l + u + 1):
             off = k - l                                 # c = r + off
             r = np.arange(max(0, -off), min(N, N - off))
             ab[u - off, r + off] = Ab[r, k]
+            abT[l + off, r] = Ab[r, k]                  # A^T[r + off, r] = A[r, r + off]
         norm = np.abs(Ab).max()
         rng = np.random.default_rng(rng_seed)
         X = rng.standard_normal((N, m))
-        shift = 0.0
-        for _ in range(3):
+        shift, done = 0.0, 0
+        while done < 3:
             try:
-                abs_ = ab.copy()
-                abs_[u] += shift
-                X = solve_banded((l, u), abs_, X, check_finite=False)
+                a_, t_ = ab.copy(), abT.copy()
+                a_[u] += shift
+                t_[l] += shift
+                Y = solve_banded((l, u), a_, solve_banded((u, l), t_, X, check_finite=False),
+                                 check_finite=False)
             except (LinAlgError, ValueError):
+                Y = None
+            if Y is None or not np.all(np.isfinite(Y)):
+                if shift > 1e-6 * norm:                 # pragma: no cover - a regular shift always works
+                    raise ModelError(f"no null vector of the shooting matrix at {w:.10g} rad/s: "
+                                     "its LU failed for every diagonal shift up to 1e-6")
                 shift = 1e-14 * norm if shift == 0 else shift * 10
                 continue
-            if not np.all(np.isfinite(X)):
-                shift = 1e-14 * norm if shift == 0 else shift * 10
-                X = rng.standard_normal((N, m))
-                continue
-            X, _ = qr(X, mode="economic")
+            X, _ = qr(Y, mode="economic")
+            done += 1
         sig = self.scales(np.array([float(w)]))[0]        # (n_st, s)
         return X.T.reshape(m, self.n_st, self.s) / sig[None]
 
