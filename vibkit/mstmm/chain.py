@@ -30,7 +30,14 @@ from ..errors import ModelError
 from .elements import Element, frequencies
 from .kinds import BOUNDARIES, KIND, KINDS, STATE_NAMES, STATE_SIZE, ZERO_COMPONENTS
 
-__all__ = ["Chain", "BOUNDARIES", "ZERO_COMPONENTS"]
+__all__ = ["Chain", "check_chain", "BOUNDARIES", "ZERO_COMPONENTS"]
+
+
+def check_chain(chain):
+    """``chain`` itself if it is a :class:`Chain`; otherwise a ModelError naming what it is."""
+    if not isinstance(chain, Chain):
+        raise ModelError(f"chain must be a vibkit.mstmm.Chain; got {type(chain).__name__}")
+    return chain
 
 
 def _infer_kind(elements, kind):
