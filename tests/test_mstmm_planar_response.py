@@ -319,3 +319,60 @@ def test_planar_zero_force_with_a_moment_is_accepted_and_repr_shows_positions():
                                rtol=1e-13)
     text = repr(s)
     assert "y [m]" in text and "Qy" in text
+
+
+@pytest.mark.parametrize("lam", [1.3, 30.0, 200.0])
+def test_state_inside_a_planar_beam_equals_the_joint_state_of_the_split_beam(lam):
+    # reference: the same cantilever cut at x = 0.37 into two members, whose joint state is a
+    # point state of the block solve (a second path: StateResponse.at propagates the end
+    # states inside the member, from the input or, in wave form, from both ends).  Tolerance
+    # 50 eps (1 + lam) of the largest state: both carry the phase rounding eps lam.
+    b = dict(EI=EI, rhoA=RHOA, EA=EA, angle=-1.1)
+    W = float(lam**2 * np.sqrt(EI / RHOA))
+    loads = [tm.PointLoad(at=1, F=(0.3, 0.8), M=-0.2)]
+    whole = tm.steady_state(tm.Chain([tm.Beam(L=1.0, **b)], kind="planar"), W, loads=loads)
+    split = tm.steady_state(tm.Chain([tm.Beam(L=0.37, **b), tm.Beam(L=0.63, **b)], kind="planar"), W,
+                            loads=[tm.PointLoad(at=2, F=(0.3, 0.8), M=-0.2)])
+    got, want = whole.at(0, 0.37), split.states[1]
+    scale = np.abs(want).max()
+    np.testing.assert_allclose(got, want, rtol=0, atol=50 * np.finfo(float).eps * (1 + lam) * scale)
+
+
+def test_planar_support_reactions_balance_the_loads():
+    # reference: static equilibrium of the whole frame (forces and moments about the origin),
+    # exact; tolerance 1e-13 of the load scale.  An L-frame pinned at the base, with a roller
+    # holding X at the corner (Support components=("X",)) and a pin (X, Y) at the tip.
+    b1 = tm.Beam(EI=EI, rhoA=RHOA, L=1.0, EA=EA, angle=np.pi / 2)
+    b2 = tm.Beam(EI=EI, rhoA=RHOA, L=0.8, EA=EA, angle=0.0)
+    chain = tm.Chain([b1, tm.Support(components=("X",)), b2, tm.LumpedMass(m=0.5)], left="pinned",
+                     right="free", kind="planar")
+    loads = [tm.PointLoad(at=2, F=(2.0, -1.0), M=0.5), tm.UniformLoad(element=2, q=-3.0),
+             tm.PointLoad(at=4, F=(0.0, -0.7))]
+    s = tm.static_response(chain, loads=loads)
+    xy = chain.point_positions()
+
+    def cross(a, b):                                     # z component of a x b in the plane
+        return a[0] * b[1] - a[1] * b[0]
+
+    F = np.array([2.0, -1.0 - 3.0 * 0.8 - 0.7])
+    Mz = 0.5 + cross(xy[2], [2.0, -1.0]) + cross([0.4, 1.0], [0.0, -2.4]) + cross(xy[4], [0.0, -0.7])
+    R = sum(np.asarray(r.force) for r in s.reactions)
+    MR = sum(r.moment + cross(xy[r.point], r.force) for r in s.reactions)
+    assert [r.where for r in s.reactions] == ["left", "Support (element 1)"]
+    assert set(s.reactions[1].components) == {"X"} and s.reactions[1].force[1] == 0.0
+    np.testing.assert_allclose(R, -F, rtol=0, atol=1e-13 * 4)
+    assert abs(MR + Mz) < 1e-13 * 4
+
+
+def test_planar_periodic_steady_state_is_the_sum_of_its_harmonics():
+    # reference: steady_state at Omega and 3 Omega (exact solves) combined by hand,
+    # z(t) = Re(Z1 e^{i t}) + Re(Z3 e^{3 i t}) for Fx = cos t, Fy = sin 3t = Re(-i e^{3it});
+    # tolerance 1e-12: the Fourier coefficients of the two harmonics are exact to rounding.
+    chain = _damped_point_chain()
+    t = np.linspace(0.0, 2 * np.pi, 7)
+    r = tm.periodic_steady_state(chain, t, period=2 * np.pi, n_harmonics=4,
+                                 loads=[tm.PointLoad(at=9, F=(np.cos, lambda tt: np.sin(3 * tt)))])
+    Z1 = tm.steady_state(chain, 1.0, loads=[tm.PointLoad(at=9, F=(1.0, 0.0))]).states
+    Z3 = tm.steady_state(chain, 3.0, loads=[tm.PointLoad(at=9, F=(0.0, -1j))]).states
+    want = np.real(Z1[..., None] * np.exp(1j * t)) + np.real(Z3[..., None] * np.exp(3j * t))
+    np.testing.assert_allclose(r.states, want, rtol=0, atol=1e-12 * np.abs(want).max())

@@ -41,7 +41,7 @@ import numpy as np
 
 from ._checks import option, positive_int, readonly, scalar
 from ._condensation import assemble, condense_massless
-from .errors import ModelError, ParameterError
+from .errors import ParameterError
 from .system import System
 
 __all__ = ["beam_element", "rod_element", "shaft_element", "beam", "rod", "from_chain", "FEModel"]
@@ -400,10 +400,9 @@ def from_chain(chain, *, elements_per_member=8) -> FEModel:
     >>> mdl.dofs, mdl.K.tolist(), mdl.M.tolist()
     (('X@p1',), [[4.0]], [[1.0]])
     """
-    from .mstmm.chain import Chain
+    from .mstmm.chain import check_chain
 
-    if not isinstance(chain, Chain):
-        raise ModelError(f"chain must be a vibkit.mstmm.Chain; got {type(chain).__name__}")
+    chain = check_chain(chain)
     kind, kd = chain.kind, chain.kind_info
     counts = _mesh_counts(chain, elements_per_member)
     a = _Assembler(kd.displacement_names, kd.planar)

@@ -36,7 +36,7 @@ import numpy as np
 
 from .._checks import finite_array, positive_int, readonly, scalar, time_grid
 from ..errors import ModelError, ParameterError, ShapeError
-from .chain import Chain
+from .chain import Chain, check_chain
 from .loads import amplitude_samples, check_loads, is_time_dependent, point_jumps, real_amplitudes
 from .shooting import MAX_PHASE, RESONANCE_RCOND, RESONANCE_WINDOW, check_frequencies, check_resonance, \
     check_restrained, entries, is_damped, member_ends, member_loads, member_state, solve
@@ -238,12 +238,6 @@ class StateResponse:
         return "\n".join(lines)
 
 
-def _check_chain(chain):
-    if not isinstance(chain, Chain):
-        raise ModelError(f"chain must be a vibkit.mstmm.Chain; got {type(chain).__name__}")
-    return chain
-
-
 def _build(chain, kind, omegas, per_harmonic_loads, E, t, Omega):
     """Solve each harmonic and assemble the StateResponse."""
     omegas = np.asarray(omegas, float)
@@ -343,7 +337,7 @@ def static_response(chain, *, loads=()) -> StateResponse:
     >>> print(round(float(s.at(0, 1.0)[0]), 6), round(-5 * 2.0**4 / 384, 6))   # 5 q L^4 / 384 EI
     -0.208333 -0.208333
     """
-    chain = _check_chain(chain)
+    chain = check_chain(chain)
     loads = check_loads(chain, loads)
     if is_time_dependent(loads):
         raise ParameterError("static_response needs load amplitudes that are numbers; got a "
@@ -433,7 +427,7 @@ def steady_state(chain, Omega, *, loads=()) -> StateResponse:
     >>> print(sweep.X[-1].shape, np.round(sweep.X[-1].real, 6))   # Re 1 / (4 - W^2 + 0.5 i W)
     (3,) [ 0.25      0.324324 -0.183486]
     """
-    chain = _check_chain(chain)
+    chain = check_chain(chain)
     Omega, sweep = _frequency_argument(Omega)
     loads = check_loads(chain, loads)
     if is_time_dependent(loads):
@@ -496,7 +490,7 @@ def periodic_steady_state(chain, t, *, loads, period, n_harmonics: int = 16,
     >>> print(r.X[-1].round(6))                # cos(t) / (4 - 1) + sin(3t) / (4 - 9)
     [0.333333 0.2     ]
     """
-    chain = _check_chain(chain)
+    chain = check_chain(chain)
     t = time_grid("t", t)
     T = scalar("period", period, positive=True)
     H = positive_int("n_harmonics", n_harmonics, maximum=10000)

@@ -63,7 +63,7 @@ import numpy as np
 
 from .._checks import finite_array, option, positive_int, readonly, time_grid
 from ..errors import ModelError, NotFiniteError, OptionError, ParameterError, ShapeError
-from .count import _check_chain
+from .chain import check_chain
 from .members import to_local
 from .modal_integration import duhamel_increments, integrate
 
@@ -448,7 +448,7 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
     """
     from .eigen import modes as _modes
 
-    chain = _check_chain(chain)
+    chain = check_chain(chain)
     t = time_grid("t", t)
     n_modes = positive_int("n_modes", n_modes)
     kind, par = _damping_spec(damping)
