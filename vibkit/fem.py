@@ -267,7 +267,8 @@ class FEModel:
         return d * cho_solve(cf, d * f)
 
     def point_displacements(self, u, loads=()) -> np.ndarray:
-        """Displacements of every connection point, shape ``(n_points, d)`` (``Y, Theta`` or ``X``).
+        """Displacements of every connection point, shape ``(n_points, d)`` (``Y, Theta``; ``X``;
+        planar ``X, Y, Theta``).
 
         ``loads``: the loads acting at this instant, needed only if one of them acts on a
         condensed massless DOF (:attr:`condensed`), whose displacement then has the static share
