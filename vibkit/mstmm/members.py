@@ -140,6 +140,9 @@ class Member(Element):
             raise ParameterError(f"x must lie in [0, L] = [0, {self.L:g}] m; got {bad!r}")
         return np.minimum(xa, self.L)
 
+    #: ``positions(x)``: distances from the input checked to lie in ``[0, L]`` (ParameterError).
+    positions = _x
+
     def _default_kind(self, kind):
         return self._kind(kind if kind is not None else next(k for k in _DEFAULT_KIND if k in self.kinds))
 
