@@ -1,23 +1,31 @@
 r"""Augmented eigenvectors of an MSTMM chain and their orthogonality.
 
 An augmented eigenvector ``V^k`` stacks, body by body, the modal displacements of the chain:
-values for lumped masses, disks and rigid bodies (``Y, Theta`` of the body at its input
-point) and functions of ``x`` for beams, rods and shafts.  With the augmented operators
+values for lumped masses, disks and rigid bodies (their displacements at the input point:
+``Y, Theta`` transverse, ``X, Y, Theta`` planar) and functions of ``x`` for members (beams,
+rods, shafts; a planar beam's axial ``u`` and transverse ``v`` in its own axes).  With the
+augmented operators, written from the element protocol only,
 
 .. math::
 
-    \langle M V^k, V^p\rangle = \sum m Y^k Y^p + J \Theta^k \Theta^p
-        + \sum_{\rm rigid} [Y, \Theta]^k M_{rb} [Y, \Theta]^p
-        + \sum \int \rho A\, Y^k Y^p\,dx = \delta_{kp} M_p
+    \langle M V^k, V^p\rangle = \sum_{\rm bodies} (C d^k)^T \operatorname{diag}(W)\, C d^p
+        + \sum_{\rm fields} \int \rho\, w^k w^p\,dx = \delta_{kp} M_p
 
-    \langle K V^k, V^p\rangle = \sum \int EI\, Y''^k Y''^p\,dx
-        + \sum k\,\Delta Y^k \Delta Y^p + \sum k_\theta \Delta\Theta^k \Delta\Theta^p
-        + \sum k_g Y^k Y^p = \delta_{kp}\,\omega_p^2 M_p
+    \langle K V^k, V^p\rangle = \sum_{\rm fields} \int \frac{F^k F^p}{S}\,dx
+        + \sum_{\rm springs} k\, \Delta d^k \Delta d^p = \delta_{kp}\,\omega_p^2 M_p
 
-(``M_rb = [[m, m a], [m a, m a^2 + J]]`` about the input point; rods ``int EA X'^2``, shafts
-``int GJ Theta_x'^2``; ``EI Y'' = M`` is taken from the state, so no derivative is formed
-numerically).  The integrals use Gauss-Legendre rules on pieces with ``lambda <= 5``
-(16 points each, exact to rounding for every mode the pieces were built for).
+* bodies: ``M = C^T diag(W) C`` from :meth:`~vibkit.mstmm.base.Element.mass_factors` on the
+  input displacements ``d`` (a rigid body: its mass at the centre of mass plus ``J``, so
+  offsets couple translation and rotation);
+* fields (:meth:`~vibkit.mstmm.members.Member.fields`): the displacement ``w`` with weight
+  ``rho`` and the energy resultant ``F`` with ``1/S`` (:data:`ENERGY_SLOT`): bending
+  ``rhoA v^2`` and ``M^2/EI`` (``EI v'' = M`` is taken from the state, so no derivative is
+  formed numerically), wave ``rhoA u^2`` and ``N^2/EA`` (``rhoJ``, ``GJ`` for shafts);
+* springs (:meth:`~vibkit.mstmm.base.Element.springs`): a connection spring's stretch
+  ``d_O - d_I`` of its component, a ground spring's ``d_I``; dampers store no energy.
+
+The integrals use Gauss-Legendre rules on pieces with ``lambda <= 5`` (16 points each, exact
+to rounding for every mode the pieces were built for); :class:`ModeLayout` holds them.
 
 Examples
 --------
@@ -105,6 +113,35 @@ class ModeLayout:
                 self.body_factors.append((W, C))
             self.springs += [(j, comp, k, ground) for comp, k, _, ground in e.springs(kind) if k > 0]
 
+    def mass_rows(self, local, points):
+        """Rows ``(weights, values)`` with ``<M u, v> = sum w u_row v_row``: every field's
+        displacement in member axes (``local``, states at the Gauss points ``(P, N_GAUSS,
+        s)``) with weight ``rho dx``, every body's ``C d`` (``points``, states or
+        displacements at the connection points) with ``W``."""
+        w, vals = [], []
+        if self.P:
+            p, slot, rho, _, _ = self.fields
+            w.append((self.gw[p] * rho[:, None]).ravel())
+            vals.append(local[p, :, slot].ravel())
+        for (j, Mb), (W, C) in zip(self.bodies, self.body_factors):
+            w.append(W)
+            vals.append(C @ points[j, :Mb.shape[0]])
+        return _rows(w, vals)
+
+    def stiffness_rows(self, local, points):
+        """Rows with ``<K u, v> = sum w u_row v_row``: every field's energy resultant (``M``,
+        ``N``, member axes) with weight ``dx / S``, every spring's stretch (connection:
+        ``d_O - d_I`` of its component; ground: ``d_I``) with ``k``."""
+        w, vals = [], []
+        if self.P:
+            p, _, _, S, energy = self.fields
+            w.append((self.gw[p] / S[:, None]).ravel())
+            vals.append(local[p, :, energy].ravel())
+        for j, comp, k, ground in self.springs:
+            w.append(np.array([k]))
+            vals.append(np.array([points[j, comp] if ground else points[j + 1, comp] - points[j, comp]]))
+        return _rows(w, vals)
+
     def piece_transfer(self, w: float) -> np.ndarray:
         """Transfer matrices over every whole piece at ``w``: ``(P, s, s)``."""
         return member_transfer(self.members, [p[4] for p in self.pieces], self.kind, np.array(w))
@@ -115,6 +152,12 @@ class ModeLayout:
         U = member_transfer([m for m in self.members for _ in range(N_GAUSS)], self.gx.ravel(),
                             self.kind, np.array(w))
         return U.reshape(self.P, N_GAUSS, s, s)
+
+
+def _rows(w, vals):
+    if not w:
+        return np.zeros(0), np.zeros(0)
+    return np.concatenate(w), np.concatenate(vals)
 
 
 def _layout(system) -> ModeLayout:
@@ -213,7 +256,7 @@ class AugmentedEigenvector:
             If ``x`` lies outside ``[0, L]``.
         """
         e = _member(self.chain, element)
-        x = e._x(x)
+        x = e.positions(x)
         pcs = [(k, q, x0) for (k, q, j, x0, _) in self.layout.pieces if j == element]
         x0s = np.array([p[2] for p in pcs])
         idx = np.clip(np.searchsorted(x0s, x, side="right") - 1, 0, len(pcs) - 1)
@@ -292,40 +335,13 @@ def _member(chain, element):
 
 # -- augmented operators --------------------------------------------------------------------
 def _mass_rows(v):
-    """Rows (weights, values) with <M u, v> = sum w * u_row * v_row: every field's
-    displacement (member axes) with weight ``rho dx``, every body's ``C d`` with ``W``."""
-    lay = v.layout
-    w, vals = [], []
-    if lay.P:
-        p, slot, rho, _, _ = lay.fields
-        w.append((lay.gw[p] * rho[:, None]).ravel())
-        vals.append(v.local_gauss_states[p, :, slot].ravel())
-    P = v.points
-    for (j, Mb), (W, C) in zip(lay.bodies, lay.body_factors):
-        w.append(W)
-        vals.append(C @ P[j, :Mb.shape[0]])
-    if not w:
-        return np.zeros(0), np.zeros(0)
-    return np.concatenate(w), np.concatenate(vals)
+    """:meth:`ModeLayout.mass_rows` of vector ``v``."""
+    return v.layout.mass_rows(v.local_gauss_states, v.points)
 
 
 def _stiff_rows(v):
-    """Rows with <K u, v> = sum w * u_row * v_row: every field's energy resultant (``M``,
-    ``N``) with weight ``dx / S``, every spring's stretch (connection: ``d_O - d_I`` of its
-    component; ground: ``d_I``) with ``k``."""
-    lay = v.layout
-    w, vals = [], []
-    if lay.P:
-        p, _, _, S, energy = lay.fields
-        w.append((lay.gw[p] / S[:, None]).ravel())
-        vals.append(v.local_gauss_states[p, :, energy].ravel())
-    P = v.points
-    for j, comp, k, ground in lay.springs:
-        w.append(np.array([k]))
-        vals.append(np.array([P[j, comp] if ground else P[j + 1, comp] - P[j, comp]]))
-    if not w:
-        return np.zeros(0), np.zeros(0)
-    return np.concatenate(w), np.concatenate(vals)
+    """:meth:`ModeLayout.stiffness_rows` of vector ``v``."""
+    return v.layout.stiffness_rows(v.local_gauss_states, v.points)
 
 
 def mass_product(u, v) -> float:
