@@ -376,3 +376,27 @@ def test_planar_periodic_steady_state_is_the_sum_of_its_harmonics():
     Z3 = tm.steady_state(chain, 3.0, loads=[tm.PointLoad(at=9, F=(0.0, -1j))]).states
     want = np.real(Z1[..., None] * np.exp(1j * t)) + np.real(Z3[..., None] * np.exp(3j * t))
     np.testing.assert_allclose(r.states, want, rtol=0, atol=1e-12 * np.abs(want).max())
+
+
+def test_planar_transient_released_from_a_mode_shape_oscillates_in_that_mode():
+    # reference: u(x, 0) = V^k (unit modal mass) released at rest moves as V^k cos(omega_k t)
+    # (closed form).  The initial field enters as the AugmentedEigenvector itself and as a dict
+    # of its parts (the members' (X(x), Y(x)) callables, the tip mass's [X, Y, Theta]): both are
+    # projected in member axes on the modes' quadrature.  Tolerance 1e-11: ten times the
+    # augmented orthogonality bound (<= 1e-12) on unit modal amplitudes, the transition
+    # matrices being exact (measured 3.3e-13, both BLAS thread settings).
+    chain = tm.Chain([tm.Beam(EI=EI, rhoA=RHOA, L=1.0, EA=EA, angle=np.pi / 2),
+                      tm.Beam(EI=EI, rhoA=RHOA, L=0.8, EA=EA, angle=0.0), tm.LumpedMass(m=0.3, J=0.01)],
+                     kind="planar")
+    md = tm.modes(chain, n=5)
+    k = 2
+    v = md[k]
+    t = np.linspace(0.0, 2.0, 9)
+    as_dict = {0: v.body(0), 1: v.body(1), 2: v.points[2, :3]}
+    for initial in (v, as_dict):
+        r = tm.transient_response(chain, t, initial=initial, n_modes=5)
+        want = np.zeros((5, t.size))
+        want[k] = np.cos(md.omega[k] * t)
+        np.testing.assert_allclose(r.q, want, rtol=0, atol=1e-11)
+        np.testing.assert_allclose(r.states[:, :3], v.points[:, :3, None] * want[k], rtol=0,
+                                   atol=1e-11 * np.abs(v.points[:, :3]).max())
