@@ -261,3 +261,42 @@ def test_body_of_a_planar_member_and_point_element():
     np.testing.assert_array_equal(v.body(1), v.points[1, :3])
     with pytest.raises(ParameterError, match="element must be an index"):
         v.body(9)
+
+
+def _roots(f, n, start=1):
+    """First n roots of f, one in each bracket ((k + 0.01) pi, (k + 0.99) pi) from k = start
+    (the clamped-clamped and clamped-pinned roots lie near (k + 1/2) pi and (k + 1/4) pi)."""
+    return np.array([brentq(f, (k + 0.01) * np.pi, (k + 0.99) * np.pi, xtol=1e-15, rtol=8.9e-16)
+                     for k in range(start, start + n)])
+
+
+def test_planar_clamp_in_the_middle_splits_the_beam():
+    """A Support holding X, Y and Theta between two members at 0.9 rad, right end pinned:
+    the union of the clamped-clamped (cos l cosh l = 1) and clamped-pinned (tan l = tanh l)
+    beams and the two fixed-fixed rods n pi c / L (closed forms, rel 1e-12); orthogonality
+    <= 1e-12; the count verified."""
+    L1, L2, c = 1.0, 0.7, np.sqrt(EA / RHOA)
+    cc = _roots(lambda x: np.cos(x) - 1 / np.cosh(x), 6, start=1)
+    cp = _roots(lambda x: np.sin(x) * np.cosh(x) - np.cos(x) * np.sinh(x), 6, start=1)
+    a = np.sqrt(EI / RHOA)
+    ref = np.sort(np.concatenate([cc**2 / L1**2 * a, cp**2 / L2**2 * a,
+                                  np.arange(1, 7) * np.pi * c / L1, np.arange(1, 7) * np.pi * c / L2]))[:12]
+    ch = tm.Chain([_beam(L1, 0.9), tm.Support(components=("X", "Y", "Theta")), _beam(L2, 0.9)],
+                  right="pinned", kind="planar")
+    m = tm.modes(ch, n=12)
+    np.testing.assert_allclose(m.omega, ref, rtol=1e-12)
+    assert m.orthogonality().error <= 1e-12
+    _check_count(ch, m)
+
+
+@pytest.mark.parametrize("left, comps", [("clamped", ("X", "Y")), ("pinned", ("Y", "Theta")),
+                                         ("pinned", ("X", "Y", "Theta"))])
+def test_supports_on_fixed_components_add_no_equation(left, comps):
+    """A Support at the left end repeating fixed components (all of them, or some: a pinned
+    end plus a support holding Y and Theta is a clamped end) leaves the straight cantilever
+    union (rel 1e-12): the repeated rows are dropped per component, the new ones kept."""
+    ch = tm.Chain([tm.Support(components=comps), _beam(L, 0.3)], left=left, kind="planar")
+    m = tm.modes(ch, n=8)
+    np.testing.assert_allclose(m.omega, _cantilever_union(8), rtol=1e-12)
+    assert m.orthogonality().error <= 1e-12
+    _check_count(ch, m)
