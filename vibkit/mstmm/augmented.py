@@ -160,12 +160,6 @@ def _rows(w, vals):
     return np.concatenate(w), np.concatenate(vals)
 
 
-def _layout(system) -> ModeLayout:
-    """A layout of ``system`` (compatibility for :mod:`vibkit.mstmm.transient`, which should
-    read :attr:`ChainModes.layout`)."""
-    return ModeLayout(system)
-
-
 @dataclass(frozen=True, repr=False, eq=False)
 class AugmentedEigenvector:
     """One augmented eigenvector (mode) of a chain: states everywhere, evaluated stably.
@@ -306,12 +300,6 @@ class AugmentedEigenvector:
             return Z
         return np.swapaxes(to_local(self.layout.members, np.swapaxes(Z, 0, 1), self.chain.kind), 0, 1)
 
-    @property
-    def _samples(self):
-        """(first displacement component at the Gauss points,) -- compatibility for
-        :mod:`vibkit.mstmm.transient` (1-D chains)."""
-        return (self.gauss_states[..., 0],)
-
     def scaled(self, c: float) -> AugmentedEigenvector:
         """The same mode multiplied by ``c``."""
         return AugmentedEigenvector(self.chain, self.omega, self.stations * c, self.layout)
@@ -351,7 +339,7 @@ def mass_product(u, v) -> float:
     return float(np.sum(wu * a * b))
 
 
-def _m_orthonormal(vecs):
+def m_orthonormal(vecs):
     """M-orthonormal basis of a cluster of augmented vectors (Cholesky of the Gram matrix)."""
     rows = [_mass_rows(v) for v in vecs]
     W = rows[0][0]
@@ -366,7 +354,7 @@ def _m_orthonormal(vecs):
     return out
 
 
-def _refined(vecs, free, omega: float):
+def refined(vecs, free, omega: float):
     """Rayleigh-Ritz of the null vectors ``vecs`` at ``omega`` with the free rigid motions.
 
     ``free`` are the chain's free rigid motions (at omega = 0).  The shooting matrix at a
@@ -446,7 +434,7 @@ def _refined(vecs, free, omega: float):
 
 def _galerkin_null(H, G, omega, m):
     """The ``m``-dimensional null space of ``H - omega^2 G`` (columns), after the symmetric
-    scaling by ``1/sqrt(H_ii + omega^2 G_ii)`` (see :func:`_refined`)."""
+    scaling by ``1/sqrt(H_ii + omega^2 G_ii)`` (see :func:`refined`)."""
     A = 0.5 * (H + H.T) - omega**2 * 0.5 * (G + G.T)
     d = 1.0 / np.sqrt(np.abs(np.diag(H)) + omega**2 * np.abs(np.diag(G)))
     _, _, Vt = np.linalg.svd(d[:, None] * A * d)
@@ -470,10 +458,10 @@ def _within_free(vecs, basis, F, Yu, X, W, krows, omega, gram):
     out = [AugmentedEigenvector(vecs[0].chain, float(omega),
                                 sum(C[i, jn] * basis[i].stations for i in range(len(basis))), vecs[0].layout)
            for jn in range(m)]
-    return _refined(out, (), omega) if m > 1 else out
+    return refined(out, (), omega) if m > 1 else out
 
 
-def _normalized(v, how: str):
+def normalized(v, how: str):
     """Unit modal mass (or max |displacement| = 1), largest displacement positive.
 
     The displacements compared are the translations (:func:`primary_components`) at the

@@ -71,8 +71,7 @@ from .count import _check_chain
 from .dynamic_stiffness import DynamicStiffness
 from .augmented import ModeLayout
 from .scaled_shooting import ScaledShooting, primary_components
-from .roots import NOISE_RTOL, POLISH_RTOL, TIGHTEN_RTOL, illinois, tighten
-from .roots import _MAX_ROUNDS
+from .roots import MAX_ROUNDS, NOISE_RTOL, POLISH_RTOL, TIGHTEN_RTOL, illinois, tighten
 
 __all__ = ["CLUSTER_RTOL", "MAX_MODES", "POLISH_RTOL", "ChainModes", "modes"]
 
@@ -143,12 +142,6 @@ class ChainModes:
         return self.omega.size
 
     @property
-    def _system(self):
-        """The shooting system (compatibility for :mod:`vibkit.mstmm.transient`; use
-        ``layout.system``)."""
-        return self.layout.system
-
-    @property
     def f_hz(self) -> np.ndarray:
         """Natural frequencies in hertz."""
         return self.omega / (2 * np.pi)
@@ -170,10 +163,10 @@ class ChainModes:
         null space, M-orthonormal and K-diagonal (Rayleigh-Ritz) -- only there is a basis a
         choice.  When the chain has free rigid motions (rigid-body modes, or motions held only
         by ground springs), each null vector is refined by Rayleigh-Ritz together with them
-        (:func:`~vibkit.mstmm.augmented._refined`): at low frequencies the shooting matrix
+        (:func:`~vibkit.mstmm.augmented.refined`): at low frequencies the shooting matrix
         cannot tell a mode from a rigid motion, the augmented operators can.
         """
-        from .augmented import AugmentedEigenvector, _m_orthonormal, _normalized, _refined
+        from .augmented import AugmentedEigenvector, m_orthonormal, normalized, refined
 
         lay = self.layout
         sysm = lay.system
@@ -181,8 +174,8 @@ class ChainModes:
         free = [AugmentedEigenvector(self.chain, 0.0, Z, lay) for Z in self._free]
         out = []
         if self._n_rigid:
-            vecs = _m_orthonormal(free[len(free) - self._n_rigid:])
-            out += [_normalized(v, self.normalization) for v in vecs[:n]]
+            vecs = m_orthonormal(free[len(free) - self._n_rigid:])
+            out += [normalized(v, self.normalization) for v in vecs[:n]]
         k = len(out)
         while k < n:
             m = int(self.multiplicity[k])
@@ -190,8 +183,8 @@ class ChainModes:
             Z = sysm.null_states(w, m)
             vecs = [AugmentedEigenvector(self.chain, w, Z[i], lay) for i in range(m)]
             if m > 1 or free:
-                vecs = _refined(vecs, free, w)
-            out += [_normalized(v, self.normalization) for v in vecs[:n - k]]
+                vecs = refined(vecs, free, w)
+            out += [normalized(v, self.normalization) for v in vecs[:n - k]]
             k += m
         return tuple(out)
 
@@ -469,7 +462,7 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
     npts = max(8, 2 * target)
     pts = np.concatenate([[0.0], np.linspace(0, omega_top, npts + 1)[1:]])
     cnt = np.concatenate([[r], fine.count(pts[1:])])
-    for _ in range(_MAX_ROUNDS):
+    for _ in range(MAX_ROUNDS):
         a, b, ca, cb = pts[:-1], pts[1:], cnt[:-1], cnt[1:]
         diff = cb - ca
         relevant = ca < target

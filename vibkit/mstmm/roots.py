@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["POLISH_RTOL", "STEP_RTOL", "VERIFY_RTOL", "TIGHTEN_RTOL", "NOISE_RTOL",
+__all__ = ["POLISH_RTOL", "STEP_RTOL", "VERIFY_RTOL", "TIGHTEN_RTOL", "NOISE_RTOL", "MAX_ROUNDS",
            "illinois", "tighten"]
 
 #: Relative bracket width at which polishing stops.
@@ -26,7 +26,9 @@ VERIFY_RTOL = 4e-15
 TIGHTEN_RTOL = 1e-3
 #: Relative widening of a bracket whose ends show no sign change (count rounding window).
 NOISE_RTOL = 1e-6
-_MAX_ROUNDS = 200
+#: Most rounds of count bisection and of polishing (200 halvings of a bracket go far beyond
+#: the 53 bits of a double).
+MAX_ROUNDS = 200
 
 
 def illinois(sysm, a, b):
@@ -42,7 +44,7 @@ def illinois(sysm, a, b):
     prev = np.full(a.shape, np.nan)            # previous iterate and its (sign, log|F|)
     sprev = np.zeros(a.shape)
     lprev = np.zeros(a.shape)
-    for _ in range(_MAX_ROUNDS):
+    for _ in range(MAX_ROUNDS):
         if not active.any():
             break
         idx = np.flatnonzero(active)
@@ -104,7 +106,7 @@ def illinois(sysm, a, b):
 def tighten(model, a, b, ca, rtol):
     """Bisection on the count: shrink [a, b) to relative width rtol keeping one root inside."""
     a, b = a.copy(), b.copy()
-    for _ in range(_MAX_ROUNDS):
+    for _ in range(MAX_ROUNDS):
         open_ = (b - a) > rtol * b
         if not open_.any():
             break
