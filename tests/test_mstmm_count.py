@@ -78,6 +78,21 @@ def test_free_free_beam_counts_its_two_rigid_modes():
     assert got.tolist() == [0, 2, 2, 2, 3, 4]
 
 
+@pytest.mark.parametrize("EI, rhoA, L", [(1.0, 1.0, 1.0), (2.0, 1.5, 0.8), (3e4, 7.8, 2.5)])
+def test_free_free_beam_counted_exactly_at_its_cantilever_frequencies(EI, rhoA, L):
+    """The rigid motions of a free-free beam are deflated by fixing the left end, so at the
+    cantilever frequencies (reference: 1 + cos cosh = 0, mpmath) the remaining band is singular
+    and its pivot at rounding level; the count there is still 2 + the free-free roots below
+    (cos cosh = 1).  Cantilever frequencies within 1e-6 of a free-free root are skipped: above
+    lambda = 17 the two families are within 2 sech(lambda) (< 1e-7) of each other."""
+    c = tm.Chain([tm.Beam(EI=EI, rhoA=rhoA, L=L)], left="free", right="free")
+    scale = np.sqrt(EI / (rhoA * L**4))
+    wc, wf = CANTILEVER**2 * scale, CLAMPED**2 * scale          # free-free roots = clamped-clamped
+    wc = wc[(np.min(np.abs(wc[:, None] / wf[None, :] - 1), axis=1) > 1e-6) & (wc < wf[-1])]
+    assert wc.size == 4
+    assert np.array_equal(tm.count_below(c, wc), 2 + np.searchsorted(wf, wc))
+
+
 def test_fixed_free_rod_count():
     """Fixed-free rod: roots (2n - 1) pi c / (2 L), c = sqrt(EA / rhoA)."""
     EA, rhoA, L = 3.0, 2.0, 1.5
@@ -86,6 +101,25 @@ def test_fixed_free_rod_count():
     lo, hi = _between(w)
     assert np.array_equal(tm.count_below(c, lo), np.arange(10))
     assert np.array_equal(tm.count_below(c, hi), np.arange(1, 11))
+
+
+@pytest.mark.parametrize("make", [
+    lambda: tm.Chain([tm.Rod(EA=1.0, rhoA=1.0, L=1.0)]),
+    lambda: tm.Chain([tm.Rod(EA=400.0, rhoA=1.5, L=1.0)]),
+    lambda: tm.Chain([tm.Shaft(GJ=3.0, rhoJ=2.0, L=1.5)]),
+    lambda: tm.Chain([tm.Rod(EA=3.0, rhoA=2.0, L=0.5)] * 3),
+])
+def test_count_at_the_poles_of_wave_members_is_exact(make):
+    """omega = n pi c / L (c = sqrt(S / rho)), a clamped-clamped pole of the member's dynamic
+    stiffness, lies midway between the fixed-free roots (2n - 1) pi c / (2L) and (2n + 1) ...,
+    so exactly n of them are below: for the first 5000 n (before the pole rule agreed with the
+    stiffness's sin(pi x), 1 in 6 of these were off by one)."""
+    c = make()
+    e = c.elements[0]
+    S, rho = (e.EA, e.rhoA) if isinstance(e, tm.Rod) else (e.GJ, e.rhoJ)
+    length = sum(el.L for el in c.elements)
+    n = np.arange(1, 5001)
+    assert np.array_equal(tm.count_below(c, n * np.pi / length * np.sqrt(S / rho)), n)
 
 
 @settings(max_examples=25, deadline=None)

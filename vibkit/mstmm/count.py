@@ -54,10 +54,6 @@ from .dynamic_stiffness import DynamicStiffness
 
 __all__ = ["count_below"]
 
-#: Former name of :class:`~vibkit.mstmm.dynamic_stiffness.DynamicStiffness`; goes when its
-#: importers (eigen, frequency_equation) import the new name.
-DynamicModel = DynamicStiffness
-
 
 def count_below(chain, omega):
     """Exact number of natural frequencies strictly below ``omega`` (Wittrick-Williams).
