@@ -3,8 +3,9 @@ r"""Guaranteed natural frequencies and augmented eigenvectors of an MSTMM chain.
 :func:`modes` never misses or invents a mode, and says how it knows:
 
 0. **Rigid-body modes from the structure.**  Their number and shapes are the rigid motions
-   ``Y = a + b x`` (``X = a``, ``Theta_x = a``) that the boundaries, supports and ground
-   springs allow (:mod:`vibkit.mstmm.rigid`, exact rational arithmetic): returned as exactly
+   ``Y = a + b x`` (``X = a``, ``Theta_x = a``; planar ``X = a_x - c y``, ``Y = a_y + c x``,
+   ``Theta = c``) that the boundaries, supports and ground springs allow
+   (:mod:`vibkit.mstmm.rigid`, exact rational arithmetic): returned as exactly
    ``0.0``, flagged, with exact shapes.  No small number decides it: a ground spring of
    1e-14 N/m or a joint of 1e12 N m/rad is elastic.  The count confirms it, ``J(0+) =
    n_rigid``, or a :class:`~vibkit.errors.ModelError` is raised
@@ -109,7 +110,8 @@ class ChainModes:
     verification : str
         How the result was verified (count vs number found, sign changes).
     normalization : {"mass", "max"}
-        ``"mass"``: unit modal mass <M V, V> = 1 (default); ``"max"``: largest |Y| = 1.
+        ``"mass"``: unit modal mass <M V, V> = 1 (default); ``"max"``: largest translation
+        (|Y|, |X|; planar |X|, |Y|) = 1.
     layout : ModeLayout
         The shooting system (``layout.system``) and quadrature the vectors are evaluated on
         (:class:`~vibkit.mstmm.augmented.ModeLayout`).

@@ -26,6 +26,19 @@ determinant a smooth function of ``omega``:
 
 Rows are equilibrated (each divided by its largest entry) before the banded LU with partial
 pivoting; the factors are returned so the unequilibrated determinant can be recovered.
+
+Examples
+--------
+>>> import numpy as np
+>>> from vibkit import mstmm as tm
+>>> c = tm.Chain([tm.Beam(EI=2.0, EA=800.0, rhoA=2.0, L=1.0, angle=0.3)], kind="planar")
+>>> sysm = ScaledShooting(c, 100.0)
+>>> print(sysm.scales(0.0)[0].round(6))          # X, Y; Theta; M; Qx, Qy (isotropic)
+[1.       1.       1.       0.5      0.353554 0.353554]
+>>> w = np.pi / 2 * 20.0                         # first fixed-free rod frequency, c = 20 m/s
+>>> Z = sysm.null_states(w)[0]                   # axial motion: along the axis at 0.3 rad
+>>> bool(sysm.residuals(w, Z[None])[0] < 1e-14), bool(abs(Z[-1, 1] / Z[-1, 0] - np.tan(0.3)) < 1e-12)
+(True, True)
 """
 
 from __future__ import annotations
