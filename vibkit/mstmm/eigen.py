@@ -110,8 +110,9 @@ class ChainModes:
     verification : str
         How the result was verified (count vs number found, sign changes).
     normalization : {"mass", "max"}
-        ``"mass"``: unit modal mass <M V, V> = 1 (default); ``"max"``: largest translation
-        (|Y|, |X|; planar |X|, |Y|) = 1.
+        ``"mass"``: unit modal mass <M V, V> = 1 (default); ``"max"``: largest displacement
+        = 1 (translations at the points and inside members; without members every
+        displacement component at the points).
     layout : ModeLayout
         The shooting system (``layout.system``) and quadrature the vectors are evaluated on
         (:class:`~vibkit.mstmm.augmented.ModeLayout`).
