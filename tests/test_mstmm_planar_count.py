@@ -102,6 +102,23 @@ def test_free_free_planar_beam_counted_exactly_at_its_cantilever_frequencies(ang
     assert np.array_equal(tm.count_below(c, wc * 10.0 ** (p / 2)), 3 + np.searchsorted(ff, wc))
 
 
+@pytest.mark.parametrize("k", [1e-6, 1e-14])
+@pytest.mark.parametrize("angle", [0.0, 0.7])
+def test_soft_ground_spring_on_a_free_free_planar_beam(angle, k):
+    """A GroundSpring k in X at the left end of a free-free planar beam (at ``angle``): two
+    rigid modes (Y translation and the rotation about the spring, which keep X = 0 there),
+    then the soft mode omega^2 = k (M^-1)_11 (rank-one stiffness k e_x e_x^T on the rigid
+    coordinates (ax, ay, c) about the left end, M = [[m, 0, -m yc], [0, m, m xc], [-m yc, m xc,
+    m L^2 / 3]], centroid (xc, yc)), exact to O(k L^3 / EI) <= 1e-6 relative here, and then the
+    elastic modes (above 25 rad/s); the count is exact at any k (deflated exactly)."""
+    c = tm.Chain([tm.GroundSpring(k=k, component="X"), beam(angle=angle)], kind="planar", left="free", right="free")
+    m, (xc, yc) = RHOA * L, (0.5 * L * np.cos(angle), 0.5 * L * np.sin(angle))
+    M = np.array([[m, 0, -m * yc], [0, m, m * xc], [-m * yc, m * xc, m * L**2 / 3]])
+    w_soft = np.sqrt(k * np.linalg.inv(M)[0, 0])
+    got = tm.count_below(c, [1e-200, w_soft * (1 - 1e-5), w_soft * (1 + 1e-5), 20.0])
+    assert got.tolist() == [2, 2, 3, 3]
+
+
 # -- point elements: K and M written by hand ---------------------------------------------------------
 def _outer(*pairs):
     """sum of k g g^T over (k, g) pairs."""

@@ -262,8 +262,9 @@ class DynamicStiffness:
                         "express the chain's lengths, masses and times in other units")
 
     def _collect(self):
-        """What the point elements contribute: constant stiffness blocks ``(locations,
-        matrix)`` from ``e.springs(kind)``, masses ``(node, M)`` from ``e.mass_factors(kind)``."""
+        """Phase 5 (first part): what the point elements contribute, constant stiffness blocks
+        ``(locations, matrix)`` from ``e.springs(kind)`` and masses ``(node, M)`` from
+        ``e.mass_factors(kind)``; the DOF locations of every member piece."""
         nc, kind, els = self.nc, self.kind, self.chain.elements
         self._piece_locs = [[(na, c) for c in range(nc)] + [(nb, c) for c in range(nc)]
                             for (_, na, nb, _) in self.dofs.pieces]
@@ -281,7 +282,7 @@ class DynamicStiffness:
                 self.masses.append((a, C.T @ (W[:, None] * C)))
 
     def _blocks(self):
-        """Every constant block as ``(locations, matrix)``: springs, ground springs, masses."""
+        """Every constant stiffness block as ``(locations, matrix)``: springs, ground springs."""
         yield from self.springs
         for n_, comp, k in self.grounds:
             yield [(n_, comp)], np.array([[k]])
@@ -314,7 +315,8 @@ class DynamicStiffness:
         return np.array(src, int), np.array(pos, int), np.array(val, float)
 
     def _assemble(self):
-        """Phase 5: constant stiffness and mass bands; the map from piece matrices to the band."""
+        """Phase 5: constant stiffness and mass bands; the map from piece matrices to the band
+        (``T^T k T`` of every block through the exact DOF expressions)."""
         size = self.N * (self.b + 1)
         self._Kc, self._Mc = np.zeros(size), np.zeros(size)
         for locs, k in self._blocks():
