@@ -326,7 +326,8 @@ def test_state_inside_a_planar_beam_equals_the_joint_state_of_the_split_beam(lam
     # reference: the same cantilever cut at x = 0.37 into two members, whose joint state is a
     # point state of the block solve (a second path: StateResponse.at propagates the end
     # states inside the member, from the input or, in wave form, from both ends).  Tolerance
-    # 50 eps (1 + lam) of the largest state: both carry the phase rounding eps lam.
+    # 50 eps (1 + lam) of the largest state: both carry the phase rounding eps lam (measured
+    # 1.3e-16, 1.0e-14, 2.5e-14, both BLAS thread settings).
     b = dict(EI=EI, rhoA=RHOA, EA=EA, angle=-1.1)
     W = float(lam**2 * np.sqrt(EI / RHOA))
     loads = [tm.PointLoad(at=1, F=(0.3, 0.8), M=-0.2)]
