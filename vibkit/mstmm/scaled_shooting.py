@@ -138,10 +138,9 @@ class ScaledShooting:
     chain : Chain
     omega_design : float
         Members are cut so that every step has summed ``lambda <= GROUP_CAP`` here [rad/s].
-    passive_supports : dict or iterable
-        Supports whose held components are already fixed (by a boundary or another support):
-        ``{element: components}`` (:func:`~vibkit.mstmm.dofs.redundant_supports`), or element
-        indices (all components) or ``(element, component)`` pairs.  They add no row
+    passive_supports : dict
+        Supports whose held components are already fixed (by a boundary or another support),
+        ``{element: components}`` (:func:`~vibkit.mstmm.dofs.redundant_supports`).  They add no row
         (theirs would repeat one), their forces pass unchanged.
 
     Attributes
@@ -157,12 +156,12 @@ class ScaledShooting:
         chain); None for a pure damper, which then does nothing.
     """
 
-    def __init__(self, chain, omega_design: float = 0.0, passive_supports=()):
+    def __init__(self, chain, omega_design: float = 0.0, passive_supports=None):
         self.chain = chain
         self.kind = chain.kind
         kd = KIND[self.kind]
         self.s, self.h = kd.s, kd.nc
-        self.passive = self._passive_components(passive_supports)
+        self.passive = self._passive_components(passive_supports or {})
         self.undamped = tuple(_undamped(e, self.kind) for e in chain.elements)
         self.steps = self._group(self._pieces(float(omega_design)))
         self.n_st = len(self.steps) + 1
@@ -175,16 +174,10 @@ class ScaledShooting:
         self._ltot = float(sum(e.length for e in chain.elements if e.is_member)) or 1.0
 
     # -- phases of the construction ----------------------------------------------------
-    def _passive_components(self, passive):
-        if isinstance(passive, dict):                # {element: held components}
-            return frozenset((j, c) for j, comps in passive.items() for c in comps)
-        out = set()
-        for p in passive:
-            if isinstance(p, tuple):
-                out.add(p)
-            else:
-                out.update((p, c) for c in self.chain.elements[p].fixed_components(self.kind))
-        return frozenset(out)
+    @staticmethod
+    def _passive_components(passive):
+        """``{element: components}`` -> the set of ``(element, component)`` pairs."""
+        return frozenset((j, c) for j, comps in dict(passive).items() for c in comps)
 
     def _pieces(self, wd):
         """(element, x0, length, lambda at design) of every piece, members cut at GROUP_CAP."""
