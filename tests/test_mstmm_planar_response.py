@@ -401,3 +401,27 @@ def test_planar_transient_released_from_a_mode_shape_oscillates_in_that_mode():
         np.testing.assert_allclose(r.q, want, rtol=0, atol=1e-11)
         np.testing.assert_allclose(r.states[:, :3], v.points[:, :3, None] * want[k], rtol=0,
                                    atol=1e-11 * np.abs(v.points[:, :3]).max())
+
+
+def test_planar_massless_rotations_are_condensed_exactly():
+    # reference: the FE model, exact for point elements: rotations without rotary inertia
+    # (J = 0 masses behind a rotational spring, a ground rotation spring) are condensed
+    # statically, which is exact for massless DOFs; a moment acting on a condensed rotation
+    # enters through its static share.  Tolerance 1e-13 of the largest displacement (rounding
+    # of a 3-DOF solve; measured 5.6e-17); a damper on a massless rotation is refused by name.
+    els = [tm.GroundSpring(k=50.0, component="X"), tm.GroundSpring(k=70.0, component="Y"), tm.LumpedMass(m=1.0),
+           tm.RotationalSpring(k=5.0), tm.GroundSpring(k=3.0, component="Theta"), tm.Spring(k=20.0, component="Y"),
+           tm.LumpedMass(m=0.5)]
+    chain = tm.Chain(els, left="free", right="free", kind="planar")
+    mdl = fem.from_chain(chain)
+    assert mdl.dofs == ("X@p0", "Y@p0", "Y@p6") and mdl.condensed == ("Theta@p0", "Theta@p4")
+    loads = [tm.PointLoad(at=7, F=(0.3, 1.0)), tm.PointLoad(at=4, M=0.5)]
+    for W in (0.0, 2.0, 9.0):
+        u = np.linalg.solve(mdl.K - W**2 * mdl.M, mdl.load_vector(loads))
+        want = mdl.point_displacements(u, loads)
+        got = tm.steady_state(chain, W, loads=loads).states[:, :3]
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-13 * np.abs(want).max())
+    damped = tm.Chain(els[:4] + [tm.GroundSpring(k=3.0, c=0.2, component="Theta")] + els[5:], left="free",
+                      right="free", kind="planar")
+    with pytest.raises(ModelError, match=r"a damper acts on the massless DOF\(s\) Theta@p4"):
+        fem.from_chain(damped)
