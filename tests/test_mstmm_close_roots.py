@@ -81,3 +81,31 @@ def test_exactly_repeated_frequencies_get_an_orthonormal_basis(kind):
                 continue
             z = e.transfer(v.omega, c.kind) @ P[j]
             assert np.all(np.abs(z - P[j + 1]) <= 1e-12 * scale)
+
+
+@pytest.mark.parametrize("gap", [1e-4, 1e-8, 1e-11])
+def test_planar_beam_with_an_axial_and_a_bending_root_nearly_equal(gap):
+    """A planar cantilever at 0.3 rad whose EA puts the first rod frequency at
+    (1 + gap) times the second bending frequency (closed forms): the count separates the
+    pair, both are polished to rel 1e-12 of the closed forms (measured <= 3e-15), and each
+    shape is its own field -- axial or transverse -- to 200 eps / gap of its largest
+    displacement (measured 9.9e-14, 1.0e-8, 1.0e-5: C ~ 45 eps / gap), orthogonality alike
+    (measured 5.8e-13, 1.5e-8, 1.3e-5: C <= 68); identical under both BLAS thread settings."""
+    from scipy.optimize import brentq
+
+    EI, rA, L, angle = 2.0, 1.5, 1.3, 0.3
+    lam2 = brentq(lambda x: np.cos(x) + 1 / np.cosh(x), np.pi, 2 * np.pi, xtol=1e-15, rtol=8.9e-16)
+    w_bend = lam2**2 / L**2 * np.sqrt(EI / rA)
+    w_rod = w_bend * (1 + gap)
+    EA = (w_rod * 2 * L / np.pi) ** 2 * rA
+    c = tm.Chain([tm.Beam(EI=EI, EA=EA, rhoA=rA, L=L, angle=angle)], kind="planar")
+    m = tm.modes(c, n=4)
+    assert m.multiplicity.tolist() == [1, 1, 1, 1]
+    np.testing.assert_allclose(m.omega[1:3], [w_bend, w_rod], rtol=1e-12)
+    x = np.linspace(0.0, L, 21)
+    axis = np.array([np.cos(angle), np.sin(angle)])
+    normal = np.array([-axis[1], axis[0]])
+    for v, own, other in ((m[1], normal, axis), (m[2], axis, normal)):
+        XY = v.body(0)(x)
+        assert np.abs(other @ XY).max() <= 200 * EPS / gap * np.abs(own @ XY).max()
+    assert m.orthogonality().error <= 200 * EPS / gap
