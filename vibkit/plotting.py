@@ -5,9 +5,10 @@ only, never calls ``plt.show()`` or touches rcParams, and returns the artists it
 artist, a list, or a frozen dataclass naming them) for a notebook, widget or test to use.
 
 Classic MDOF: :func:`plot_modes`, :func:`plot_response`, :func:`plot_orthogonality`,
-:func:`plot_frf`, :func:`plot_expansion`.  MSTMM: :func:`plot_characteristic` (a
-characteristic function with its roots and the mode-count staircase) and
-:func:`plot_deflection` (a continuous deflection line of a chain); both take plain arrays.
+:func:`plot_frf`, :func:`plot_expansion`.  MSTMM (defined in :mod:`vibkit.plotting_mstmm`,
+imported from here): :func:`plot_characteristic` (a characteristic function with its roots and
+the mode-count staircase), :func:`plot_deflection` (a continuous deflection line of a chain)
+and :func:`plot_planar_shape` (the deformed shape of a planar chain over the undeformed one).
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import finite_array, option
+from ._plot_axes import axes_or_new as _axes
+from ._plot_axes import set_symlog  # noqa: F401  (re-exported)
 from ._plot_support import (  # noqa: F401
     NORMALIZED_TITLE,
     SYMLOG_DECADES,
@@ -29,30 +32,25 @@ from ._plot_support import (  # noqa: F401
 )
 from .errors import ParameterError, ShapeError
 from .modal import Expansion, truncated_expansion  # noqa: F401  (re-exported)
-from .mstmm.sampling import DeflectionLine, deflection_line  # noqa: F401  (re-exported)
+from .mstmm.sampling import DeflectionLine, PlanarDeflection, deflection_line  # noqa: F401  (re-exported)
+from .plotting_mstmm import (  # noqa: F401  (re-exported)
+    PLANAR_SCALE_FRACTION,
+    CharacteristicPlot,
+    DeflectionPlot,
+    PlanarShapePlot,
+    plot_characteristic,
+    plot_deflection,
+    plot_planar_shape,
+)
 
 __all__ = ["plot_modes", "plot_response", "plot_orthogonality", "plot_frf", "plot_expansion",
-           "plot_characteristic", "plot_deflection", "deflection_line", "truncated_expansion",
+           "plot_characteristic", "plot_deflection", "plot_planar_shape", "deflection_line", "truncated_expansion",
            "normalized_matrix", "Expansion", "ExpansionPlot", "CharacteristicPlot", "DeflectionPlot",
-           "DeflectionLine", "contrast_color", "cell_texts", "update_cell_texts", "symlog_linthresh",
+           "DeflectionLine", "PlanarDeflection", "PlanarShapePlot", "contrast_color", "cell_texts", "update_cell_texts", "symlog_linthresh",
            "symlog_ticks", "set_symlog", "dof_quantity", "max_off_diagonal", "NORMALIZED_TITLE",
-           "SYMLOG_DECADES"]
+           "SYMLOG_DECADES", "PLANAR_SCALE_FRACTION"]
 
 _FRF_UNITS = {"receptance": "m/N", "mobility": "m/(N s)", "accelerance": "m/(N s²)"}
-
-
-def _axes(ax):
-    """``ax`` itself, or the axes of a fresh pyplot figure when ``ax`` is None."""
-    if ax is None:   # a layout engine keeps labels, colour bars and outside legends in view
-        import matplotlib.pyplot as plt
-
-        _, ax = plt.subplots(layout="constrained")
-        return ax
-    from matplotlib.axes import Axes
-
-    if not isinstance(ax, Axes):
-        raise ParameterError(f"ax must be a matplotlib Axes or None; got {type(ax).__name__}")
-    return ax
 
 
 def _mode_indices(n: int, modes_to_plot) -> list[int]:
@@ -411,179 +409,3 @@ def plot_expansion(modes, x, ax=None, *, n_modes: int | None = None):
     ax.set_ylabel(dof_quantity(modes.system.dofs))
     ax.legend(fontsize="small")
     return ExpansionPlot(vec, rec, e)
-
-
-def set_symlog(ax, linthresh: float, top: float) -> None:
-    """Put the y axis of ``ax`` on a symlog scale (linear within ±linthresh) with the few
-    readable ticks of :func:`symlog_ticks` up to ``top`` and no minor ticks."""
-    from matplotlib.ticker import FixedLocator, NullLocator
-
-    ax.set_yscale("symlog", linthresh=linthresh)
-    ax.yaxis.set_major_locator(FixedLocator(symlog_ticks(linthresh, top)))
-    ax.yaxis.set_minor_locator(NullLocator())
-
-
-@dataclass(frozen=True)
-class CharacteristicPlot:
-    """Artists of :func:`plot_characteristic`: ``line`` (the function against omega),
-    ``roots`` (markers on the zero line, or None) and ``counts`` (the staircase J(omega) on
-    the right-hand axes ``count_axes``, or None)."""
-
-    line: object
-    roots: object
-    counts: object
-    count_axes: object
-
-
-def plot_characteristic(omega, values, ax=None, *, roots=None, counts=None,
-                        yscale: str = "linear"):
-    """A characteristic function f(omega) with its roots and the mode-count staircase.
-
-    Parameters
-    ----------
-    omega : array_like, shape (nw,)
-        Trial frequencies [rad/s], increasing.
-    values : array_like, shape (nw,)
-        Characteristic function at omega (e.g. a determinant; real).
-    ax : matplotlib Axes, optional
-    roots : array_like or ChainModes, optional
-        Natural frequencies [rad/s] to mark on the zero line (a result of
-        :func:`vibkit.mstmm.modes` gives its ``omega``).
-    counts : array_like of int, shape (nw,), optional
-        Number of natural frequencies below each omega (Wittrick-Williams count); drawn as a
-        staircase on a second y axis.
-    yscale : {"linear", "symlog"}
-        "symlog" shows a function of huge dynamic range (a plain determinant) with its sign:
-        linear within ±:func:`symlog_linthresh` (values), logarithmic beyond, labelled at 0
-        and a few decades either side (:func:`symlog_ticks`).
-
-    Returns
-    -------
-    CharacteristicPlot
-
-    Raises
-    ------
-    ShapeError
-        If values or counts do not match omega.
-
-    Notes
-    -----
-    The natural frequencies are the roots of det U_all[B, A](omega) = 0; the count J(omega)
-    steps by the multiplicity at each of them.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from vibkit.plotting import plot_characteristic
-    >>> w = np.linspace(0.0, 4.0, 9)
-    >>> from matplotlib.figure import Figure
-    >>> p = plot_characteristic(w, np.cos(w), Figure().add_subplot(), roots=[np.pi / 2],
-    ...                         counts=(w > np.pi / 2).astype(int))
-    >>> print(p.roots.get_xdata().round(4), int(p.counts.get_ydata()[-1]))
-    [1.5708] 1
-    """
-    option("yscale", yscale, ("linear", "symlog"))
-    w = finite_array("omega", omega)
-    v = finite_array("values", values)
-    if w.ndim != 1 or v.shape != w.shape:
-        raise ShapeError(f"values must have the shape of omega {w.shape}; got shape {v.shape}")
-    ax = _axes(ax)
-    (line,) = ax.plot(w, v, color="C0", label="characteristic function")
-    ax.axhline(0.0, color="0.5", lw=0.8, zorder=0)
-    root_line = None
-    if roots is not None:
-        r = np.atleast_1d(finite_array("roots", getattr(roots, "omega", roots)))
-        (root_line,) = ax.plot(r, np.zeros_like(r), "o", color="C3", ms=6, label="roots", zorder=3)
-    if yscale == "symlog":
-        set_symlog(ax, symlog_linthresh(v), float(np.max(np.abs(v))))
-    count_line = count_ax = None
-    if counts is not None:
-        c = finite_array("counts", counts)
-        if c.shape != w.shape:
-            raise ShapeError(f"counts must have the shape of omega {w.shape}; got shape {c.shape}")
-        count_ax = ax.twinx()
-        (count_line,) = count_ax.step(w, c, where="post", color="C2", label="mode count J(ω)")
-        count_ax.set_ylabel("modes below ω", color="C2")
-        count_ax.set_ylim(-0.5, max(float(c.max()), 1.0) + 0.5)
-    ax.set_xlabel("ω [rad/s]")
-    ax.set_ylabel("characteristic function")
-    return CharacteristicPlot(line, root_line, count_line, count_ax)
-
-
-@dataclass(frozen=True)
-class DeflectionPlot:
-    """Artists of :func:`plot_deflection`: the continuous ``line`` and the ``points`` markers."""
-
-    line: object
-    points: object
-
-
-def plot_deflection(x, y=None, ax=None, *, points=None, label: str | None = None,
-                    ylabel: str | None = None):
-    """A deflection line Y(x) of a chain, evaluated inside its elements.
-
-    Parameters
-    ----------
-    x : array_like, shape (nx,), or an MSTMM result
-        Position along the chain [m], non-decreasing (a repeated x, as at a spring of zero
-        length, draws the jump in Y).  An AugmentedEigenvector or StateResponse (with
-        ``y=None``) is sampled by :func:`deflection_line`, its points marked.
-    y : array_like, shape (nx,)
-        Deflection at x [m].
-    ax : matplotlib Axes, optional
-    points : (array_like, array_like), optional
-        Positions and deflections of the connection points, drawn as squares in the line's
-        colour; only the first call on an axes labels them "connection points" in a legend.
-    label : str, optional
-        Legend label of the line (its colour comes from the axes' colour cycle).
-    ylabel : str, optional
-        Default "deflection Y [m]", or "mode shape Y" for an AugmentedEigenvector.
-
-    Returns
-    -------
-    DeflectionPlot
-
-    Raises
-    ------
-    ShapeError
-        If x and y differ in shape, or x decreases.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from vibkit.plotting import plot_deflection
-    >>> x = np.linspace(0.0, 1.0, 5)
-    >>> from matplotlib.figure import Figure
-    >>> p = plot_deflection(x, x**2, ax=Figure().add_subplot(), points=([0.0, 1.0], [0.0, 1.0]))
-    >>> print(p.line.get_ydata(), p.points.get_xdata())
-    [0.     0.0625 0.25   0.5625 1.    ] [0. 1.]
-    """
-    if ylabel is None:
-        ylabel = "mode shape Y" if type(x).__name__ == "AugmentedEigenvector" else "deflection Y [m]"
-    if y is None and hasattr(x, "chain"):
-        d = deflection_line(x)
-        x, y, points = d.x, d.y, (d.x_points, d.y_points) if points is None else points
-    elif y is None:
-        raise ParameterError("y must be given unless x is an MSTMM result (AugmentedEigenvector, StateResponse)")
-    xs = finite_array("x", x)
-    ys = finite_array("y", y)
-    if xs.ndim != 1 or ys.shape != xs.shape:
-        raise ShapeError(f"y must have the shape of x {xs.shape}; got shape {ys.shape}")
-    if np.any(np.diff(xs) < 0):
-        i = int(np.flatnonzero(np.diff(xs) < 0)[0])
-        raise ShapeError(f"x must be non-decreasing; x[{i}]={float(xs[i])!r} > x[{i + 1}]={float(xs[i + 1])!r}")
-    ax = _axes(ax)
-    (line,) = ax.plot(xs, ys, label=label)
-    pts = None
-    if points is not None:
-        px = np.atleast_1d(finite_array("points[0]", points[0]))
-        py = np.atleast_1d(finite_array("points[1]", points[1]))
-        if px.shape != py.shape:
-            raise ShapeError(f"points must be two arrays of equal shape; got {px.shape} and {py.shape}")
-        seen = any(a.get_label() == "connection points" for a in ax.get_lines())
-        (pts,) = ax.plot(px, py, "s", color=line.get_color(), ms=5,
-                         label="_nolegend_" if seen else "connection points")
-    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
-    ax.set_xlabel("position along the chain x [m]")
-    ax.set_ylabel(ylabel)
-    return DeflectionPlot(line, pts)

@@ -1,0 +1,268 @@
+"""Plots of MSTMM results (re-exported by :mod:`vibkit.plotting`, import them from there).
+
+:func:`plot_characteristic` (a characteristic function with its roots and the mode-count
+staircase) and :func:`plot_deflection` (a continuous deflection line of a 1-D chain) take
+plain arrays; :func:`plot_planar_shape` draws the deformed shape of a planar chain over its
+undeformed structure.  Conventions as in :mod:`vibkit.plotting`: ``ax=None`` makes a fresh
+figure, nothing global is touched, the artists are returned.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._checks import finite_array, option
+from ._plot_axes import axes_or_new as _axes
+from ._plot_axes import set_symlog
+from ._plot_support import symlog_linthresh
+from .errors import ParameterError, ShapeError
+from .mstmm.sampling import PlanarDeflection, deflection_line
+
+__all__ = ["CharacteristicPlot", "plot_characteristic", "DeflectionPlot", "plot_deflection",
+           "PLANAR_SCALE_FRACTION", "PlanarShapePlot", "plot_planar_shape"]
+
+
+@dataclass(frozen=True)
+class CharacteristicPlot:
+    """Artists of :func:`plot_characteristic`: ``line`` (the function against omega),
+    ``roots`` (markers on the zero line, or None) and ``counts`` (the staircase J(omega) on
+    the right-hand axes ``count_axes``, or None)."""
+
+    line: object
+    roots: object
+    counts: object
+    count_axes: object
+
+
+def plot_characteristic(omega, values, ax=None, *, roots=None, counts=None,
+                        yscale: str = "linear"):
+    """A characteristic function f(omega) with its roots and the mode-count staircase.
+
+    Parameters
+    ----------
+    omega : array_like, shape (nw,)
+        Trial frequencies [rad/s], increasing.
+    values : array_like, shape (nw,)
+        Characteristic function at omega (e.g. a determinant; real).
+    ax : matplotlib Axes, optional
+    roots : array_like or ChainModes, optional
+        Natural frequencies [rad/s] to mark on the zero line (a result of
+        :func:`vibkit.mstmm.modes` gives its ``omega``).
+    counts : array_like of int, shape (nw,), optional
+        Number of natural frequencies below each omega (Wittrick-Williams count); drawn as a
+        staircase on a second y axis.
+    yscale : {"linear", "symlog"}
+        "symlog" shows a function of huge dynamic range (a plain determinant) with its sign:
+        linear within ±:func:`symlog_linthresh` (values), logarithmic beyond, labelled at 0
+        and a few decades either side (:func:`symlog_ticks`).
+
+    Returns
+    -------
+    CharacteristicPlot
+
+    Raises
+    ------
+    ShapeError
+        If values or counts do not match omega.
+
+    Notes
+    -----
+    The natural frequencies are the roots of det U_all[B, A](omega) = 0; the count J(omega)
+    steps by the multiplicity at each of them.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vibkit.plotting import plot_characteristic
+    >>> w = np.linspace(0.0, 4.0, 9)
+    >>> from matplotlib.figure import Figure
+    >>> p = plot_characteristic(w, np.cos(w), Figure().add_subplot(), roots=[np.pi / 2],
+    ...                         counts=(w > np.pi / 2).astype(int))
+    >>> print(p.roots.get_xdata().round(4), int(p.counts.get_ydata()[-1]))
+    [1.5708] 1
+    """
+    option("yscale", yscale, ("linear", "symlog"))
+    w = finite_array("omega", omega)
+    v = finite_array("values", values)
+    if w.ndim != 1 or v.shape != w.shape:
+        raise ShapeError(f"values must have the shape of omega {w.shape}; got shape {v.shape}")
+    ax = _axes(ax)
+    (line,) = ax.plot(w, v, color="C0", label="characteristic function")
+    ax.axhline(0.0, color="0.5", lw=0.8, zorder=0)
+    root_line = None
+    if roots is not None:
+        r = np.atleast_1d(finite_array("roots", getattr(roots, "omega", roots)))
+        (root_line,) = ax.plot(r, np.zeros_like(r), "o", color="C3", ms=6, label="roots", zorder=3)
+    if yscale == "symlog":
+        set_symlog(ax, symlog_linthresh(v), float(np.max(np.abs(v))))
+    count_line = count_ax = None
+    if counts is not None:
+        c = finite_array("counts", counts)
+        if c.shape != w.shape:
+            raise ShapeError(f"counts must have the shape of omega {w.shape}; got shape {c.shape}")
+        count_ax = ax.twinx()
+        (count_line,) = count_ax.step(w, c, where="post", color="C2", label="mode count J(ω)")
+        count_ax.set_ylabel("modes below ω", color="C2")
+        count_ax.set_ylim(-0.5, max(float(c.max()), 1.0) + 0.5)
+    ax.set_xlabel("ω [rad/s]")
+    ax.set_ylabel("characteristic function")
+    return CharacteristicPlot(line, root_line, count_line, count_ax)
+
+
+@dataclass(frozen=True)
+class DeflectionPlot:
+    """Artists of :func:`plot_deflection`: the continuous ``line`` and the ``points`` markers."""
+
+    line: object
+    points: object
+
+
+def plot_deflection(x, y=None, ax=None, *, points=None, label: str | None = None,
+                    ylabel: str | None = None):
+    """A deflection line Y(x) of a chain, evaluated inside its elements.
+
+    Parameters
+    ----------
+    x : array_like, shape (nx,), or an MSTMM result
+        Position along the chain [m], non-decreasing (a repeated x, as at a spring of zero
+        length, draws the jump in Y).  An AugmentedEigenvector or StateResponse (with
+        ``y=None``) is sampled by :func:`deflection_line`, its points marked.
+    y : array_like, shape (nx,)
+        Deflection at x [m].
+    ax : matplotlib Axes, optional
+    points : (array_like, array_like), optional
+        Positions and deflections of the connection points, drawn as squares in the line's
+        colour; only the first call on an axes labels them "connection points" in a legend.
+    label : str, optional
+        Legend label of the line (its colour comes from the axes' colour cycle).
+    ylabel : str, optional
+        Default "deflection Y [m]", or "mode shape Y" for an AugmentedEigenvector.
+
+    Returns
+    -------
+    DeflectionPlot
+
+    Raises
+    ------
+    ShapeError
+        If x and y differ in shape, or x decreases.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vibkit.plotting import plot_deflection
+    >>> x = np.linspace(0.0, 1.0, 5)
+    >>> from matplotlib.figure import Figure
+    >>> p = plot_deflection(x, x**2, ax=Figure().add_subplot(), points=([0.0, 1.0], [0.0, 1.0]))
+    >>> print(p.line.get_ydata(), p.points.get_xdata())
+    [0.     0.0625 0.25   0.5625 1.    ] [0. 1.]
+    """
+    if ylabel is None:
+        ylabel = "mode shape Y" if type(x).__name__ == "AugmentedEigenvector" else "deflection Y [m]"
+    if y is None and hasattr(x, "chain"):
+        d = deflection_line(x)
+        x, y, points = d.x, d.y, (d.x_points, d.y_points) if points is None else points
+    elif y is None:
+        raise ParameterError("y must be given unless x is an MSTMM result (AugmentedEigenvector, StateResponse)")
+    xs = finite_array("x", x)
+    ys = finite_array("y", y)
+    if xs.ndim != 1 or ys.shape != xs.shape:
+        raise ShapeError(f"y must have the shape of x {xs.shape}; got shape {ys.shape}")
+    if np.any(np.diff(xs) < 0):
+        i = int(np.flatnonzero(np.diff(xs) < 0)[0])
+        raise ShapeError(f"x must be non-decreasing; x[{i}]={float(xs[i])!r} > x[{i + 1}]={float(xs[i + 1])!r}")
+    ax = _axes(ax)
+    (line,) = ax.plot(xs, ys, label=label)
+    pts = None
+    if points is not None:
+        px = np.atleast_1d(finite_array("points[0]", points[0]))
+        py = np.atleast_1d(finite_array("points[1]", points[1]))
+        if px.shape != py.shape:
+            raise ShapeError(f"points must be two arrays of equal shape; got {px.shape} and {py.shape}")
+        seen = any(a.get_label() == "connection points" for a in ax.get_lines())
+        (pts,) = ax.plot(px, py, "s", color=line.get_color(), ms=5,
+                         label="_nolegend_" if seen else "connection points")
+    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
+    ax.set_xlabel("position along the chain x [m]")
+    ax.set_ylabel(ylabel)
+    return DeflectionPlot(line, pts)
+
+
+
+#: Auto scale of :func:`plot_planar_shape`: the largest displacement drawn is this fraction of
+#: the structure's size (the diagonal of its bounding box).
+PLANAR_SCALE_FRACTION = 0.15
+
+
+@dataclass(frozen=True)
+class PlanarShapePlot:
+    """Artists of :func:`plot_planar_shape`: the ``deformed`` line, the ``undeformed`` one (or
+    None), the deformed connection ``points``; the ``scale`` on the displacements and the
+    :class:`PlanarDeflection` drawn (at one time)."""
+
+    deformed: object
+    undeformed: object
+    points: object
+    scale: float
+    deflection: PlanarDeflection
+
+
+def plot_planar_shape(deflection, ax=None, *, scale=None, undeformed: bool = True,
+                      label: str | None = None, time_index: int | None = None):
+    """The deformed shape of a planar chain over its undeformed structure (equal aspect, m).
+
+    ``deflection`` is a :class:`PlanarDeflection` or a result of a planar chain
+    (AugmentedEigenvector, StateResponse, TransientResponse; sampled by
+    :func:`deflection_line`); ``time_index`` picks the time of a result over time (required
+    then, refused otherwise).  ``scale`` multiplies the displacements; by default the
+    largest one is drawn as :data:`PLANAR_SCALE_FRACTION` of the structure's size (the
+    diagonal of its bounding box), or 1.0 when nothing moves or the structure has no extent.
+    ``undeformed`` draws the structure thin and grey; ``label`` names the deformed line.
+
+    Returns a :class:`PlanarShapePlot`: ``deformed.get_data()`` is
+    ``deflection.deformed(scale)``, ``points`` the deformed connection points, ``undeformed``
+    draws ``deflection.xy``.  Raises ParameterError for a 1-D chain's result (use
+    :func:`plot_deflection`), a bad ``scale`` or ``time_index``.
+
+    >>> from vibkit import mstmm as tm
+    >>> from matplotlib.figure import Figure
+    >>> c = tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=2.0, EA=100.0, angle=0.5)], kind="planar")
+    >>> p = plot_planar_shape(tm.modes(c, n=1)[0], Figure().add_subplot())
+    >>> print(round(p.scale * float(np.hypot(p.deflection.X, p.deflection.Y).max()), 6))
+    0.3
+    """
+    from ._checks import scalar
+
+    d = _planar_snapshot(deflection, time_index)
+    size = float(np.hypot(*np.ptp(d.xy, axis=0)))
+    amp = float(np.max(np.hypot(d.X, d.Y)))
+    c = (PLANAR_SCALE_FRACTION * size / amp if amp > 0 and size > 0 else 1.0) if scale is None else scalar("scale", scale)
+    ax = _axes(ax)
+    under = ax.plot(*d.xy.T, color="0.6", lw=1.0, label="_nolegend_")[0] if undeformed else None
+    (line,) = ax.plot(*d.deformed(c), lw=2.0, label=label)
+    (pts,) = ax.plot(*d.deformed(c, points=True), "s", color=line.get_color(), ms=5, label="_nolegend_")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    return PlanarShapePlot(line, under, pts, float(c), d)
+
+
+def _planar_snapshot(obj, time_index) -> PlanarDeflection:
+    """``obj`` as a PlanarDeflection at one time (``time_index`` of a response over time)."""
+    if not isinstance(obj, PlanarDeflection):
+        chain = getattr(obj, "chain", None)
+        if chain is None or not chain.kind_info.planar:
+            got = type(obj).__name__ if chain is None else f"a result of a {chain.kind} chain (use plot_deflection)"
+            raise ParameterError(f"deflection must be a PlanarDeflection or a result of a planar chain; got {got}")
+        obj = deflection_line(obj)
+    nt = np.shape(obj.X)[1] if np.ndim(obj.X) == 2 else None
+    if time_index is None and nt is None:
+        return obj
+    if nt is None or isinstance(time_index, bool) or not isinstance(time_index, (int, np.integer)) \
+            or not -nt <= time_index < nt:
+        want = "no time_index (it has no time axis)" if nt is None else f"an integer time_index in [{-nt}, {nt})"
+        raise ParameterError(f"this deflection takes {want}; got time_index={time_index!r}")
+    i = int(time_index)
+    return PlanarDeflection(obj.xy, obj.X[:, i], obj.Y[:, i], obj.xy_points, obj.X_points[:, i], obj.Y_points[:, i])
