@@ -93,6 +93,23 @@ def test_free_free_beam_counted_exactly_at_its_cantilever_frequencies(EI, rhoA, 
     assert np.array_equal(tm.count_below(c, wc), 2 + np.searchsorted(wf, wc))
 
 
+@pytest.mark.parametrize("span", [0.5, 0.75])
+def test_free_free_beam_counted_exactly_at_the_frequencies_of_its_leading_blocks(span):
+    """A free-free unit beam cut into 4 pieces (the engine at omega_design = 100): the leading
+    blocks of its deflated band are the left part of length ``span`` clamped at both ends, so at
+    their frequencies (cos cosh = 1 roots / span^2) band pivots are at rounding level; the count
+    is still 2 + the free-free roots below (the same roots / 1^2).  With every band pivot
+    eliminated in place (no deferral to the border) 6 of these 9 (span 0.5) and 9 of 14
+    (span 0.75) counts were wrong."""
+    from vibkit.mstmm.dynamic_stiffness import DynamicStiffness
+
+    ds = DynamicStiffness(tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0)], left="free", right="free"), 100.0)
+    assert len(ds.members) == 4
+    w = CLAMPED**2 / span**2
+    w = w[w < CLAMPED[-1] ** 2]
+    assert np.array_equal(ds.count(w), 2 + np.searchsorted(CLAMPED**2, w))
+
+
 def test_fixed_free_rod_count():
     """Fixed-free rod: roots (2n - 1) pi c / (2 L), c = sqrt(EA / rhoA)."""
     EA, rhoA, L = 3.0, 2.0, 1.5

@@ -10,15 +10,16 @@ value just below); the last ``n_rigid`` border pivots are the rigid-body blocks
 ``-omega^2 m``, exactly zero at ``omega > 0`` only when ``omega^2`` underflows, and then
 counted as negative.
 
-Border pivoting.  ``D`` is the dynamic stiffness with the DOFs fixing the rigid motions
+Deferred band pivots.  ``D`` is the dynamic stiffness with the DOFs fixing the rigid motions
 removed: at a natural frequency of that partly clamped structure (a free-free beam at its
-cantilever frequencies) a band pivot ``p`` is at rounding level, and eliminating it alone
-would add ``b^2 / p`` (``b`` its coupling to a border column) to the border block, whose small
-rigid-body pivots would be lost in the cancellation that follows.  So when ``b_k^2 >
-BORDER_GROWTH |p| |S_kk|`` the band DOF and border column ``k`` are eliminated together as a
-2 x 2 block pivot ``[[p, b_k], [b_k, S_kk]]`` (Bunch-Kaufman's remedy, restricted to the
-border so the band stays a band): its inverse is bounded by ``1 / b_k`` instead of ``1 / p``,
-and its two eigenvalues are recorded as the two pivots.
+cantilever frequencies), or of one of the sub-structures its leading blocks describe, a band
+pivot ``p`` is at rounding level, and eliminating it would add ``b^2 / p`` (``b`` its coupling
+to a border column) to the border block, whose small rigid-body pivots would then be lost in
+cancellation.  So when ``|b_k| > sqrt(BORDER_GROWTH |p| |S_kk|)`` for some border column the
+band DOF is not eliminated but moved to the border (its couplings lie inside the band window,
+so the band stays a band), and the inertia of the final dense border block of such a
+frequency is taken from its eigenvalues (``eigvalsh``, backward stable: absolute error ``eps``
+times the block's norm, with no ``1 / p`` in it).
 """
 
 from __future__ import annotations
@@ -27,9 +28,9 @@ import numpy as np
 
 __all__ = ["bordered_ldl", "BORDER_GROWTH"]
 
-#: Largest growth ``b^2 / (|p| |S_kk|)`` of a border entry accepted from a 1 x 1 band pivot; a
-#: larger one pairs the band DOF with the border column (module docstring).  At 1e3 the
-#: rounding a 1 x 1 step adds to ``S_kk`` stays below 1e3 eps |S_kk|.
+#: Largest growth ``b^2 / (|p| |S_kk|)`` of a border entry accepted from a band pivot; a larger
+#: one defers the band DOF to the border (module docstring).  At 1e3 the rounding an
+#: elimination adds to ``S_kk`` stays below 1e3 eps |S_kk|.
 BORDER_GROWTH = 1e3
 _SQRT_GROWTH = BORDER_GROWTH ** 0.5
 
@@ -53,20 +54,19 @@ def bordered_ldl(Kb, Bm, S, n_rigid: int, w):
     Returns
     -------
     neg : ndarray (nw,) of int
+        Number of negative eigenvalues.
     piv, diag : ndarray (nw, N + r)
-        Every pivot as computed (before a zero is replaced; for a 2 x 2 block pivot its two
-        eigenvalues, at the band DOF and the border column) and the diagonal entry it came from.
+        Every pivot as computed (before a zero is replaced; a deferred band DOF keeps the
+        pivot it would have had) and the diagonal entry it came from.
     """
     nw, N, width = Kb.shape
     b = width - 1
     rf = 0 if Bm is None else Bm.shape[-1]
-    S = None if S is None else S.copy()
-    Bw = None
-    if rf:
-        Bw = np.zeros((nw, b + 1, rf))
-        Bw[:, :min(b + 1, N)] = Bm[:, :b + 1]
-        paired = np.zeros((nw, rf), bool)           # border columns already eliminated
-        paired_piv = np.zeros((nw, rf))
+    S = np.zeros((nw, 0, 0)) if S is None else S.copy()
+    Bw = np.zeros((nw, b + 1, rf))
+    Bw[:, :min(b + 1, N)] = Bm[:, :b + 1] if rf else 0.0
+    deferred = np.zeros((nw, N), bool)
+    used = np.ones((nw, rf), bool)                     # border slots in use, per frequency
     piv = np.zeros((nw, N + rf))
     diag = np.zeros((nw, N + rf))
     diag[:, :N] = Kb[:, :, 0]
@@ -80,98 +80,68 @@ def bordered_ldl(Kb, Bm, S, n_rigid: int, w):
     for i in range(N):
         p = W[:, 0, 0]
         piv[:, i] = p
+        col = W[:, 1:, 0]
         r = i + b + 1
-        row = Kb[:, r, ::-1] if r < N else np.eye(b + 1)[b][None, :].repeat(nw, 0)
-        pair = None
+        defer = np.zeros(nw, bool)
         if rf:
-            beta = Bw[:, 0, :]
             bound = _SQRT_GROWTH * np.sqrt(np.abs(p))[:, None] * np.sqrt(np.abs(np.diagonal(S, axis1=1, axis2=2)))
-            grow = np.where(paired, -1.0, np.abs(beta) - bound)       # |b| > sqrt(G |p| |S_kk|): no overflow
-            k = np.argmax(grow, axis=1)
-            pair = grow[np.arange(nw), k] > 0
-        if pair is not None and pair.any():
-            W, Bw = _pair_step(W, Bw, S, p, k, pair, piv, i, N, paired, paired_piv, row, Bm, r)
-        else:
-            W, Bw = _single_step(W, Bw, S, p, row, Bm, r, rf, tiny)
+            defer = np.any(np.abs(Bw[:, 0, :]) > bound, axis=1)          # no overflow: |b| vs sqrt
+        if defer.any():
+            # the DOF joins the border: a new column (its couplings to the window rows); at the
+            # frequencies that do not defer it the column is zero and not used
+            newcol = np.zeros((nw, b + 1, 1))
+            newcol[defer, 1:, 0] = col[defer]              # aligned with the window rows 1..b
+            Bw = np.concatenate([Bw, newcol], axis=2)
+            R = S.shape[-1]
+            Sn = np.zeros((nw, R + 1, R + 1))
+            Sn[:, :R, :R] = S
+            Sn[:, R, :R] = Sn[:, :R, R] = np.where(defer[:, None], Bw[:, 0, :R], 0.0)
+            Sn[:, R, R] = np.where(defer, p, 0.0)
+            S = Sn
+            used = np.concatenate([used, defer[:, None]], axis=1)
+            deferred[:, i] = defer
+        z = (p == 0) & ~defer
+        if z.any():
+            # an exact zero pivot is an eigenvalue at omega itself: count it as positive
+            # (the value just below omega), replaced by a tiny positive relative pivot
+            ref = np.abs(W[:, 0, :]).max(axis=1) + tiny
+            p = np.where(z, np.finfo(float).eps * ref, p)
+        keep = ~defer                                  # eliminate (1 / p) only where kept
+        pk = np.where(keep, p, 1.0)
+        ck = np.where(keep[:, None], col, 0.0)
+        Wn = np.empty_like(W)
+        Wn[:, :b, :b] = W[:, 1:, 1:] - ck[:, :, None] * (ck / pk[:, None])[:, None, :]
+        row = Kb[:, r, ::-1] if r < N else np.eye(b + 1)[b][None, :].repeat(nw, 0)
+        Wn[:, b, :] = row
+        Wn[:, :, b] = row
+        W = Wn
+        if S.shape[-1]:
+            bk = np.where(keep[:, None], Bw[:, 0, :], 0.0)
+            bi = bk / pk[:, None]
+            S -= bk[:, :, None] * bi[:, None, :]
+            Bn = np.zeros_like(Bw)
+            Bn[:, :b] = Bw[:, 1:] - ck[:, :, None] * bi[:, None, :]
+            if r < N and rf:
+                Bn[:, b, :rf] = Bm[:, r]
+            Bw = Bn
+    neg = np.sum((piv[:, :N] < 0) & ~deferred, axis=1)
     if rf:
-        diag[:, N:] = np.diagonal(S, axis1=1, axis2=2)
+        diag[:, N:] = np.diagonal(S[:, :rf, :rf], axis1=1, axis2=2)
         first_rigid = rf - n_rigid
+        F = S.copy()
         for k in range(rf):                      # soft directions first, rigid ones last
-            p = np.where(paired[:, k], 1.0, S[:, k, k])
+            p = F[:, k, k].copy()
             z = p == 0
             under = z & (k >= first_rigid) & (w > 0)
             if z.any():
-                ref = np.abs(S[:, k, :]).max(axis=1) + tiny
+                ref = np.abs(F[:, k, :]).max(axis=1) + tiny
                 p = np.where(z, np.where(under, -1.0, 1.0) * np.finfo(float).eps * ref, p)
-            piv[:, N + k] = np.where(paired[:, k], paired_piv[:, k], np.where(under, p, S[:, k, k]))
-            S[:, k + 1:, k + 1:] -= S[:, k + 1:, k, None] * (S[:, k, k + 1:] / p[:, None])[:, None, :]
-    return np.sum(piv < 0, axis=1), piv, diag
-
-
-def _single_step(W, Bw, S, p, row, Bm, r, rf, tiny):
-    """Eliminate the leading band DOF alone (1 x 1 pivot ``p``); ``S`` is updated in place."""
-    z = p == 0
-    if z.any():
-        # an exact zero pivot is an eigenvalue at omega itself: count it as positive
-        # (the value just below omega), replaced by a tiny positive relative pivot
-        ref = np.abs(W[:, 0, :]).max(axis=1) + tiny
-        p = np.where(z, np.finfo(float).eps * ref, p)
-    b = W.shape[1] - 1
-    col = W[:, 1:, 0]
-    Wn = np.empty_like(W)
-    Wn[:, :b, :b] = W[:, 1:, 1:] - col[:, :, None] * (col / p[:, None])[:, None, :]
-    Wn[:, b, :] = row
-    Wn[:, :, b] = row
-    if not rf:
-        return Wn, Bw
-    bi = Bw[:, 0, :] / p[:, None]
-    S -= Bw[:, 0, :, None] * bi[:, None, :]
-    Bn = np.zeros_like(Bw)
-    Bn[:, :b] = Bw[:, 1:] - col[:, :, None] * bi[:, None, :]
-    if r < Bm.shape[1]:
-        Bn[:, b] = Bm[:, r]
-    return Wn, Bn
-
-
-def _pair_step(W, Bw, S, p, k, pair, piv, i, N, paired, paired_piv, row, Bm, r):
-    """Eliminate the leading band DOF with border column ``k`` (2 x 2 pivot) where ``pair``,
-    alone elsewhere."""
-    rf = Bw.shape[-1]
-    single = ~pair
-    W1, B1 = W.copy(), Bw.copy()
-    S1 = S.copy()
-    Wn, Bn = _single_step(W1, B1, S1, p, row, Bm, r, rf, np.finfo(float).tiny)
-    idx = np.flatnonzero(pair)
-    kk = k[idx]
-    b = W.shape[1] - 1
-    c = W[idx, 1:, 0]                                        # band column of the DOF
-    d = Bw[idx, 1:, kk]                                      # border column k, window rows
-    e = Bw[idx, 0, :]                                        # DOF - border couplings
-    f = S[idx, kk, :]                                        # border k - border couplings
-    pp, beta, s = p[idx], Bw[idx, 0, kk], S[idx, kk, kk]
-    t = (pp / beta) * (s / beta) - 1.0                       # det / beta^2 < 0, no overflow
-    one = np.ones_like(t)
-    iv = np.stack([np.stack([s / beta, -one], -1), np.stack([-one, pp / beta], -1)], -2) / (beta * t)[:, None, None]
-    L = np.stack([c, d], -1)                                 # (m, b, 2)
-    E = np.stack([e, f], -1)                                 # (m, rf, 2)
-    Wp = np.empty((idx.size, b + 1, b + 1))
-    Wp[:, :b, :b] = W[idx, 1:, 1:] - L @ iv @ np.swapaxes(L, -1, -2)
-    Wp[:, b, :] = row[idx]
-    Wp[:, :, b] = row[idx]
-    Bp = np.zeros((idx.size, b + 1, rf))
-    Bp[:, :b] = Bw[idx, 1:] - L @ iv @ np.swapaxes(E, -1, -2)
-    if r < N:
-        Bp[:, b] = Bm[idx, r]
-    Sp = S[idx] - E @ iv @ np.swapaxes(E, -1, -2)
-    Bp[np.arange(idx.size), :, kk] = 0.0
-    Sp[np.arange(idx.size), kk, :] = 0.0
-    Sp[np.arange(idx.size), :, kk] = 0.0
-    Sp[np.arange(idx.size), kk, kk] = 1.0
-    half, rad = 0.5 * (pp + s), np.hypot(0.5 * (pp - s), beta)
-    piv[idx, i] = half - rad
-    paired_piv[idx, kk] = half + rad
-    paired[idx, kk] = True
-    Wn[idx], Bn[idx] = Wp, Bp
-    S[single] = S1[single]
-    S[idx] = Sp
-    return Wn, Bn
+            piv[:, N + k] = np.where(under, p, F[:, k, k])
+            F[:, k + 1:, k + 1:] -= F[:, k + 1:, k, None] * (F[:, k, k + 1:] / p[:, None])[:, None, :]
+        any_def = deferred.any(axis=1)
+        border_neg = np.sum(piv[:, N:] < 0, axis=1)
+        for f in np.flatnonzero(any_def):                 # the slots in use only
+            u = np.flatnonzero(used[f])
+            border_neg[f] = np.sum(np.linalg.eigvalsh(S[f][np.ix_(u, u)]) < 0)
+        neg = neg + border_neg
+    return neg, piv, diag
