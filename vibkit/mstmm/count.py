@@ -50,9 +50,14 @@ array([0, 1, 1, 2])
 from __future__ import annotations
 
 from .base import frequencies
+from .chain import check_chain
 from .dynamic_stiffness import DynamicStiffness
 
 __all__ = ["count_below"]
+
+#: The shared chain check under its former private name; goes when eigen and
+#: frequency_equation import :func:`~vibkit.mstmm.chain.check_chain` itself.
+_check_chain = check_chain
 
 
 def count_below(chain, omega):
@@ -95,16 +100,8 @@ def count_below(chain, omega):
     >>> int(count_below(c, 2.0)), int(count_below(c, 2.0 + 1e-12))
     (0, 1)
     """
-    chain = _check_chain(chain)
+    chain = check_chain(chain)
     w = frequencies(omega)
     out = DynamicStiffness(chain, 0.0).count(w)
     return int(out) if out.ndim == 0 else out
 
-
-def _check_chain(chain):
-    from ..errors import ModelError
-    from .chain import Chain
-
-    if not isinstance(chain, Chain):
-        raise ModelError(f"chain must be a vibkit.mstmm.Chain; got {type(chain).__name__}")
-    return chain
