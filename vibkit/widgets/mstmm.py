@@ -1,7 +1,9 @@
 """MSTMM explorer: characteristic function, mode count, augmented mode shapes, orthogonality.
 
-The model is a clamped Euler-Bernoulli beam (EI = rhoA = L = 1) carrying a tip mass and a
-tip spring to ground (:func:`tip_chain`)::
+Any chain, 1-D or planar: a fixed :class:`vibkit.mstmm.Chain`, or a callable
+``chain(**params)`` rebuilt from one slider per parameter.  The default model is a clamped
+Euler-Bernoulli beam (EI = rhoA = L = 1) carrying a tip mass and a tip spring to ground
+(:func:`tip_chain`)::
 
     |=========== beam EI, rhoA, L ===========[m]
     |                                         |
@@ -9,8 +11,9 @@ tip spring to ground (:func:`tip_chain`)::
 
 Computation: :func:`characteristic_view` (the characteristic function, the exact
 Wittrick-Williams count and the guaranteed roots of :func:`vibkit.mstmm.modes`) and the
-augmented eigenvectors' deflection lines (:func:`vibkit.mstmm.sampling.deflection_line`) and
-orthogonality; the widget maps sliders to those arguments and updates its artists in place.
+augmented eigenvectors' deflection lines (:func:`vibkit.mstmm.sampling.deflection_line`; a
+planar chain's as its deformed structure) and orthogonality; the widget maps its controls to
+those arguments and updates its artists in place.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ import ipywidgets as widgets
 import numpy as np
 
 from .._checks import option, positive_int, scalar
-from ..errors import ParameterError
+from ..errors import ModelError, ParameterError, VibkitError
 from ..mstmm.sampling import deflection_line
 from ..plotting import (
     NORMALIZED_TITLE,
@@ -33,9 +36,10 @@ from ..plotting import (
     update_cell_texts,
 )
 from ._base import Explorer
+from ._chain_source import ChainSource, Param, ShapeAxes, html_escape, initial_modes, mode_budget, planar_scale
 
 __all__ = ["MstmmExplorer", "mstmm_explorer", "tip_chain", "characteristic_view",
-           "CharacteristicView", "FUNCTIONS"]
+           "CharacteristicView", "FUNCTIONS", "explorer_source"]
 
 #: Characteristic functions offered: the scaled multiple-shooting one and the plain determinant.
 FUNCTIONS = ("scaled", "naive")
@@ -103,9 +107,11 @@ def characteristic_view(chain, n_modes: int, *, function: str = "scaled", n_grid
         ``"scaled"``: :func:`vibkit.mstmm.characteristic` (wavelength-scaled multiple
         shooting, no poles, accurate at every omega); ``"naive"``:
         :func:`vibkit.mstmm.naive_determinant`, det U_all[B, A], whose rounding error grows
-        like e^{2 lambda}.
+        like e^{2 lambda} (a chain with a Support has no plain transfer matrix, and one with
+        dampers a complex determinant: ModelError saying so).
     n_grid : int
-        Number of trial frequencies on [0, margin * omega_{n_modes}].
+        Number of trial frequencies on [0, margin * omega_{n_modes}] (on [0, omega_top]
+        of the count when every mode found is a rigid-body mode).
     margin : float
         How far past the highest mode the grid reaches (> 1).
     modes : ChainModes, optional
@@ -114,6 +120,11 @@ def characteristic_view(chain, n_modes: int, *, function: str = "scaled", n_grid
     Returns
     -------
     CharacteristicView
+
+    Raises
+    ------
+    ModelError
+        ``function="naive"`` where ``det U_all[B, A]`` does not exist or is complex.
 
     Examples
     --------
@@ -134,52 +145,100 @@ def characteristic_view(chain, n_modes: int, *, function: str = "scaled", n_grid
     if m.chain is not chain or len(m) != n:
         raise ParameterError(f"modes must be the {n} lowest modes of this chain; got {len(m)} modes "
                              f"of {'another' if m.chain is not chain else 'this'} chain")
-    w = np.linspace(0.0, margin * float(m.omega[-1]), ng)
-    f = characteristic(chain, w) if function == "scaled" else np.real(naive_determinant(chain, w))
+    top = float(m.omega[-1])
+    w = np.linspace(0.0, margin * top if top > 0 else float(m.omega_top), ng)
+    if function == "scaled":
+        f = characteristic(chain, w)
+    else:
+        try:
+            f = naive_determinant(chain, w)
+        except ModelError as exc:
+            raise ModelError(f"function='naive' is not available for this chain: {exc}") from exc
+        if np.iscomplexobj(f) and np.any(f.imag != 0):
+            raise ModelError("function='naive' is not available for this chain: its dampers make "
+                             "det U_all[B, A] complex, while the count and the roots shown are those "
+                             "of the undamped chain; use function='scaled'")
+        f = np.real(f)
     return CharacteristicView(w, f, np.asarray(count_below(chain, w)), m, function)
+
+
+def explorer_source(chain, params, mass_ratio, spring, *, default_mass_ratio: float = 0.0) -> ChainSource:
+    """The chain of an MSTMM explorer (:class:`~vibkit.widgets._chain_source.ChainSource`).
+
+    ``chain=None``: the default :func:`tip_chain` with sliders ``mass_ratio`` in [0, 2]
+    (initial ``mass_ratio``, else ``default_mass_ratio``) and ``spring`` in [0, 100]
+    (initial ``spring``, else 0); otherwise ``chain`` (a Chain, or a callable with
+    ``params``), and ``mass_ratio`` / ``spring`` must be left out.
+    """
+    from ..mstmm.chain import Chain
+
+    for name, v in (("mass_ratio", mass_ratio), ("spring", spring)):
+        if isinstance(v, Chain) or callable(v):
+            raise ParameterError(f"{name} must be a number (of the default tip chain); got a "
+                                 f"{type(v).__name__}: pass a chain as chain=...")
+    if chain is None:
+        mu = default_mass_ratio if mass_ratio is None else mass_ratio
+        kappa = 0.0 if spring is None else spring
+        tip_chain(mu, kappa)                       # validates both numbers
+        return ChainSource(tip_chain, {
+            "mass_ratio": Param(0.0, 2.0, mu, 0.05, "tip mass / beam mass"),
+            "spring": Param(0.0, 100.0, kappa, 1.0, "tip spring kL³/EI")})
+    if mass_ratio is not None or spring is not None:
+        raise ParameterError("mass_ratio and spring set the default tip chain; with chain=... "
+                             f"leave them out; got mass_ratio={mass_ratio!r}, spring={spring!r}")
+    return ChainSource(chain, params)
 
 
 class MstmmExplorer(Explorer):
     """MSTMM chain explorer: characteristic function with roots and count, mode shapes, orthogonality.
 
-    Controls: ``mass_ratio`` (tip mass / beam mass), ``spring`` (k L³ / EI of the tip spring),
-    ``n_modes``, ``mode`` (1-based) and ``function`` ("scaled" or "naive").
+    Controls: one slider per chain parameter in ``parameters`` (the default tip chain:
+    ``mass_ratio``, tip mass / beam mass, and ``spring``, k L³ / EI of the tip spring, also
+    as attributes; a fixed chain: none), ``n_modes``, ``mode`` (1-based) and ``function``
+    ("scaled" or "naive").
     Artists: ``char_line``, ``root_markers``, ``count_line`` (on ``count_ax``), ``shape_line``
-    and ``shape_points`` (deflection of the selected augmented eigenvector inside the beam
-    and at the connection points), ``orth_image`` (normalised <M V^k, V^p>, its cell texts in
+    and ``shape_points`` (the selected augmented eigenvector inside the members and at the
+    connection points: 1-D chains its displacement against x, scaled to max 1; planar chains
+    the deformed structure ``d.deformed(shape_scale)`` over ``structure_line``, the undeformed
+    one, equal aspect), ``orth_image`` (normalised <M V^k, V^p>, its cell texts in
     ``orth_image.texts``).
-    State: ``chain``, ``characteristic`` (the :class:`CharacteristicView`), ``orthogonality``.
+    State: ``chain``, ``characteristic`` (the :class:`CharacteristicView`), ``orthogonality``,
+    ``deflection`` (of the selected mode), ``shape_scale``, ``function_note`` (why the naive
+    determinant is not drawn, or None) and ``error`` (why the last slider values give no
+    chain or no modes, or None: the figure then keeps the last valid chain).
 
     Notes
     -----
     Natural frequencies: roots of det U_all[B, A](omega) = 0, bracketed by the exact count
     J(omega) and polished on the scaled function.  Augmented eigenvectors V^k are
-    orthogonal: <M V^k, V^p> = int rhoA Y_k Y_p dx + m Y_k(L) Y_p(L) = delta_kp M_k.  The map
-    and the readout show A_kp / sqrt(A_kk A_pp) of A = <M V, V> (and, in the readout, of
-    A = <K V, V>).  The characteristic function is drawn on a symlog axis, linear within
+    orthogonal: <M V^k, V^p> = int rhoA Y_k Y_p dx + m Y_k(L) Y_p(L) = delta_kp M_k (planar:
+    both displacement components and the rotations of bodies).  The map and the readout show
+    A_kp / sqrt(A_kk A_pp) of A = <M V, V> (and, in the readout, of A = <K V, V>).  The
+    characteristic function is drawn on a symlog axis, linear within
     ±:func:`vibkit.plotting.symlog_linthresh` of its values.
     """
 
-    def __init__(self, mass_ratio: float = 0.0, spring: float = 0.0, *, n_modes: int = 4,
-                 max_modes: int = 8):
-        tip_chain(mass_ratio, spring)      # validate before building controls
+    def __init__(self, mass_ratio: float | None = None, spring: float | None = None, *, chain=None,
+                 params=None, n_modes: int | None = None, max_modes: int = 8):
+        self.source = explorer_source(chain, params, mass_ratio, spring)
+        self.chain = self.source.chain
         max_modes = positive_int("max_modes", max_modes)
-        n = positive_int("n_modes", n_modes, maximum=max_modes)
-        if mass_ratio > 2.0 or spring > 100.0:
-            raise ParameterError(f"mass_ratio must be in [0, 2] and spring in [0, 100]; got {mass_ratio}, {spring}")
+        budget = mode_budget(self.chain) if self.source.fixed else None
+        n = initial_modes("n_modes", n_modes, 4, budget, max_modes)
+        top = max_modes if budget is None else min(max_modes, budget)
+        self.parameters = self.source.sliders
+        if chain is None:
+            self.mass_ratio, self.spring = self.parameters["mass_ratio"], self.parameters["spring"]
         style = {"description_width": "initial"}
-        self.mass_ratio = widgets.FloatSlider(value=mass_ratio, min=0.0, max=2.0, step=0.05,
-                                              description="tip mass / beam mass", style=style)
-        self.spring = widgets.FloatSlider(value=spring, min=0.0, max=100.0, step=1.0,
-                                          description="tip spring kL³/EI", style=style)
-        self.n_modes = widgets.IntSlider(value=n, min=2 if max_modes >= 2 else 1, max=max_modes,
-                                         description="modes", style=style)
+        self.n_modes = widgets.IntSlider(value=n, min=min(2, top), max=top, description="modes",
+                                         style=style)
         self.mode = widgets.IntSlider(value=1, min=1, max=n, description="shape of mode", style=style)
         self.function = widgets.ToggleButtons(options=[("scaled (robust)", "scaled"),
                                                        ("naive det U[B, A]", "naive")],
                                               value="scaled", description="function")
-        super().__init__([self.mass_ratio, self.spring, self.n_modes, self.mode, self.function],
+        super().__init__(list(self.parameters.values()) + [self.n_modes, self.mode, self.function],
                          figsize=(10.0, 3.8))
+        planar = self.chain.kind_info.planar
         gs = self.figure.add_gridspec(1, 3, width_ratios=[1.5, 1.2, 1.0])   # constrained layout
         ax_c = self.char_ax = self.figure.add_subplot(gs[0])
         ax_s = self.shape_ax = self.figure.add_subplot(gs[1])
@@ -193,55 +252,96 @@ class MstmmExplorer(Explorer):
         ax_c.set_xlabel("ω [rad/s]")
         ax_c.set_ylabel("f(ω) (symlog)")
         self._linthresh = self._top = None
-        ax_s.axhline(0.0, color="0.6", lw=0.8)
-        (self.shape_line,) = ax_s.plot([], [], color="C0", lw=2)
-        (self.shape_points,) = ax_s.plot([], [], "s", color="C1", ms=6)
-        ax_s.set_xlabel("x [m]")
-        ax_s.set_ylabel("Y / max |Y|")
-        ax_s.set_ylim(-1.15, 1.15)
-        ax_s.set_xlim(-0.03, 1.03)
+        name = self.chain.state_names[0]
+        self.shape = ShapeAxes(self, ax_s, planar, {"shape": dict(color="C0", lw=2),
+                                                    "points": dict(ls="", marker="s", color="C1", ms=6)},
+                               ylabel=f"{name} / max |{name}|")
+        self.shape_line, self.shape_points = self.shape.lines["shape"], self.shape.lines["points"]
+        self.structure_line = self.shape.structure_line
+        if planar:
+            ax_s.set_title("augmented eigenvector: deformed structure", fontsize="small")
+        else:
+            ax_s.set_ylim(-1.15, 1.15)
+            ax_s.set_title(f"augmented eigenvector (max |{name}| = 1)", fontsize="small")
         self.orth_image = ax_o.imshow(np.eye(n), cmap="RdBu_r", vmin=-1.0, vmax=1.0)
         self.orth_image.texts = []
         ax_o.set_title("<M Vᵏ, Vᵖ>\n" + NORMALIZED_TITLE.strip(), fontsize="small")
-        ax_s.set_title("augmented eigenvector (max |Y| = 1)", fontsize="small")
         self.animate(self.char_line, self.root_markers, self.count_line, self.orth_image,
                      self.shape_line, self.shape_points)
         self._key = None
         self._n_drawn = None
-        self._observe(self._on_model, self.mass_ratio, self.spring, self.n_modes, self.function)
+        self._new_chain = True
+        self.error = self.function_note = None
+        self._observe(self._on_model, *self.parameters.values(), self.n_modes, self.function)
         self._observe(self._on_mode, self.mode)
+        self._rebuild(strict=True)       # a first chain without modes is refused, by its error
         self._on_model()
 
-    def _on_model(self, change=None):
+    def _rebuild(self, strict: bool = False) -> bool:
+        """New chain, modes and orthogonality when the parameters or the number of modes
+        changed; on failure keep the last ones, set ``error`` and return False (``strict``:
+        raise instead)."""
         from ..mstmm.eigen import modes as find_modes
 
-        n = self.n_modes.value
-        key = (self.mass_ratio.value, self.spring.value, n)
-        if key != self._key:       # the structure changed: new chain, modes, orthogonality
-            self.chain = tip_chain(self.mass_ratio.value, self.spring.value)
-            self._modes = find_modes(self.chain, n=n)
-            self.orthogonality = self._modes.orthogonality()
-            self._key = key
+        key = (self.source.key(), self.n_modes.value)
+        if key == self._key:
+            return True
+        try:
+            chain = self.source.build()
+            budget = None if self.source.fixed else mode_budget(chain)
+            n = self.n_modes.value if budget is None else min(self.n_modes.value, budget)
+            modes = find_modes(chain, n=n)
+            orth = modes.orthogonality()
+        except VibkitError as exc:
+            if strict:
+                raise
+            self.error = f"{type(exc).__name__}: {exc}"
+            return False
+        self.chain, self._modes, self.orthogonality, self._key = chain, modes, orth, key
+        self._new_chain = True
+        self.error = None
+        return True
+
+    def _on_model(self, change=None):
+        if not self._rebuild():
+            self.readout.value = (f"<b style='color:#b00'>these values give no chain to show</b>: "
+                                  f"{html_escape(self.error)}<br>(the figure shows the last valid chain)")
+            return
+        n = len(self._modes)
         o = self.orthogonality
-        v = self.characteristic = characteristic_view(self.chain, n, function=self.function.value,
-                                                      n_grid=300, modes=self._modes)
-        self.char_line.set_data(v.omega, v.values)
+        self.function_note = None
+        try:
+            v = characteristic_view(self.chain, n, function=self.function.value, n_grid=300,
+                                    modes=self._modes)
+        except ModelError as exc:           # the naive determinant does not exist here: say why
+            self.function_note = str(exc)
+            v = characteristic_view(self.chain, n, function="scaled", n_grid=300, modes=self._modes)
+        self.characteristic = v
+        if self.function_note is None:
+            self.char_line.set_data(v.omega, v.values)
+        else:
+            self.char_line.set_data([], [])
         self.root_markers.set_data(v.modes.omega, np.zeros(n))
         self.count_line.set_data(v.omega, v.counts)
         self.orth_image.set_data(normalized_matrix(o.mass))
         # scale, ticks and limits change only when needed (hysteresis: linthresh within a
         # decade, the peak within 3 decades), so most moves are fast blits
-        lt = symlog_linthresh(v.values)
-        big = 1.5 * (float(np.max(np.abs(v.values))) or 1.0)
-        if (self._linthresh is None or not self._linthresh / 10 <= lt <= self._linthresh * 10
-                or not self._top / 1e3 <= big <= self._top):
-            self._linthresh, self._top = lt, big
-            set_symlog(self.char_ax, lt, big)
-            self.char_ax.set_ylim(-big, big)
-            self._full = True
+        if self.function_note is None:
+            lt = symlog_linthresh(v.values)
+            big = 1.5 * (float(np.max(np.abs(v.values))) or 1.0)
+            if (self._linthresh is None or not self._linthresh / 10 <= lt <= self._linthresh * 10
+                    or not self._top / 1e3 <= big <= self._top):
+                self._linthresh, self._top = lt, big
+                set_symlog(self.char_ax, lt, big)
+                self.char_ax.set_ylim(-big, big)
+                self._full = True
         self.fit_limits(self.char_ax, "x", 0.0, float(v.omega[-1]), shrink=0.75)
-        title = ("scaled characteristic function" if v.function == "scaled"
-                 else "naive determinant det U_all[B, A]")
+        if self.function_note is not None:
+            title = "naive determinant: not defined here (see below)"
+        elif v.function == "scaled":
+            title = "scaled characteristic function"
+        else:
+            title = "naive determinant det U_all[B, A]"
         if title != self.char_ax.get_title():
             self.char_ax.set_title(title, fontsize="small")
             self._full = True
@@ -265,32 +365,53 @@ class MstmmExplorer(Explorer):
         k = self.mode.value - 1
         m = self.characteristic.modes
         d = self.deflection = deflection_line(m[k])
-        scale = float(np.max(np.abs(d.y))) or 1.0
-        self.shape_line.set_data(d.x, d.y / scale)
-        self.shape_points.set_data(d.x_points, d.y_points / scale)
+        if self._new_chain:
+            self.shape.set_chain(self.chain, d)
+            self._new_chain = False
+        if self.shape.planar:
+            scale = self.shape_scale = planar_scale(d)
+            drawn = f" (displacements drawn × {scale:.3g})"
+        else:
+            scale = self.shape_scale = 1.0 / (float(np.max(np.abs(d.y))) or 1.0)
+            drawn = ""
+        self.shape.show("shape", d, scale)
+        self.shape.show("points", d, scale, points=True)
         w = ", ".join(f"{x:.4f}" for x in m.omega)
+        note = ("" if self.function_note is None
+                else f"<br><b>naive determinant not drawn</b>: {html_escape(self.function_note)}")
         self.readout.value = (
-            f"<b>mode {k + 1} of {len(m)}</b>: ω = {m.omega[k]:.6f} rad/s &nbsp;|&nbsp; "
+            f"<b>mode {k + 1} of {len(m)}</b>: ω = {m.omega[k]:.6f} rad/s{drawn} &nbsp;|&nbsp; "
             f"ω = [{w}] rad/s<br>{m.verification}; largest off-diagonal |A<sub>kp</sub>| / "
             f"√(A<sub>kk</sub> A<sub>pp</sub>) (as in the map): &lt;M V, V&gt; "
             f"{max_off_diagonal(self.orthogonality.mass):.1e}, &lt;K V, V&gt; "
-            f"{max_off_diagonal(self.orthogonality.stiffness):.1e}")
+            f"{max_off_diagonal(self.orthogonality.stiffness):.1e}{note}")
         self.redraw(full=self._full)     # another mode only changes the shape artists
         self._full = False
 
 
-def mstmm_explorer(mass_ratio: float = 0.0, spring: float = 0.0, *, n_modes: int = 4,
-                   max_modes: int = 8) -> MstmmExplorer:
-    """Explore an MSTMM chain: a cantilever beam with a tip mass and a tip spring.
+def mstmm_explorer(mass_ratio: float | None = None, spring: float | None = None, *, chain=None,
+                   params=None, n_modes: int | None = None, max_modes: int = 8) -> MstmmExplorer:
+    """Explore an MSTMM chain: characteristic function, count, augmented mode shapes.
 
     Parameters
     ----------
-    mass_ratio : float
-        Tip mass / beam mass, in [0, 2].
-    spring : float
-        Tip spring to ground k L³ / EI, in [0, 100].
-    n_modes : int
-        Initial number of modes found and shown.
+    mass_ratio : float, optional
+        Default chain (:func:`tip_chain`) only: tip mass / beam mass, in [0, 2] (default 0).
+    spring : float, optional
+        Default chain only: tip spring to ground k L³ / EI, in [0, 100] (default 0).
+    chain : Chain or callable, optional
+        The chain to explore (any kind, planar included): a :class:`vibkit.mstmm.Chain`,
+        shown with the controls number of modes, mode and function; or a callable
+        ``chain(**params)`` returning one, rebuilt whenever one of its sliders moves.
+        Default: the cantilever with tip mass and tip spring, sliders ``mass_ratio`` and
+        ``spring``.
+    params : dict, optional
+        With a callable ``chain`` (required then): one slider per argument,
+        ``{"k": (lo, hi)}`` or ``(lo, hi, initial)``; initial values default to the
+        callable's defaults, else the midpoints.
+    n_modes : int, optional
+        Initial number of modes found and shown (default 4, or all modes of a lumped chain
+        with fewer).
     max_modes : int
         Largest number of modes on the slider.
 
@@ -301,6 +422,10 @@ def mstmm_explorer(mass_ratio: float = 0.0, spring: float = 0.0, *, n_modes: int
     Raises
     ------
     ParameterError
+        Bad numbers, ``chain`` neither a Chain nor a callable, bad ``params``, the callable
+        failing on its initial values, ``n_modes`` beyond ``max_modes`` or the chain's modes.
+    ModelError
+        A chain whose modes cannot be computed (the message of :func:`vibkit.mstmm.modes`).
 
     Examples
     --------
@@ -311,5 +436,20 @@ def mstmm_explorer(mass_ratio: float = 0.0, spring: float = 0.0, *, n_modes: int
     >>> ex.mass_ratio.value = 1.0
     >>> print(round(float(np.sqrt(ex.characteristic.modes.omega[0])), 4))
     1.2479
+
+    A planar L-frame (clamped base, free tip), then a callable with a slider:
+
+    >>> from vibkit import mstmm as tm
+    >>> def frame(h=1.0):
+    ...     return tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=h, EA=100.0, angle=np.pi / 2),
+    ...                      tm.Beam(EI=1.0, rhoA=1.0, L=1.0, EA=100.0)], kind="planar")
+    >>> ex = mstmm_explorer(chain=frame(), n_modes=2)
+    >>> print(ex.characteristic.modes.omega.round(4), ex.shape_ax.get_aspect())
+    [1.1677 3.1188] 1.0
+    >>> ex = mstmm_explorer(chain=frame, params={"h": (0.5, 2.0)}, n_modes=2)
+    >>> ex.parameters["h"].value = 0.5
+    >>> print(ex.chain.elements[0].L)
+    0.5
     """
-    return MstmmExplorer(mass_ratio, spring, n_modes=n_modes, max_modes=max_modes)
+    return MstmmExplorer(mass_ratio, spring, chain=chain, params=params, n_modes=n_modes,
+                         max_modes=max_modes)

@@ -1,0 +1,292 @@
+"""The chain an MSTMM explorer shows, and how its deflections are drawn (internal).
+
+:class:`ChainSource` turns the explorers' ``chain`` / ``params`` arguments into controls:
+
+* a :class:`vibkit.mstmm.Chain` is shown as it is (no model sliders);
+* a callable ``chain(**params)`` returning a Chain gets one slider per parameter, ranges
+  from ``params = {"k": (0.1, 10.0), ...}`` (or ``(lo, hi, initial)``, or a :class:`Param`),
+  and is called again with the slider values whenever one moves.
+
+:class:`ShapeAxes` draws deflections of one chain on one axes: a 1-D chain as displacement
+against the axial position; a planar chain as its deformed structure (global ``X, Y``
+added to the undeformed positions, magnified by one factor) over the undeformed one, with
+equal aspect.  Both update their artists in place (``set_data``).
+"""
+
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass
+from numbers import Real
+
+import ipywidgets as widgets
+import numpy as np
+
+from .._checks import positive_int
+from ..errors import ModelError, ParameterError
+from ..plotting import PLANAR_SCALE_FRACTION
+
+__all__ = ["Param", "ChainSource", "ShapeAxes", "UNITS", "planar_scale", "mode_budget", "initial_modes",
+           "html_escape"]
+
+#: Units of the state components of every chain kind (:mod:`vibkit.mstmm.kinds`).
+UNITS = {"X": "m", "Y": "m", "Theta": "rad", "Theta_x": "rad", "M": "N m", "Mx": "N m",
+         "Q": "N", "Qx": "N", "Qy": "N"}
+
+
+@dataclass(frozen=True)
+class Param:
+    """Slider of one parameter of a chain callable: range ``[lo, hi]``, initial ``value``
+    (default: the callable's default, else the midpoint), ``step`` (default (hi - lo) / 100)
+    and ``description`` (default: the parameter's name)."""
+
+    lo: float
+    hi: float
+    value: float | None = None
+    step: float | None = None
+    description: str | None = None
+
+
+def _number(name: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, Real) or not np.isfinite(value):
+        raise ParameterError(f"{name} must be a finite real number; got {value!r}")
+    return float(value)
+
+
+def _call_text(values: dict) -> str:
+    return "chain(" + ", ".join(f"{k}={v:g}" for k, v in values.items()) + ")"
+
+
+class ChainSource:
+    """The chain of an explorer: fixed, or rebuilt by ``chain(**values)`` from its sliders.
+
+    Parameters
+    ----------
+    chain : Chain or callable
+    params : dict, optional
+        Required with a callable, refused with a Chain: ``name -> (lo, hi)``,
+        ``(lo, hi, initial)`` or :class:`Param`.
+
+    Attributes
+    ----------
+    sliders : dict
+        Parameter name -> :class:`ipywidgets.FloatSlider` (empty for a fixed chain).
+    chain : Chain
+        The chain built at construction (``build()`` makes the current one).
+    kind : str
+        Its kind; every chain the callable returns must have it.
+
+    Raises
+    ------
+    ParameterError
+        ``chain`` neither a Chain nor a callable, bad ``params`` (names the callable does
+        not accept, ranges, initial values), or the callable raising or returning no Chain.
+    """
+
+    def __init__(self, chain, params=None):
+        from ..mstmm.chain import Chain
+
+        self._call = None
+        self.sliders = {}
+        if isinstance(chain, Chain):
+            if params is not None:
+                raise ParameterError("params gives slider ranges for the arguments of a chain "
+                                     "callable; chain is a fixed Chain, so params must be None; "
+                                     f"got {params!r}")
+            self.chain = chain
+        elif callable(chain):
+            self._call = chain
+            specs = self._specs(chain, params)
+            style = {"description_width": "initial"}
+            for name, p in specs.items():
+                self.sliders[name] = widgets.FloatSlider(
+                    value=p.value, min=p.lo, max=p.hi, step=p.step, description=p.description,
+                    readout_format=".3g", continuous_update=True, style=style)
+            self.chain = self._build(self.values())
+        else:
+            raise ParameterError("chain must be a vibkit.mstmm.Chain, or a callable chain(**params) "
+                                 f"returning one with params giving the slider ranges; got "
+                                 f"{type(chain).__name__}")
+        self.kind = self.chain.kind
+
+    @property
+    def fixed(self) -> bool:
+        """True for a fixed Chain (no model sliders)."""
+        return self._call is None
+
+    @staticmethod
+    def _specs(call, params) -> dict:
+        if not isinstance(params, dict) or not params:
+            raise ParameterError("params must be a non-empty dict name -> (lo, hi) giving the slider "
+                                 f"range of each argument of the chain callable; got {params!r}")
+        try:
+            sig = inspect.signature(call)
+        except (TypeError, ValueError):          # a builtin without a signature: call and see
+            sig = None
+        specs = {}
+        for name, spec in params.items():
+            if not isinstance(name, str) or not name.isidentifier():
+                raise ParameterError(f"params keys must be argument names of the chain callable; "
+                                     f"got {name!r}")
+            label = f"params[{name!r}]"
+            if isinstance(spec, Param):
+                p = spec
+            elif isinstance(spec, (tuple, list)) and len(spec) in (2, 3):
+                p = Param(*spec)
+            else:
+                raise ParameterError(f"{label} must be (lo, hi), (lo, hi, initial) or a Param; got {spec!r}")
+            lo, hi = _number(f"{label} lo", p.lo), _number(f"{label} hi", p.hi)
+            if not lo < hi:
+                raise ParameterError(f"{label} must have lo < hi; got lo={lo:g}, hi={hi:g}")
+            value = p.value
+            if value is None and sig is not None and name in sig.parameters:
+                default = sig.parameters[name].default
+                value = default if isinstance(default, Real) and not isinstance(default, bool) else None
+            value = 0.5 * (lo + hi) if value is None else _number(f"{label} initial", value)
+            if not lo <= value <= hi:
+                raise ParameterError(f"{name} must be in [{lo:g}, {hi:g}]; got {value:g}")
+            step = (hi - lo) / 100 if p.step is None else _number(f"{label} step", p.step)
+            if not 0 < step <= hi - lo:
+                raise ParameterError(f"{label} step must be in (0, hi - lo]; got {step:g}")
+            specs[name] = Param(lo, hi, value, step, p.description or name)
+        if sig is not None:
+            try:
+                sig.bind(**{name: p.value for name, p in specs.items()})
+            except TypeError as exc:
+                raise ParameterError(f"params must name exactly the arguments the chain callable "
+                                     f"needs; chain{sig} refuses {sorted(specs)}: {exc}") from None
+        return specs
+
+    def values(self) -> dict:
+        """Current slider values, by parameter name."""
+        return {name: float(s.value) for name, s in self.sliders.items()}
+
+    def key(self) -> tuple:
+        """What decides the chain: the slider values (empty for a fixed chain)."""
+        return tuple(s.value for s in self.sliders.values())
+
+    def _build(self, values):
+        from ..mstmm.chain import Chain
+
+        try:
+            chain = self._call(**values)
+        except Exception as exc:      # the user's callable: report it by name, chained
+            raise ParameterError(f"{_call_text(values)} raised {type(exc).__name__}: {exc}") from exc
+        if not isinstance(chain, Chain):
+            raise ParameterError(f"{_call_text(values)} must return a vibkit.mstmm.Chain; got "
+                                 f"{type(chain).__name__}")
+        return chain
+
+    def build(self):
+        """The chain for the current slider values (the fixed chain itself if fixed).
+
+        Raises ParameterError (the callable failed) or ModelError (it changed the kind)."""
+        if self.fixed:
+            return self.chain
+        values = self.values()
+        chain = self._build(values)
+        if chain.kind != self.kind:
+            raise ModelError(f"{_call_text(values)} returned a {chain.kind} chain; the explorer "
+                             f"shows {self.kind} chains (the kind of the first chain built)")
+        return chain
+
+
+def mode_budget(chain):
+    """How many modes ``chain`` has: None (infinitely many: it has beams, rods or shafts), or
+    the number of its lumped modes (all of them, by :func:`vibkit.mstmm.modes`)."""
+    from ..mstmm.eigen import modes as find_modes
+
+    if any(e.is_member for e in chain.elements):
+        return None
+    return len(find_modes(chain))
+
+
+def initial_modes(name: str, value, default: int, budget, maximum: int) -> int:
+    """The initial number of modes of an explorer: ``value`` (checked against ``maximum`` and
+    the chain's ``budget``) or, when None, ``default`` capped by both."""
+    cap = maximum if budget is None else min(maximum, budget)
+    if value is None:
+        return min(default, cap)
+    n = positive_int(name, value, maximum=maximum)
+    if budget is not None and n > budget:
+        raise ParameterError(f"{name} must be <= {budget}: the chain has only {budget} modes "
+                             f"(one per degree of freedom with mass); got {n}")
+    return n
+
+
+def html_escape(text: str) -> str:
+    """``text`` safe inside the HTML readout."""
+    import html
+
+    return html.escape(text, quote=False)
+
+
+def _bbox(xy):
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    return lo, hi, float(np.hypot(*(hi - lo)))
+
+
+def planar_scale(d) -> float:
+    """Magnification of a :class:`~vibkit.mstmm.sampling.PlanarDeflection` by the rule of
+    :func:`vibkit.plotting.plot_planar_shape`: the largest ``|(X, Y)|`` (over every time)
+    drawn as ``PLANAR_SCALE_FRACTION`` of the structure's size (the diagonal of its bounding
+    box); 1.0 when nothing moves or the structure has no extent."""
+    amp = float(np.max(np.hypot(d.X, d.Y)))
+    size = _bbox(d.xy)[2]
+    return PLANAR_SCALE_FRACTION * size / amp if amp > 0 and size > 0 else 1.0
+
+
+class ShapeAxes:
+    """Deflection artists of one chain kind on ``ax`` (see the module docstring).
+
+    ``lines``: name -> ``plot`` keyword arguments of each deformed line (created empty).
+    1-D chains: ``ax`` gets an axis line at 0; planar chains: ``structure_line`` (the
+    undeformed structure, grey) and equal aspect.  :meth:`set_chain` fixes the limits for a
+    chain; :meth:`show` sets one line's data.
+    """
+
+    def __init__(self, explorer, ax, planar: bool, lines: dict, *, xlabel="x [m]", ylabel=""):
+        self.explorer, self.ax, self.planar = explorer, ax, planar
+        if planar:
+            (self.structure_line,) = ax.plot([], [], color="0.7", lw=1.2, zorder=1)
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.set_ylabel("y [m]")
+        else:
+            self.structure_line = None
+            ax.axhline(0.0, color="0.6", lw=0.8)
+            ax.set_ylabel(ylabel)
+        ax.set_xlabel(xlabel)
+        self.lines = {name: ax.plot([], [], **kw)[0] for name, kw in lines.items()}
+        self._extent = None
+
+    def set_chain(self, chain, samples) -> None:
+        """Limits (and the undeformed structure) for ``chain``; ``samples`` is a deflection
+        line of it (:func:`vibkit.mstmm.sampling.deflection_line`), giving the positions."""
+        if self.planar:
+            xy = samples.xy
+            self.structure_line.set_data(xy[:, 0], xy[:, 1])
+            lo, hi, size = _bbox(xy)
+            pad = (PLANAR_SCALE_FRACTION + 0.05) * (size or 1.0)   # no extent: a metre around it
+            extent = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
+        else:
+            x = samples.x
+            pad = 0.03 * (float(x[-1] - x[0]) or 1.0)
+            extent = (float(x[0]) - pad, float(x[-1]) + pad)
+        if extent != self._extent:
+            self._extent = extent
+            self.ax.set_xlim(extent[0], extent[1])
+            if self.planar:
+                self.ax.set_ylim(extent[2], extent[3])
+            self.explorer._full = True
+
+    def show(self, name: str, d, scale: float = 1.0, k=None, *, points: bool = False) -> None:
+        """Set line ``name`` to the deflection ``d`` (time index ``k`` if it has a time axis),
+        multiplied by ``scale``: 1-D ``(x, scale y)``; planar the deformed positions
+        ``d.deformed(scale)`` (of the connection points with ``points=True``)."""
+        sel = (slice(None),) if k is None else (slice(None), k)
+        if self.planar:
+            x, y = d.deformed(scale, points=points)
+            self.lines[name].set_data(x[sel], y[sel])
+        else:
+            x, y = (d.x_points, d.y_points) if points else (d.x, d.y)
+            self.lines[name].set_data(x, scale * y[sel])
