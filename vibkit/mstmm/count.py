@@ -55,10 +55,6 @@ from .dynamic_stiffness import DynamicStiffness
 
 __all__ = ["count_below"]
 
-#: The shared chain check under its former private name; goes when eigen and
-#: frequency_equation import :func:`~vibkit.mstmm.chain.check_chain` itself.
-_check_chain = check_chain
-
 
 def count_below(chain, omega):
     """Exact number of natural frequencies strictly below ``omega`` (Wittrick-Williams).

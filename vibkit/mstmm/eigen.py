@@ -68,7 +68,7 @@ import numpy as np
 
 from .._checks import positive_int, readonly, scalar
 from ..errors import ModelError, ParameterError
-from .count import _check_chain
+from .chain import check_chain
 from .dynamic_stiffness import DynamicStiffness
 from .augmented import ModeLayout
 from .scaled_shooting import ScaledShooting, primary_components
@@ -399,7 +399,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
     >>> print(m.omega.round(4), m.rigid)
     [ 0.      0.     22.3733 61.6728]  [ True  True False False]
     """
-    chain = _check_chain(chain)
+    chain = check_chain(chain)
     if n is not None:
         n = positive_int("n", n)
     if omega_max is not None:

@@ -34,7 +34,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from .base import frequencies
-from .count import _check_chain
+from .chain import check_chain
 from .dofs import redundant_supports
 from .scaled_shooting import ScaledShooting, banded_slogdet
 
@@ -73,7 +73,7 @@ def naive_determinant(chain, omega) -> np.ndarray:
     >>> print(naive_determinant(c, [1.0, 2.0, 3.0]))
     [ 0.75  0.   -1.25]
     """
-    chain = _check_chain(chain)
+    chain = check_chain(chain)
     w = frequencies(omega)
     U = chain.transfer_matrix(w)
     A, B = chain.boundary_indices()
@@ -144,7 +144,7 @@ def scan_sign_changes(chain, omega_grid, *, function: str = "naive") -> SignChan
     """
     from .._checks import option
 
-    chain = _check_chain(chain)
+    chain = check_chain(chain)
     option("function", function, ("naive", "robust"))
     w = frequencies(omega_grid)
     if w.ndim != 1 or w.size < 2 or np.any(np.diff(w) <= 0):
@@ -230,7 +230,7 @@ def characteristic(chain, omega) -> np.ndarray:
     >>> print(np.round(characteristic(b, [4.0, 1000.0]), 6), np.round(characteristic(b, 4.0), 6))
     [-0.150345  0.978683] -0.150345
     """
-    chain = _check_chain(chain)
+    chain = check_chain(chain)
     w = frequencies(omega)
     passive = redundant_supports(chain) if chain.supports else {}
     flat = w.ravel()

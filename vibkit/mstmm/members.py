@@ -104,13 +104,12 @@ class Member(Element):
         return None
 
     def fields(self, kind: str) -> tuple:
-        """The member's fields in a chain of ``kind`` (:class:`Field`)."""
-        self._kind(kind)
-        out = []
-        for law, S, rho in self._laws(kind):
-            st, dofs = _SLOTS[(kind, law)]
-            out.append(Field(law, S, rho, st, dofs))
-        return tuple(out)
+        """The member's fields in a chain of ``kind`` (:class:`Field`), built once per kind."""
+        cache = self.__dict__.setdefault("_fields", {})
+        if kind not in cache:
+            self._kind(kind)
+            cache[kind] = tuple(Field(law, S, rho, *_SLOTS[(kind, law)]) for law, S, rho in self._laws(kind))
+        return cache[kind]
 
     def identity(self, kind: str) -> tuple:
         """Key of members that are the same uniform member when joined (count merging)."""

@@ -212,24 +212,6 @@ def _modal_damping_matrix(vecs):
 
 
 # -- projections --------------------------------------------------------------------------
-def _mass_rows(lay, local, points):
-    """Rows ``(weights, values)`` with ``<M u, v> = sum w u_row v_row`` on the quadrature of
-    ``lay`` (:class:`~vibkit.mstmm.augmented.ModeLayout`): every member field's displacement
-    in member axes (``local``, ``(P, N_GAUSS, s)``) with weight ``rho dx``, every body's
-    ``C d`` (``points``, ``(n_points, >= nc)``) with ``W``."""
-    w, vals = [], []
-    if lay.P:
-        p, slot, rho, _, _ = lay.fields
-        w.append((lay.gw[p] * rho[:, None]).ravel())
-        vals.append(local[p, :, slot].ravel())
-    for (j, Mb), (W, C) in zip(lay.bodies, lay.body_factors):
-        w.append(W)
-        vals.append(C @ points[j, :Mb.shape[0]])
-    if not w:
-        return np.zeros(0), np.zeros(0)
-    return np.concatenate(w), np.concatenate(vals)
-
-
 def _field_local(chain, lay, field, name):
     """A displacement field at the Gauss points of ``lay``, in member axes: ``(P, N_GAUSS, s)``
     (state slots other than the displacements are zero), and its point coordinates
@@ -473,14 +455,14 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
     vecs = list(am.vectors)
     lay = am.layout
     omega = np.asarray(am.omega, float)
-    W = _mass_rows(lay, vecs[0].local_gauss_states, vecs[0].points)[0]
-    Xm = np.stack([_mass_rows(lay, v.local_gauss_states, v.points)[1] for v in vecs], 1)
+    W = lay.mass_rows(vecs[0].local_gauss_states, vecs[0].points)[0]
+    Xm = np.stack([lay.mass_rows(v.local_gauss_states, v.points)[1] for v in vecs], 1)
 
     def project(field, name):
         """``<M u, V^k>`` of a displacement (or velocity) field, all modes: ``(n,)``."""
         if field is None:
             return np.zeros(len(vecs))
-        return Xm.T @ (W * _mass_rows(lay, *_field_local(chain, lay, field, name))[1])
+        return Xm.T @ (W * lay.mass_rows(*_field_local(chain, lay, field, name))[1])
 
     x0, v0 = project(initial, "initial"), project(initial_velocity, "initial_velocity")
     const, terms = _load_terms(chain, loads, vecs, lay)
