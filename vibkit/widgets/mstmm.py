@@ -284,7 +284,8 @@ class MstmmExplorer(Explorer):
         from ..mstmm.eigen import modes as find_modes
 
         key = (self.source.key(), self.n_modes.value)
-        if key == self._key:
+        if key == self._key:            # back to the chain shown: nothing to rebuild, no error
+            self.error = None
             return True
         try:
             chain = self.source.build()
@@ -320,7 +321,7 @@ class MstmmExplorer(Explorer):
         if self.function_note is None:
             self.char_line.set_data(v.omega, v.values)
         else:
-            self.char_line.set_data([], [])
+            self.char_line.set_data(np.empty(0), np.empty(0))
         self.root_markers.set_data(v.modes.omega, np.zeros(n))
         self.count_line.set_data(v.omega, v.counts)
         self.orth_image.set_data(normalized_matrix(o.mass))

@@ -132,7 +132,8 @@ class MstmmResponseExplorer(Explorer):
     ``component`` (which state, of ``chain.state_names``, at which connection point the time
     plot shows; default the right end and ``Y``, else the first displacement).
     Artists: ``tip_line`` (that state over time), ``time_marker``, ``shape_line`` (the
-    deflection at the snapshot time), ``static_line`` (the exact static deflection released
+    deflection at the snapshot time), ``point_marker`` (the selected point on it),
+    ``static_line`` (the exact static deflection released
     at t = 0, dashed); 1-D chains: displacement against x; planar chains: deformed
     structures ``d.deformed(shape_scale)`` over ``structure_line`` (undeformed), equal
     aspect, one magnification ``shape_scale`` for the static shape and every snapshot.
@@ -196,8 +197,10 @@ class MstmmResponseExplorer(Explorer):
             ylabel=f"deflection {d0}(x, t) [{UNITS[d0]}]")
         self.static_line, self.shape_line = self.shape.lines["static"], self.shape.lines["shape"]
         self.structure_line = self.shape.structure_line
+        (self.point_marker,) = ax_x.plot([], [], "o", color="C3", ms=6, zorder=4)
         ax_x.legend(loc="upper left", fontsize="x-small")
-        self.animate(self.tip_line, self.time_marker, self.static_line, self.shape_line)
+        self.animate(self.tip_line, self.time_marker, self.static_line, self.shape_line,
+                     self.point_marker)
         self.error = None
         self._key = None
         self._syncing = False
@@ -222,7 +225,8 @@ class MstmmResponseExplorer(Explorer):
 
     def _rebuild(self, strict: bool = False) -> bool:
         key = (self.source.key(), self.n_modes.value, self.zeta.value)
-        if key == self._key:
+        if key == self._key:            # back to the chain shown: nothing to rebuild, no error
+            self.error = None
             return True
         try:
             chain = self.source.build()
@@ -308,6 +312,12 @@ class MstmmResponseExplorer(Explorer):
         k = self.time.value
         self.time_marker.set_xdata([self.t[k], self.t[k]])
         self.shape.show("shape", self.deflection, self.shape_scale, k)
+        d, j = self.deflection, self.point.value
+        if self.shape.planar:
+            x, y = d.deformed(self.shape_scale, points=True)
+            self.point_marker.set_data(x[j:j + 1, k], y[j:j + 1, k])
+        else:
+            self.point_marker.set_data(d.x_points[j:j + 1], d.y_points[j:j + 1, k])
         err = ("" if self.error is None else
                f"<br><b style='color:#b00'>these values give no response to show</b>: "
                f"{html_escape(self.error)} (the figure shows the last valid chain)")
