@@ -2,13 +2,16 @@
 
 Recipe (CONTRIBUTING.md, "Notebooks and widgets"): Debian's /usr/bin/chromium through Python playwright (never
 ``playwright install``), a throw-away JupyterLab on 127.0.0.1 without token, the fixture
-notebook ``tests/browser/explorers.ipynb`` (two explorers under ``%matplotlib widget``)
-copied to a temporary folder, outputs cleared, Run All.  Checks: every code cell ran (all
-prompts numbered), no widget error ("Error displaying widget", "model not found"), both
-ipympl canvases are drawn, then ArrowRight on the "masses n" slider handle moves it, the
-slider readout and the HTML readout change to 4 masses, and the canvas image
-(``toDataURL()``) changes; then the "mode" slider (a blitted, fast update) changes the
-readout to mode 2 and the canvas again.  Everything polls with generous timeouts; the server's process
+notebook ``tests/browser/explorers.ipynb`` (three explorers under ``%matplotlib widget``:
+modes, orthogonality, and the MSTMM explorer on a planar L-frame) copied to a temporary
+folder, outputs cleared, Run All.  Checks: every code cell ran (all prompts numbered), no
+widget error ("Error displaying widget", "model not found"), every ipympl canvas is drawn,
+then ArrowRight on the "masses n" slider handle moves it, the slider readout and the HTML
+readout change to 4 masses, and the canvas image (``toDataURL()``) changes; then the "mode"
+slider (a blitted, fast update) changes the readout to mode 2 and the canvas again.  On the
+planar explorer the "shape of mode" slider (blitted: the deformed frame) changes its readout
+to mode 2 and its canvas, and the "naive det U[B, A]" toggle (a full redraw: new title and
+curve) changes the canvas again.  Everything polls with generous timeouts; the server's process
 group and its kernels are stopped even on failure.
 """
 
@@ -38,6 +41,8 @@ _KERNEL_IDLE = """() => {
     const k = w && w.sessionContext && w.sessionContext.session && w.sessionContext.session.kernel;
     return !!k && k.connectionStatus === 'connected' && k.status === 'idle';
 }"""
+
+_CANVAS_IN = "(el) => el.toDataURL()"   # the canvas element itself (inside one explorer)
 
 _CANVAS_PNG = """(fig) => {
     const c = document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas')[fig];
@@ -80,12 +85,12 @@ def test_explorers_render_and_respond_in_jupyterlab(tmp_path):
             page.evaluate("() => { window.jupyterapp.commands.execute('notebook:run-all-cells'); }")
             page.wait_for_function(
                 "() => { const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')];"
-                " return p.length === 3 && p.every(e => /\\[\\d+\\]/.test(e.textContent)); }",
+                " return p.length === 4 && p.every(e => /\\[\\d+\\]/.test(e.textContent)); }",
                 timeout=45_000)
-            # both explorers render, with their ipympl canvases drawn
+            # the three explorers render, with their ipympl canvases drawn
             page.wait_for_function(
-                "() => document.querySelectorAll('.vibkit-explorer').length === 2 &&"
-                " document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas').length >= 2")
+                "() => document.querySelectorAll('.vibkit-explorer').length === 3 &&"
+                " document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas').length >= 3")
             page.wait_for_function(
                 "() => [...document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas')]"
                 ".every(c => c.width > 100 && c.height > 100)")
@@ -118,6 +123,21 @@ def test_explorers_render_and_respond_in_jupyterlab(tmp_path):
             page.wait_for_function("(el) => el.textContent.includes('mode 2 of 4')",
                                    arg=html.element_handle())
             page.wait_for_function(f"(old) => ({_CANVAS_PNG})(0) !== old", arg=before)
+            # the planar MSTMM explorer: a blitted mode change, then the naive/robust toggle
+            planar = page.locator(".vibkit-explorer").nth(2)
+            p_html = planar.locator(".widget-html-content").first
+            assert "mode 1 of 3" in p_html.inner_text()
+            canvas = planar.locator(".jupyter-matplotlib-canvas-div canvas").first.element_handle()
+            page.wait_for_function(f"(c) => ({_CANVAS_IN})(c).length > 1000", arg=canvas)
+            before = page.evaluate(_CANVAS_IN, canvas)
+            planar.locator(".widget-slider", has_text="shape of mode").first.locator(".noUi-handle").first.focus()
+            page.keyboard.press("ArrowRight")
+            page.wait_for_function("(el) => el.textContent.includes('mode 2 of 3')",
+                                   arg=p_html.element_handle())
+            page.wait_for_function(f"(a) => ({_CANVAS_IN})(a[0]) !== a[1]", arg=[canvas, before])
+            before = page.evaluate(_CANVAS_IN, canvas)
+            planar.get_by_role("button", name="naive det U[B, A]").click()
+            page.wait_for_function(f"(a) => ({_CANVAS_IN})(a[0]) !== a[1]", arg=[canvas, before])
             assert "Error displaying widget" not in page.inner_text("body")
             page.goto("about:blank")
         except Exception:

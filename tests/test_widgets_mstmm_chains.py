@@ -11,7 +11,7 @@ References and tolerances
   angle is the union of both; a 2-mass fixed-free chain 2 sqrt(k/m) sin((2r - 1) pi / 10)) and
   the L-frame's exact dynamic stiffness in 30-digit mpmath (tests/_planar_reference.py), to
   rtol 1e-10: tm.modes polishes each root on the scaled shooting determinant to ~1e-13
-  relative (CONTRIBUTING.md section 4); measured <= 1.2e-15 with both BLAS thread settings.
+  relative (CONTRIBUTING.md section 4); measured <= 6.7e-16 with both BLAS thread settings.
 * Drawn shapes against the library's own result recomputed here: the same arithmetic on the
   same inputs, to rtol 1e-12 (the two calls differ at most by the summation order of
   threaded BLAS; measured 0.0 with both settings).  The planar magnification is the rule of
