@@ -36,6 +36,7 @@ import numpy as np
 
 from .._checks import finite_array, positive_int, readonly, scalar, time_grid
 from ..errors import ModelError, ParameterError, ShapeError
+from .kinds import NamedStates
 from .chain import Chain, check_chain
 from .loads import amplitude_samples, check_loads, is_time_dependent, point_jumps, real_amplitudes
 from .shooting import MAX_PHASE, RESONANCE_RCOND, RESONANCE_WINDOW, check_frequencies, check_resonance, \
@@ -107,7 +108,7 @@ def _harmonic(chain: Chain, Omega: float, loads, ent, damped: bool) -> tuple[np.
 
 
 @dataclass(frozen=True, repr=False, eq=False)
-class StateResponse:
+class StateResponse(NamedStates):
     """State of a chain at every connection point: static, steady-state or periodic.
 
     Attributes
@@ -146,13 +147,6 @@ class StateResponse:
     _q: dict                # {element: (H, n_fields)} uniform load along each field, per harmonic
     _omegas: np.ndarray     # (H,)
     _E: np.ndarray | None   # (H, nt) time combination (periodic)
-
-    def __getattr__(self, name):
-        names = object.__getattribute__(self, "chain").state_names
-        if name in names:
-            return self.states[:, names.index(name)]
-        raise AttributeError(f"{type(self).__name__} has no attribute {name!r}; state components "
-                             f"are {names}")
 
     def _combine(self, z: np.ndarray) -> np.ndarray:
         if self._E is not None:

@@ -42,7 +42,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from fractions import Fraction
 
-__all__ = ["Kind", "KIND", "KINDS", "STATE_NAMES", "STATE_SIZE", "BOUNDARIES", "ZERO_COMPONENTS"]
+__all__ = ["Kind", "KIND", "NamedStates", "KINDS", "STATE_NAMES", "STATE_SIZE", "BOUNDARIES", "ZERO_COMPONENTS"]
 
 
 @dataclass(frozen=True)
@@ -126,3 +126,15 @@ STATE_SIZE = {k: v.s for k, v in KIND.items()}
 BOUNDARIES = {k: tuple(v.boundaries) for k, v in KIND.items()}
 #: State components that vanish at each boundary.
 ZERO_COMPONENTS = {k: dict(v.boundaries) for k, v in KIND.items()}
+
+
+class NamedStates:
+    """Mixin of results with ``chain`` and ``states`` (components along axis 1): each state
+    component by its name, e.g. ``r.X``, ``r.Theta``, ``r.Qy`` (``r.states[:, i]``)."""
+
+    def __getattr__(self, name):
+        names = object.__getattribute__(self, "chain").state_names
+        if name in names:
+            return self.states[:, names.index(name)]
+        raise AttributeError(f"{type(self).__name__} has no attribute {name!r}; state components "
+                             f"are {names}")

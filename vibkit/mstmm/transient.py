@@ -63,6 +63,7 @@ import numpy as np
 
 from .._checks import finite_array, option, positive_int, readonly, time_grid
 from ..errors import ModelError, NotFiniteError, OptionError, ParameterError, ShapeError
+from .kinds import NamedStates
 from .chain import check_chain
 from .members import to_local
 from .modal_integration import duhamel_increments, integrate
@@ -73,7 +74,7 @@ DAMPING_KINDS = ("none", "diagonal", "rayleigh", "modal", "external")
 
 
 @dataclass(frozen=True, repr=False, eq=False)
-class TransientResponse:
+class TransientResponse(NamedStates):
     """Time response of a chain by modal superposition.
 
     Attributes
@@ -99,13 +100,6 @@ class TransientResponse:
     qdot: np.ndarray
     damping: str
     states: np.ndarray
-
-    def __getattr__(self, name):
-        names = object.__getattribute__(self, "chain").state_names
-        if name in names:
-            return self.states[:, names.index(name)]
-        raise AttributeError(f"{type(self).__name__} has no attribute {name!r}; state components "
-                             f"are {names}")
 
     @property
     def Y(self) -> np.ndarray:
