@@ -8,7 +8,7 @@ a = l1) - GroundSpring(k2, c2), free at both ends; in a planar chain the springs
 and the bar is free in X (one rigid mode, exactly 0).
 
 Tolerances: frequencies and steady-state amplitudes of both methods are exact to rounding
-(two 2 x 2 problems; measured agreement ~1e-16 relative, 1e-12 allowed); orthogonality of
+(two 2 x 2 problems; measured: frequencies 4.4e-16, steady state 1.5e-15 relative; 1e-12 allowed); orthogonality of
 the augmented eigenvectors 1e-12 as everywhere in the MSTMM tests.
 """
 
