@@ -59,7 +59,8 @@ def _drag(lo, hi, n=MOVES):
 
 def _cases():
     """(name, target group, explorer, control, values): drags, selectors, and moves that
-    always need a full redraw (new axes layout), reported separately."""
+    always need a full redraw (new axes layout), reported separately.  ``control`` is an
+    attribute name or the widget itself (a chain parameter's slider)."""
     from vibkit import widgets as vw
 
     yield ("modes: mass (drag)", "classic", vw.modes_explorer("chain", n=5), "mass", _drag(1.0, 2.0))
@@ -83,6 +84,29 @@ def _cases():
            "mass_ratio", _drag(0.4, 0.8))
     yield ("mstmm response: snapshot (animation)", "mstmm", vw.mstmm_response_explorer(n_modes=4),
            "time", list(range(1, 60)))
+    frame = _l_frame()
+    yield ("mstmm planar L-frame: mode shape", "mstmm", vw.mstmm_explorer(chain=frame, n_modes=4), "mode",
+           [1, 2, 3, 4])
+    yield ("mstmm planar L-frame: naive/robust", "mstmm", vw.mstmm_explorer(chain=frame, n_modes=4),
+           "function", ["naive", "scaled"])
+    yield ("mstmm planar L-frame: modes (full redraw)", "mstmm", vw.mstmm_explorer(chain=frame, n_modes=4),
+           "n_modes", [3, 4, 5, 6])
+    ex = vw.mstmm_explorer(chain=_l_frame, params={"angle": (0.0, 1.0)}, n_modes=4)
+    yield ("mstmm planar callable: angle (drag)", "mstmm", ex, ex.parameters["angle"], _drag(0.2, 0.6))
+    yield ("mstmm response planar: snapshot", "mstmm", vw.mstmm_response_explorer(chain=frame, n_modes=4),
+           "time", list(range(1, 60)))
+    yield ("mstmm response planar: modes superposed", "mstmm",
+           vw.mstmm_response_explorer(chain=frame, n_modes=4), "n_modes", [2, 3, 4, 5])
+
+
+def _l_frame(angle=0.0):
+    """Planar L-frame: a column (L = 1) and a beam (L = 0.8) at ``angle`` from x, EI = 2,
+    EA = 400, rhoA = 1.5, clamped base, free tip."""
+    from vibkit import mstmm as tm
+
+    beam = dict(EI=2.0, rhoA=1.5, EA=400.0)
+    return tm.Chain([tm.Beam(L=1.0, angle=np.pi / 2, **beam), tm.Beam(L=0.8, angle=angle, **beam)],
+                    kind="planar")
 
 
 def _forced(ex):
@@ -90,8 +114,8 @@ def _forced(ex):
     return ex
 
 
-def measure(ex, control: str, values, baseline) -> tuple[float, float]:
-    slider = getattr(ex, control)
+def measure(ex, control, values, baseline) -> tuple[float, float]:
+    slider = getattr(ex, control) if isinstance(control, str) else control
     times, base = [], []
     for i in range(MOVES):
         v = values[i % len(values)]

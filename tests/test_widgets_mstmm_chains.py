@@ -390,13 +390,16 @@ def _frame(ex):
 @pytest.mark.parametrize("make, control, value", [
     (lambda: mstmm_explorer(chain=_l_frame_chain()[0], n_modes=3), "mode", 2),
     (lambda: mstmm_response_explorer(chain=_l_frame_chain()[0], nt=21), "time", 7),
+    # a small move of a chain parameter keeps every limit (hysteresis): the rotated beam and
+    # the new characteristic curve are blitted
+    (lambda: mstmm_explorer(chain=_inclined, params={"angle": (0.3, 0.5)}, n_modes=2), "angle", 0.42),
 ])
 def test_planar_fast_update_blits_the_frame_a_full_draw_paints(make, control, value):
     # reference: a complete Agg draw paints, pixel for pixel, what the fast path composed
     ex = make()
     draws = []
     ex.figure.canvas.mpl_connect("draw_event", lambda event: draws.append(1))
-    getattr(ex, control).value = value
+    (ex.parameters[control] if control in ex.parameters else getattr(ex, control)).value = value
     assert draws == []
     fast = _frame(ex)
     ex.redraw(full=True)

@@ -249,7 +249,8 @@ class ShapeAxes:
         self.explorer, self.ax, self.planar = explorer, ax, planar
         if planar:
             (self.structure_line,) = ax.plot([], [], color="0.7", lw=1.2, zorder=1)
-            ax.set_aspect("equal", adjustable="datalim")
+            explorer.animate(self.structure_line)      # a callable may move it
+            ax.set_aspect("equal", adjustable="box")     # limits are set, the box follows
             ax.set_ylabel("y [m]")
         else:
             self.structure_line = None
@@ -257,27 +258,36 @@ class ShapeAxes:
             ax.set_ylabel(ylabel)
         ax.set_xlabel(xlabel)
         self.lines = {name: ax.plot([], [], **kw)[0] for name, kw in lines.items()}
-        self._extent = None
 
     def set_chain(self, chain, samples) -> None:
         """Limits (and the undeformed structure) for ``chain``; ``samples`` is a deflection
-        line of it (:func:`vibkit.mstmm.sampling.deflection_line`), giving the positions."""
+        line of it (:func:`vibkit.mstmm.sampling.deflection_line`), giving the positions.
+
+        The limits follow the structure with hysteresis, so that a slider moving or resizing
+        it a little keeps them and the update stays a blit: planar, they are kept while the
+        structure with its margin (the largest drawn displacement plus 5 % of the size) lies
+        inside them and fills at least 60 % of them, else refitted with a tenth of the size to
+        spare; 1-D, by :meth:`Explorer.fit_limits`."""
+        fit = self.explorer.fit_limits
         if self.planar:
             xy = samples.xy
             self.structure_line.set_data(xy[:, 0], xy[:, 1])
             lo, hi, size = _bbox(xy)
-            pad = (PLANAR_SCALE_FRACTION + 0.05) * (size or 1.0)   # no extent: a metre around it
-            extent = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
+            size = size or 1.0                        # no extent: a metre around it
+            pad = (PLANAR_SCALE_FRACTION + 0.05) * size
+            need = np.array([lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad])
+            have = np.array(self.ax.get_xlim() + self.ax.get_ylim())
+            inside = have[0] <= need[0] and need[1] <= have[1] and have[2] <= need[2] and need[3] <= have[3]
+            full = (need[1] - need[0]) + (need[3] - need[2]) >= 0.6 * ((have[1] - have[0]) + (have[3] - have[2]))
+            if not (inside and full):     # refit with room to grow by a tenth of the size
+                room = 0.1 * size
+                self.ax.set_xlim(need[0] - room, need[1] + room)
+                self.ax.set_ylim(need[2] - room, need[3] + room)
+                self.explorer._full = True
         else:
             x = samples.x
             pad = 0.03 * (float(x[-1] - x[0]) or 1.0)
-            extent = (float(x[0]) - pad, float(x[-1]) + pad)
-        if extent != self._extent:
-            self._extent = extent
-            self.ax.set_xlim(extent[0], extent[1])
-            if self.planar:
-                self.ax.set_ylim(extent[2], extent[3])
-            self.explorer._full = True
+            fit(self.ax, "x", float(x[0]) - pad, float(x[-1]) + pad, shrink=0.8)
 
     def show(self, name: str, d, scale: float = 1.0, k=None, *, points: bool = False) -> None:
         """Set line ``name`` to the deflection ``d`` (time index ``k`` if it has a time axis),

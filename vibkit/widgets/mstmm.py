@@ -336,7 +336,11 @@ class MstmmExplorer(Explorer):
                 set_symlog(self.char_ax, lt, big)
                 self.char_ax.set_ylim(-big, big)
                 self._full = True
-        self.fit_limits(self.char_ax, "x", 0.0, float(v.omega[-1]), shrink=0.75)
+        # the grid's end rounded up to 6 digits: a chain with the same frequencies to rounding
+        # (a rotated planar chain) asks for the same limits and keeps them
+        top = float(v.omega[-1])
+        unit = 10.0 ** (np.floor(np.log10(top)) - 5) if top > 0 else 1.0
+        self.fit_limits(self.char_ax, "x", 0.0, unit * np.ceil(top / unit), shrink=0.75)
         if self.function_note is not None:
             title = "naive determinant: not defined here (see below)"
         elif v.function == "scaled":
