@@ -71,6 +71,7 @@ REQUIRED = [
     "10_augmented_eigenvectors.ipynb",
     "11_mstmm_response.ipynb",
     "12_carriage_and_beam.ipynb",
+    "13_planar_multibody.ipynb",
 ]
 #: total size of the committed notebooks (outputs included)
 MAX_TOTAL_BYTES = 3_000_000
