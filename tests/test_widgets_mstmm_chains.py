@@ -192,6 +192,25 @@ def test_naive_toggle_says_why_it_is_not_drawn():
         np.testing.assert_allclose(ex.char_line.get_ydata(), tm.characteristic(chain, grid), rtol=RTOL_SAME)
 
 
+def test_planar_point_mass_without_extent_is_drawn_inside_the_axes():
+    # a mass m = 1, J = 1 on ground springs kx = 1, ky = 4, ktheta = 9: omega = 1, 2, 3 (closed
+    # form sqrt(k/m), sqrt(k/J)); the structure has no extent, so the unit-modal-mass
+    # displacements (|X| = 1 m, |Y| = 1 m) are drawn at scale 1 and the axes hold them
+    chain = tm.Chain([tm.GroundSpring(k=1.0, component="X"), tm.GroundSpring(k=4.0, component="Y"),
+                      tm.GroundSpring(k=9.0, component="Theta"), tm.LumpedMass(m=1.0, J=1.0)],
+                     left="free", right="free", kind="planar")
+    ex = mstmm_explorer(chain=chain)
+    np.testing.assert_allclose(ex.root_markers.get_xdata(), [1.0, 2.0, 3.0], rtol=RTOL_ROOTS)
+    (x0, x1), (y0, y1) = ex.shape_ax.get_xlim(), ex.shape_ax.get_ylim()
+    for mode, moved in ((1, (1.0, 0.0)), (2, (0.0, 1.0)), (3, (0.0, 0.0))):
+        ex.mode.value = mode
+        assert ex.shape_scale == 1.0
+        x, y = ex.shape_points.get_data()          # every point sits at (0, 0) undeformed
+        np.testing.assert_allclose(np.abs(x), moved[0], atol=1e-12)
+        np.testing.assert_allclose(np.abs(y), moved[1], atol=1e-12)
+        assert x0 < x.min() and x.max() < x1 and y0 < y.min() and y.max() < y1
+
+
 # -- callables with sliders --------------------------------------------------------------------
 def test_callable_planar_cantilever_sliders_rebuild_the_chain():
     ex = mstmm_explorer(chain=_inclined, params={"angle": (0.0, np.pi), "EA": (50.0, 400.0)}, n_modes=4)

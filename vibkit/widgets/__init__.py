@@ -9,10 +9,12 @@ backend shows a PNG image widget that is refreshed after every change.
 * :func:`orthogonality_explorer`: XᵀMX and XᵀKX for true, perturbed and mixed-basis vectors.
 * :func:`expansion_explorer`: a vector rebuilt from its lowest k modes.
 * :func:`response_explorer`: initial conditions, harmonic force, damping; modal vs direct.
-* :func:`mstmm_explorer`: characteristic function, exact mode count, augmented mode shapes and
-  their orthogonality for a cantilever with tip mass and tip spring.
-* :func:`mstmm_response_explorer`: the same cantilever released from its static deflection,
-  by modal superposition of n augmented eigenvectors.
+* :func:`mstmm_explorer`: characteristic function (naive or robust), exact mode count,
+  augmented mode shapes and their orthogonality for any MSTMM chain, planar ones included
+  (``chain=``: a Chain, or a callable with slider ``params``; default a cantilever with tip
+  mass and tip spring).
+* :func:`mstmm_response_explorer`: such a chain released from its static deflection, by modal
+  superposition of n augmented eigenvectors.
 
 Every explorer exposes its controls and artists as attributes (set ``ex.mode.value = 2``
 and read ``ex.shape_line.get_ydata()``), so it can be tested without a browser.

@@ -26,7 +26,7 @@ from .._checks import positive_int
 from ..errors import ModelError, ParameterError
 from ..plotting import PLANAR_SCALE_FRACTION
 
-__all__ = ["Param", "ChainSource", "ShapeAxes", "UNITS", "planar_scale", "mode_budget", "initial_modes",
+__all__ = ["Param", "ChainSource", "ShapeAxes", "UNITS", "planar_scale", "planar_size", "mode_budget", "initial_modes",
            "html_escape"]
 
 #: Units of the state components of every chain kind (:mod:`vibkit.mstmm.kinds`).
@@ -226,6 +226,11 @@ def _bbox(xy):
     return lo, hi, float(np.hypot(*(hi - lo)))
 
 
+def planar_size(xy) -> float:
+    """Size of a planar structure at positions ``xy``: the diagonal of its bounding box."""
+    return _bbox(np.asarray(xy))[2]
+
+
 def planar_scale(d) -> float:
     """Magnification of a :class:`~vibkit.mstmm.sampling.PlanarDeflection` by the rule of
     :func:`vibkit.plotting.plot_planar_shape`: the largest ``|(X, Y)|`` (over every time)
@@ -259,35 +264,34 @@ class ShapeAxes:
         ax.set_xlabel(xlabel)
         self.lines = {name: ax.plot([], [], **kw)[0] for name, kw in lines.items()}
 
-    def set_chain(self, chain, samples) -> None:
-        """Limits (and the undeformed structure) for ``chain``; ``samples`` is a deflection
-        line of it (:func:`vibkit.mstmm.sampling.deflection_line`), giving the positions.
+    def set_chain(self, samples, reach: float = 0.0) -> None:
+        """Limits (and the undeformed structure) for a new chain; ``samples`` is a deflection
+        line of it (:func:`vibkit.mstmm.sampling.deflection_line`), giving the positions;
+        ``reach`` [m] the largest displacement that will be drawn (planar chains).
 
         The limits follow the structure with hysteresis, so that a slider moving or resizing
         it a little keeps them and the update stays a blit: planar, they are kept while the
-        structure with its margin (the largest drawn displacement plus 5 % of the size) lies
-        inside them and fills at least 60 % of them, else refitted with a tenth of the size to
-        spare; 1-D, by :meth:`Explorer.fit_limits`."""
-        fit = self.explorer.fit_limits
+        structure with its margin (``reach`` plus 5 % of its size) lies inside them and fills
+        at least 60 % of them, else refitted with a tenth of that to spare; 1-D, by
+        :meth:`Explorer.fit_limits`."""
         if self.planar:
             xy = samples.xy
             self.structure_line.set_data(xy[:, 0], xy[:, 1])
             lo, hi, size = _bbox(xy)
-            size = size or 1.0                        # no extent: a metre around it
-            pad = (PLANAR_SCALE_FRACTION + 0.05) * size
+            pad = (reach + 0.05 * size) or 1.0        # nothing moves, no extent: a metre around
             need = np.array([lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad])
             have = np.array(self.ax.get_xlim() + self.ax.get_ylim())
             inside = have[0] <= need[0] and need[1] <= have[1] and have[2] <= need[2] and need[3] <= have[3]
             full = (need[1] - need[0]) + (need[3] - need[2]) >= 0.6 * ((have[1] - have[0]) + (have[3] - have[2]))
-            if not (inside and full):     # refit with room to grow by a tenth of the size
-                room = 0.1 * size
+            if not (inside and full):     # refit with room to grow
+                room = 0.1 * (size or pad)
                 self.ax.set_xlim(need[0] - room, need[1] + room)
                 self.ax.set_ylim(need[2] - room, need[3] + room)
                 self.explorer._full = True
         else:
             x = samples.x
             pad = 0.03 * (float(x[-1] - x[0]) or 1.0)
-            fit(self.ax, "x", float(x[0]) - pad, float(x[-1]) + pad, shrink=0.8)
+            self.explorer.fit_limits(self.ax, "x", float(x[0]) - pad, float(x[-1]) + pad, shrink=0.8)
 
     def show(self, name: str, d, scale: float = 1.0, k=None, *, points: bool = False) -> None:
         """Set line ``name`` to the deflection ``d`` (time index ``k`` if it has a time axis),

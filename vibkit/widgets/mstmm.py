@@ -28,6 +28,7 @@ from ..errors import ModelError, ParameterError, VibkitError
 from ..mstmm.sampling import deflection_line
 from ..plotting import (
     NORMALIZED_TITLE,
+    PLANAR_SCALE_FRACTION,
     cell_texts,
     max_off_diagonal,
     normalized_matrix,
@@ -36,7 +37,8 @@ from ..plotting import (
     update_cell_texts,
 )
 from ._base import Explorer
-from ._chain_source import ChainSource, Param, ShapeAxes, html_escape, initial_modes, mode_budget, planar_scale
+from ._chain_source import (ChainSource, Param, ShapeAxes, html_escape, initial_modes, mode_budget,
+                            planar_scale, planar_size)
 
 __all__ = ["MstmmExplorer", "mstmm_explorer", "tip_chain", "characteristic_view",
            "CharacteristicView", "FUNCTIONS", "explorer_source"]
@@ -366,12 +368,23 @@ class MstmmExplorer(Explorer):
         self.mode.max = n
         self._on_mode()
 
+    def _reach(self, m, d) -> float:
+        """Largest displacement drawn [m] of any mode: 0.15 of the size of a planar structure
+        (the magnification rule); without extent (point elements at one place, drawn at
+        scale 1) the largest point displacement of the modes."""
+        if not self.shape.planar:
+            return 0.0
+        size = planar_size(d.xy)
+        if size > 0:
+            return PLANAR_SCALE_FRACTION * size
+        return max(float(np.max(np.hypot(v.points[:, 0], v.points[:, 1]))) for v in m)
+
     def _on_mode(self, change=None):
         k = self.mode.value - 1
         m = self.characteristic.modes
         d = self.deflection = deflection_line(m[k])
         if self._new_chain:
-            self.shape.set_chain(self.chain, d)
+            self.shape.set_chain(d, self._reach(m, d))
             self._new_chain = False
         if self.shape.planar:
             scale = self.shape_scale = planar_scale(d)

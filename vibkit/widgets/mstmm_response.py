@@ -242,9 +242,15 @@ class MstmmResponseExplorer(Explorer):
         self.chain, self.static, self.response, self._key = chain, s, r, key
         self.error = None
         self._sync_points()
-        self.deflection = deflection_line(r, n_per_member=30)
-        self._exact = deflection_line(s, n_per_member=30)
-        self.shape.set_chain(chain, self._exact)
+        self.deflection = d = deflection_line(r, n_per_member=30)
+        self._exact = exact = deflection_line(s, n_per_member=30)
+        if self.shape.planar:      # one magnification for the static shape and every snapshot
+            self.shape_scale = planar_scale(exact)
+            reach = self.shape_scale * max(float(np.max(np.hypot(exact.X, exact.Y))),
+                                           float(np.max(np.hypot(d.X, d.Y))))
+        else:
+            self.shape_scale, reach = 1.0, 0.0
+        self.shape.set_chain(exact, reach)
         return True
 
     def _sync_points(self) -> None:
@@ -267,16 +273,10 @@ class MstmmResponseExplorer(Explorer):
             self.readout.value = (f"<b style='color:#b00'>these values give no response to show</b>: "
                                   f"{html_escape(self.error)}<br>(the figure shows the last valid chain)")
             return
-        s, r, exact = self.static, self.response, self._exact
-        if self.shape.planar:      # one magnification for the static shape and every snapshot
-            self.shape_scale = planar_scale(exact)
-            shape = self.shape_scale * np.hypot(exact.X, exact.Y)
-        else:
-            self.shape_scale = 1.0
-            shape = np.abs(exact.y)
+        r, exact = self.response, self._exact
         self.shape.show("static", exact, self.shape_scale)
         if not self.shape.planar:
-            lim = 1.15 * max(float(np.max(np.abs(self.deflection.y))), float(np.max(shape)))
+            lim = 1.15 * max(float(np.max(np.abs(self.deflection.y))), float(np.max(np.abs(exact.y))))
             self.fit_limits(self.shape_ax, "y", -lim, lim, shrink=0.5)
         w = ", ".join(f"{x:.3f}" for x in r.modes.omega)
         drawn = f"; displacements drawn × {self.shape_scale:.3g}" if self.shape.planar else ""
