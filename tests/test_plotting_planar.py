@@ -48,7 +48,8 @@ def test_drawn_coordinates_are_the_deflection_data(body_modes):
         np.testing.assert_allclose(p.points.get_xdata(), pos[:, 0] + p.scale * v.points[:, 0], rtol=0, atol=1e-14)
         np.testing.assert_allclose(p.points.get_ydata(), pos[:, 1] + p.scale * v.points[:, 1], rtol=0, atol=1e-14)
         assert p.deformed.get_label() == f"mode {k + 1}" and p.points.get_color() == p.deformed.get_color()
-        # auto scale: largest displacement drawn as PLANAR_SCALE_FRACTION of the bounding-box diagonal
+        # auto scale: largest displacement drawn as PLANAR_SCALE_FRACTION of the bounding-box
+        # diagonal (rtol 1e-14, a product and a quotient; measured 1.1e-16, both BLAS settings)
         size = np.hypot(*(d.xy.max(0) - d.xy.min(0)))
         drawn = p.scale * np.hypot(d.X, d.Y).max()
         np.testing.assert_allclose(drawn, vp.PLANAR_SCALE_FRACTION * size, rtol=1e-14)
@@ -58,8 +59,9 @@ def test_drawn_coordinates_are_the_deflection_data(body_modes):
 
 def test_the_picture_does_not_depend_on_the_normalisation(body_modes):
     # unit modal mass and max-normalised vectors differ by one factor per mode; the auto
-    # scale removes it, so the drawn shapes agree to rounding (1e-13 m on a 1.6 m structure:
-    # a few roundings of the factor and of the products)
+    # scale removes it, so the drawn shapes agree to rounding: 1e-13 m on a 1.6 m structure
+    # (a few roundings of the factor and of the products; measured 4.4e-16 with one BLAS
+    # thread and with the default)
     for v, w in zip(body_modes, body_modes.normalize("max")):
         a = vp.plot_planar_shape(v).deformed.get_xydata()
         b = vp.plot_planar_shape(w).deformed.get_xydata()

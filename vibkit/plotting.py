@@ -1,4 +1,5 @@
-"""Plots of vibkit results: the only module of the library that imports matplotlib.
+"""Plots of vibkit results.  matplotlib is imported only here, in :mod:`vibkit.plotting_mstmm`
+(the MSTMM plots, re-exported here), :mod:`vibkit._plot_axes` and the explorers.
 
 Every function takes ``ax=None`` (a fresh pyplot figure when None), draws into that axes
 only, never calls ``plt.show()`` or touches rcParams, and returns the artists it drew (one
