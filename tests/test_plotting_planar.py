@@ -92,6 +92,12 @@ def test_a_time_of_a_transient_response():
         np.testing.assert_array_equal(p.points.get_ydata(), d.xy_points[:, 1] + 10.0 * d.Y_points[:, i])
     # at t[0] the chain is at rest: nothing moves, the auto scale falls back to 1
     assert vp.plot_planar_shape(d, time_index=0).scale == 1.0
+    # over every time, planar_scale draws the largest displacement of the whole motion as the
+    # fraction of the size (rtol 1e-14: a product and a quotient)
+    size = np.hypot(*(d.xy.max(0) - d.xy.min(0)))
+    np.testing.assert_allclose(vp.planar_scale(d) * np.hypot(d.X, d.Y).max(), vp.PLANAR_SCALE_FRACTION * size,
+                               rtol=1e-14)
+    assert vp.plot_planar_shape(d, time_index=4).scale >= vp.planar_scale(d)   # one time moves less
 
 
 def test_a_structure_without_extent_is_drawn_at_scale_one():

@@ -39,17 +39,19 @@ from .plotting_mstmm import (  # noqa: F401  (re-exported)
     CharacteristicPlot,
     DeflectionPlot,
     PlanarShapePlot,
+    planar_scale,
     plot_characteristic,
     plot_deflection,
     plot_planar_shape,
 )
 
 __all__ = ["plot_modes", "plot_response", "plot_orthogonality", "plot_frf", "plot_expansion",
-           "plot_characteristic", "plot_deflection", "plot_planar_shape", "deflection_line", "truncated_expansion",
-           "normalized_matrix", "Expansion", "ExpansionPlot", "CharacteristicPlot", "DeflectionPlot",
-           "DeflectionLine", "PlanarDeflection", "PlanarShapePlot", "contrast_color", "cell_texts", "update_cell_texts", "symlog_linthresh",
-           "symlog_ticks", "set_symlog", "dof_quantity", "max_off_diagonal", "NORMALIZED_TITLE",
-           "SYMLOG_DECADES", "PLANAR_SCALE_FRACTION"]
+           "plot_characteristic", "plot_deflection", "plot_planar_shape", "planar_scale",
+           "deflection_line", "truncated_expansion", "normalized_matrix", "Expansion", "ExpansionPlot",
+           "CharacteristicPlot", "DeflectionPlot", "PlanarShapePlot", "DeflectionLine", "PlanarDeflection",
+           "contrast_color", "cell_texts", "update_cell_texts", "symlog_linthresh", "symlog_ticks",
+           "set_symlog", "dof_quantity", "max_off_diagonal", "NORMALIZED_TITLE", "SYMLOG_DECADES",
+           "PLANAR_SCALE_FRACTION"]
 
 _FRF_UNITS = {"receptance": "m/N", "mobility": "m/(N s)", "accelerance": "m/(N s²)"}
 

@@ -21,7 +21,7 @@ from .errors import ParameterError, ShapeError
 from .mstmm.sampling import PlanarDeflection, deflection_line
 
 __all__ = ["CharacteristicPlot", "plot_characteristic", "DeflectionPlot", "plot_deflection",
-           "PLANAR_SCALE_FRACTION", "PlanarShapePlot", "plot_planar_shape"]
+           "PLANAR_SCALE_FRACTION", "PlanarShapePlot", "plot_planar_shape", "planar_scale"]
 
 
 @dataclass(frozen=True)
@@ -236,9 +236,7 @@ def plot_planar_shape(deflection, ax=None, *, scale=None, undeformed: bool = Tru
     from ._checks import scalar
 
     d = _planar_snapshot(deflection, time_index)
-    size = float(np.hypot(*np.ptp(d.xy, axis=0)))
-    amp = float(np.max(np.hypot(d.X, d.Y)))
-    c = (PLANAR_SCALE_FRACTION * size / amp if amp > 0 and size > 0 else 1.0) if scale is None else scalar("scale", scale)
+    c = planar_scale(d) if scale is None else scalar("scale", scale)
     ax = _axes(ax)
     under = ax.plot(*d.xy.T, color="0.6", lw=1.0, label="_nolegend_")[0] if undeformed else None
     (line,) = ax.plot(*d.deformed(c), lw=2.0, label=label)
@@ -247,6 +245,22 @@ def plot_planar_shape(deflection, ax=None, *, scale=None, undeformed: bool = Tru
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     return PlanarShapePlot(line, under, pts, float(c), d)
+
+
+def planar_scale(deflection: PlanarDeflection) -> float:
+    """The auto scale of :func:`plot_planar_shape` (and the planar explorers): the factor that
+    draws the largest displacement ``|(X, Y)|`` of ``deflection`` (over every time, if it has a
+    time axis) as :data:`PLANAR_SCALE_FRACTION` of the structure's size, the diagonal of its
+    bounding box; 1.0 when nothing moves or the structure has no extent.
+
+    >>> from vibkit.mstmm.sampling import PlanarDeflection
+    >>> xy = np.array([[0.0, 0.0], [3.0, 4.0]])
+    >>> planar_scale(PlanarDeflection(xy, np.array([0.0, 0.1]), np.zeros(2), xy, np.zeros(2), np.zeros(2)))
+    7.5
+    """
+    amp = float(np.max(np.hypot(deflection.X, deflection.Y)))
+    size = float(np.hypot(*np.ptp(deflection.xy, axis=0)))
+    return PLANAR_SCALE_FRACTION * size / amp if amp > 0 and size > 0 else 1.0
 
 
 def _planar_snapshot(obj, time_index) -> PlanarDeflection:
