@@ -489,10 +489,19 @@ def test_mstmm_response_more_modes_rebuild_the_static_shape_better():
 
 
 # -- figure quality: layout, one normalisation, readable numbers and ticks ---------------------
+def _planar_frame():
+    """A planar L-frame for the MSTMM explorers (its physics: tests/test_widgets_mstmm_chains.py)."""
+    beam = dict(EI=2.0, rhoA=1.5, EA=400.0)
+    return vk.mstmm.Chain([vk.mstmm.Beam(L=1.0, angle=np.pi / 2, **beam), vk.mstmm.Beam(L=0.8, **beam)],
+                          kind="planar")
+
+
 _EXPLORERS = [lambda: modes_explorer("chain", n=4), lambda: modes_explorer("torsional", n=10),
               lambda: orthogonality_explorer("star"), lambda: expansion_explorer(),
               lambda: response_explorer(nt=51), lambda: mstmm_explorer(n_modes=3),
-              lambda: mstmm_response_explorer(nt=11)]
+              lambda: mstmm_response_explorer(nt=11),
+              lambda: mstmm_explorer(chain=_planar_frame(), n_modes=3),
+              lambda: mstmm_response_explorer(chain=_planar_frame(), nt=11)]
 
 
 @pytest.mark.parametrize("make", _EXPLORERS)

@@ -401,7 +401,7 @@ def test_response_loads_default_and_refusals():
     assert float(ex.static.X[-1]) == pytest.approx(1.0 / 100.0, rel=RTOL_SAME)    # F L / EA
 
 
-# -- drawing: fast path and layout ---------------------------------------------------------------
+# -- drawing: fast path (the layout test: tests/test_widgets.py) -------------------------------
 def _frame(ex):
     return np.array(ex.figure.canvas.buffer_rgba(), copy=True)
 
@@ -424,18 +424,6 @@ def test_planar_fast_update_blits_the_frame_a_full_draw_paints(make, control, va
     ex.redraw(full=True)
     assert draws == [1]
     np.testing.assert_array_equal(fast, _frame(ex))
-
-
-@pytest.mark.parametrize("make", [lambda: mstmm_explorer(chain=_l_frame_chain()[0], n_modes=3),
-                                  lambda: mstmm_response_explorer(chain=_l_frame_chain()[0], nt=21)])
-def test_planar_explorer_keeps_its_labels_inside_the_figure(make):
-    # reference: the figure bbox in pixels (1 px tolerance) holds every axes with its labels
-    ex = make()
-    r = ex.figure.canvas.get_renderer()
-    W, H = ex.figure.bbox.width, ex.figure.bbox.height
-    for ax in ex.figure.axes:
-        b = ax.get_tightbbox(r)
-        assert b.x0 >= -1 and b.y0 >= -1 and b.x1 <= W + 1 and b.y1 <= H + 1, ax
 
 
 def test_default_explorers_are_the_tip_chain_callable():

@@ -27,7 +27,7 @@ from ..errors import ModelError, ParameterError
 from ..plotting import PLANAR_SCALE_FRACTION
 
 __all__ = ["Param", "ChainSource", "ShapeAxes", "UNITS", "planar_scale", "planar_size", "mode_budget", "initial_modes",
-           "html_escape"]
+           "html_escape", "error_text", "error_html"]
 
 #: Units of the state components of every chain kind (:mod:`vibkit.mstmm.kinds`).
 UNITS = {"X": "m", "Y": "m", "Theta": "rad", "Theta_x": "rad", "M": "N m", "Mx": "N m",
@@ -177,6 +177,13 @@ class ChainSource:
                                  f"{type(chain).__name__}")
         return chain
 
+    def build_for(self, n_modes: int) -> tuple:
+        """``(chain, n)``: :meth:`build` and how many of ``n_modes`` it can show (all of a
+        lumped chain's modes when it has fewer; a fixed chain was checked at construction)."""
+        chain = self.build()
+        budget = None if self.fixed else mode_budget(chain)
+        return chain, n_modes if budget is None else min(n_modes, budget)
+
     def build(self):
         """The chain for the current slider values (the fixed chain itself if fixed).
 
@@ -219,6 +226,17 @@ def html_escape(text: str) -> str:
     import html
 
     return html.escape(text, quote=False)
+
+
+def error_text(exc) -> str:
+    """How an explorer keeps a refused update: the exception's class and message."""
+    return f"{type(exc).__name__}: {exc}"
+
+
+def error_html(what: str, error: str) -> str:
+    """Readout line of a refused update: ``these values give no <what> to show: <error>``."""
+    return (f"<b style='color:#b00'>these values give no {what} to show</b>: {html_escape(error)} "
+            "(the figure shows the last valid chain)")
 
 
 def _bbox(xy):

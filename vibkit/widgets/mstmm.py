@@ -37,8 +37,8 @@ from ..plotting import (
     update_cell_texts,
 )
 from ._base import Explorer
-from ._chain_source import (ChainSource, Param, ShapeAxes, html_escape, initial_modes, mode_budget,
-                            planar_scale, planar_size)
+from ._chain_source import (ChainSource, Param, ShapeAxes, error_html, error_text, html_escape,
+                            initial_modes, mode_budget, planar_scale, planar_size)
 
 __all__ = ["MstmmExplorer", "mstmm_explorer", "tip_chain", "characteristic_view",
            "CharacteristicView", "FUNCTIONS", "explorer_source"]
@@ -290,15 +290,13 @@ class MstmmExplorer(Explorer):
             self.error = None
             return True
         try:
-            chain = self.source.build()
-            budget = None if self.source.fixed else mode_budget(chain)
-            n = self.n_modes.value if budget is None else min(self.n_modes.value, budget)
+            chain, n = self.source.build_for(self.n_modes.value)
             modes = find_modes(chain, n=n)
             orth = modes.orthogonality()
         except VibkitError as exc:
             if strict:
                 raise
-            self.error = f"{type(exc).__name__}: {exc}"
+            self.error = error_text(exc)
             return False
         self.chain, self._modes, self.orthogonality, self._key = chain, modes, orth, key
         self._new_chain = True
@@ -307,8 +305,7 @@ class MstmmExplorer(Explorer):
 
     def _on_model(self, change=None):
         if not self._rebuild():
-            self.readout.value = (f"<b style='color:#b00'>these values give no chain to show</b>: "
-                                  f"{html_escape(self.error)}<br>(the figure shows the last valid chain)")
+            self.readout.value = error_html("chain", self.error)
             return
         n = len(self._modes)
         o = self.orthogonality

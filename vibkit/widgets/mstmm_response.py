@@ -21,7 +21,7 @@ from .._checks import positive_int, scalar
 from ..errors import ModelError, ParameterError, VibkitError
 from ..mstmm.sampling import deflection_line
 from ._base import Explorer
-from ._chain_source import UNITS, ShapeAxes, html_escape, initial_modes, mode_budget, planar_scale
+from ._chain_source import UNITS, ShapeAxes, error_html, error_text, initial_modes, mode_budget, planar_scale
 from .mstmm import explorer_source, tip_chain  # noqa: F401  (tip_chain: used in the doctests)
 
 __all__ = ["MstmmResponseExplorer", "mstmm_response_explorer", "released_response", "default_load"]
@@ -229,15 +229,13 @@ class MstmmResponseExplorer(Explorer):
             self.error = None
             return True
         try:
-            chain = self.source.build()
-            budget = None if self.source.fixed else mode_budget(chain)
-            n = self.n_modes.value if budget is None else min(self.n_modes.value, budget)
+            chain, n = self.source.build_for(self.n_modes.value)
             s, r = released_response(chain, self.t, n_modes=n, zeta=self.zeta.value,
                                      loads=self.loads)
         except VibkitError as exc:
             if strict:
                 raise
-            self.error = f"{type(exc).__name__}: {exc}"
+            self.error = error_text(exc)
             return False
         self.chain, self.static, self.response, self._key = chain, s, r, key
         self.error = None
@@ -270,8 +268,7 @@ class MstmmResponseExplorer(Explorer):
 
     def _on_model(self, change=None):
         if not self._rebuild():
-            self.readout.value = (f"<b style='color:#b00'>these values give no response to show</b>: "
-                                  f"{html_escape(self.error)}<br>(the figure shows the last valid chain)")
+            self.readout.value = error_html("response", self.error)
             return
         r, exact = self.response, self._exact
         self.shape.show("static", exact, self.shape_scale)
@@ -318,9 +315,7 @@ class MstmmResponseExplorer(Explorer):
             self.point_marker.set_data(x[j:j + 1, k], y[j:j + 1, k])
         else:
             self.point_marker.set_data(d.x_points[j:j + 1], d.y_points[j:j + 1, k])
-        err = ("" if self.error is None else
-               f"<br><b style='color:#b00'>these values give no response to show</b>: "
-               f"{html_escape(self.error)} (the figure shows the last valid chain)")
+        err = "" if self.error is None else "<br>" + error_html("response", self.error)
         self.readout.value = f"{self._text}<br>t = {self.t[k]:.3f} s{err}"
         self.redraw(full=self._full)     # a new snapshot only moves the animated artists
         self._full = False
