@@ -26,8 +26,8 @@ from .._checks import positive_int
 from ..errors import ModelError, ParameterError
 from ..plotting import PLANAR_SCALE_FRACTION
 
-__all__ = ["Param", "ChainSource", "ShapeAxes", "UNITS", "planar_scale", "planar_size", "mode_budget", "initial_modes",
-           "html_escape", "error_text", "error_html"]
+__all__ = ["Param", "ChainSource", "ShapeAxes", "UNITS", "planar_scale", "planar_size", "mode_budget",
+           "initial_modes", "html_escape", "error_text", "error_html"]
 
 #: Units of the state components of every chain kind (:mod:`vibkit.mstmm.kinds`).
 UNITS = {"X": "m", "Y": "m", "Theta": "rad", "Theta_x": "rad", "M": "N m", "Mx": "N m",
@@ -282,10 +282,11 @@ class ShapeAxes:
         ax.set_xlabel(xlabel)
         self.lines = {name: ax.plot([], [], **kw)[0] for name, kw in lines.items()}
 
-    def set_chain(self, samples, reach: float = 0.0) -> None:
+    def set_chain(self, samples, reach: float = 0.0) -> bool:
         """Limits (and the undeformed structure) for a new chain; ``samples`` is a deflection
         line of it (:func:`vibkit.mstmm.sampling.deflection_line`), giving the positions;
-        ``reach`` [m] the largest displacement that will be drawn (planar chains).
+        ``reach`` [m] the largest displacement that will be drawn (planar chains).  True if
+        the limits changed (the figure then needs a full draw).
 
         The limits follow the structure with hysteresis, so that a slider moving or resizing
         it a little keeps them and the update stays a blit: planar, they are kept while the
@@ -299,17 +300,19 @@ class ShapeAxes:
             pad = (reach + 0.05 * size) or 1.0        # nothing moves, no extent: a metre around
             need = np.array([lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad])
             have = np.array(self.ax.get_xlim() + self.ax.get_ylim())
-            inside = have[0] <= need[0] and need[1] <= have[1] and have[2] <= need[2] and need[3] <= have[3]
-            full = (need[1] - need[0]) + (need[3] - need[2]) >= 0.6 * ((have[1] - have[0]) + (have[3] - have[2]))
-            if not (inside and full):     # refit with room to grow
-                room = 0.1 * (size or pad)
-                self.ax.set_xlim(need[0] - room, need[1] + room)
-                self.ax.set_ylim(need[2] - room, need[3] + room)
-                self.explorer._full = True
-        else:
-            x = samples.x
-            pad = 0.03 * (float(x[-1] - x[0]) or 1.0)
-            self.explorer.fit_limits(self.ax, "x", float(x[0]) - pad, float(x[-1]) + pad, shrink=0.8)
+            inside = np.all(have[::2] <= need[::2]) and np.all(need[1::2] <= have[1::2])
+            filled = np.ptp(need.reshape(2, 2), axis=1).sum() >= 0.6 * np.ptp(have.reshape(2, 2), axis=1).sum()
+            if inside and filled:
+                return False
+            room = 0.1 * (size or pad)                # refit with room to grow
+            self.ax.set_xlim(need[0] - room, need[1] + room)
+            self.ax.set_ylim(need[2] - room, need[3] + room)
+            return True
+        x = samples.x
+        pad = 0.03 * (float(x[-1] - x[0]) or 1.0)
+        xlim = self.ax.get_xlim()
+        self.explorer.fit_limits(self.ax, "x", float(x[0]) - pad, float(x[-1]) + pad, shrink=0.8)
+        return self.ax.get_xlim() != xlim
 
     def show(self, name: str, d, scale: float = 1.0, k=None, *, points: bool = False) -> None:
         """Set line ``name`` to the deflection ``d`` (time index ``k`` if it has a time axis),

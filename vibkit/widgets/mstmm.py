@@ -381,7 +381,8 @@ class MstmmExplorer(Explorer):
         m = self.characteristic.modes
         d = self.deflection = deflection_line(m[k])
         if self._new_chain:
-            self.shape.set_chain(d, self._reach(m, d))
+            if self.shape.set_chain(d, self._reach(m, d)):
+                self._full = True
             self._new_chain = False
         if self.shape.planar:
             scale = self.shape_scale = planar_scale(d)
@@ -426,7 +427,7 @@ def mstmm_explorer(mass_ratio: float | None = None, spring: float | None = None,
         callable's defaults, else the midpoints.
     n_modes : int, optional
         Initial number of modes found and shown (default 4, or all modes of a lumped chain
-        with fewer).
+        with fewer; the lumped chains of a callable show at most their own number).
     max_modes : int
         Largest number of modes on the slider.
 

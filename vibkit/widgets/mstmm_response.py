@@ -248,7 +248,8 @@ class MstmmResponseExplorer(Explorer):
                                            float(np.max(np.hypot(d.X, d.Y))))
         else:
             self.shape_scale, reach = 1.0, 0.0
-        self.shape.set_chain(exact, reach)
+        if self.shape.set_chain(exact, reach):
+            self._full = True
         return True
 
     def _sync_points(self) -> None:
