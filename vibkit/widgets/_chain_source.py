@@ -26,7 +26,7 @@ from .._checks import positive_int
 from ..errors import ModelError, ParameterError
 from ..plotting import PLANAR_SCALE_FRACTION
 
-__all__ = ["Param", "ChainSource", "ShapeAxes", "UNITS", "planar_scale", "planar_size", "mode_budget",
+__all__ = ["Param", "ChainSource", "ShapeAxes", "UNITS", "planar_size", "mode_budget",
            "initial_modes", "html_escape", "error_text", "error_html"]
 
 #: Units of the state components of every chain kind (:mod:`vibkit.mstmm.kinds`).
@@ -247,16 +247,6 @@ def _bbox(xy):
 def planar_size(xy) -> float:
     """Size of a planar structure at positions ``xy``: the diagonal of its bounding box."""
     return _bbox(np.asarray(xy))[2]
-
-
-def planar_scale(d) -> float:
-    """Magnification of a :class:`~vibkit.mstmm.sampling.PlanarDeflection` by the rule of
-    :func:`vibkit.plotting.plot_planar_shape`: the largest ``|(X, Y)|`` (over every time)
-    drawn as ``PLANAR_SCALE_FRACTION`` of the structure's size (the diagonal of its bounding
-    box); 1.0 when nothing moves or the structure has no extent."""
-    amp = float(np.max(np.hypot(d.X, d.Y)))
-    size = _bbox(d.xy)[2]
-    return PLANAR_SCALE_FRACTION * size / amp if amp > 0 and size > 0 else 1.0
 
 
 class ShapeAxes:

@@ -29,6 +29,7 @@ from ..mstmm.sampling import deflection_line
 from ..plotting import (
     NORMALIZED_TITLE,
     PLANAR_SCALE_FRACTION,
+    planar_scale,
     cell_texts,
     max_off_diagonal,
     normalized_matrix,
@@ -38,7 +39,7 @@ from ..plotting import (
 )
 from ._base import Explorer
 from ._chain_source import (ChainSource, Param, ShapeAxes, error_html, error_text, html_escape,
-                            initial_modes, mode_budget, planar_scale, planar_size)
+                            initial_modes, mode_budget, planar_size)
 
 __all__ = ["MstmmExplorer", "mstmm_explorer", "tip_chain", "characteristic_view",
            "CharacteristicView", "FUNCTIONS", "explorer_source"]

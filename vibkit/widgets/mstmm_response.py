@@ -20,8 +20,9 @@ import numpy as np
 from .._checks import positive_int, scalar
 from ..errors import ModelError, ParameterError, VibkitError
 from ..mstmm.sampling import deflection_line
+from ..plotting import planar_scale
 from ._base import Explorer
-from ._chain_source import UNITS, ShapeAxes, error_html, error_text, initial_modes, mode_budget, planar_scale
+from ._chain_source import UNITS, ShapeAxes, error_html, error_text, initial_modes, mode_budget
 from .mstmm import explorer_source, tip_chain  # noqa: F401  (tip_chain: used in the doctests)
 
 __all__ = ["MstmmResponseExplorer", "mstmm_response_explorer", "released_response", "default_load"]
