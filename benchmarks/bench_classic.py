@@ -17,15 +17,7 @@ import numpy as np
 import scipy.linalg
 
 import vibkit as vk
-
-
-def best_of(fn, repeats: int) -> float:
-    best = np.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+from _timing import timed
 
 
 def bench_modes(n: int = 1000, repeats: int = 7) -> dict:
@@ -34,8 +26,8 @@ def bench_modes(n: int = 1000, repeats: int = 7) -> dict:
     K, M = np.array(s.K), np.array(s.M)
     t_eigh, t_modes = np.inf, np.inf
     for _ in range(repeats):  # interleave so both see the same machine load
-        t_eigh = min(t_eigh, best_of(lambda: scipy.linalg.eigh(K, M), 1))
-        t_modes = min(t_modes, best_of(lambda: vk.modes(s), 1))
+        t_eigh = min(t_eigh, timed(lambda: scipy.linalg.eigh(K, M))[0])
+        t_modes = min(t_modes, timed(lambda: vk.modes(s))[0])
     return {"n": n, "eigh_s": t_eigh, "modes_s": t_modes, "ratio": t_modes / t_eigh}
 
 

@@ -15,13 +15,13 @@ load; the ratio is taken from this single run.  The FEM is also timed with
 
 from __future__ import annotations
 
-import time
 
 import numpy as np
 import scipy.linalg
 from mpmath import cos, cosh, findroot, mp, pi
 
 from vibkit import mstmm as tm
+from _timing import timed
 
 N_MODES = 20
 N_ELEMENTS = 100
@@ -51,15 +51,6 @@ def hermite_cantilever(ne: int) -> tuple[np.ndarray, np.ndarray]:
     return K[2:, 2:], M[2:, 2:]
 
 
-def best_of(fn, repeats: int) -> tuple[float, object]:
-    best, out = np.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
-
-
 def main(repeats: int = 7) -> int:
     ref = reference()
     chain = tm.Chain([tm.Beam(EI=EI, rhoA=RHOA, L=L / N_ELEMENTS)] * N_ELEMENTS)
@@ -67,11 +58,11 @@ def main(repeats: int = 7) -> int:
     tm.modes(chain, n=N_MODES)                              # warm-up (imports, caches)
     t_m = t_f = t_s = np.inf
     for _ in range(repeats):                                # interleaved repeats
-        dt, am = best_of(lambda: tm.modes(chain, n=N_MODES), 1)
+        dt, am = timed(lambda: tm.modes(chain, n=N_MODES))
         t_m = min(t_m, dt)
-        dt, lam = best_of(lambda: scipy.linalg.eigh(K, M, eigvals_only=False), 1)
+        dt, lam = timed(lambda: scipy.linalg.eigh(K, M, eigvals_only=False))
         t_f = min(t_f, dt)
-        dt, _ = best_of(lambda: scipy.linalg.eigh(K, M, subset_by_index=[0, N_MODES - 1]), 1)
+        dt, _ = timed(lambda: scipy.linalg.eigh(K, M, subset_by_index=[0, N_MODES - 1]))
         t_s = min(t_s, dt)
     err_m = np.abs(am.omega / ref - 1)
     w_f = np.sqrt(lam[0][:N_MODES])

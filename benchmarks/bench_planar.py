@@ -22,9 +22,7 @@ printed beside every ratio.
 
 from __future__ import annotations
 
-import os
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -35,14 +33,11 @@ from vibkit import mstmm as tm
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from _planar_reference import frame_frequencies_mp  # noqa: E402
+from _timing import load_average, timed  # noqa: E402
 
 N_MODES = 20
 EI, EA, RHOA = 2.0, 400.0, 1.5
 MEMBERS = ((np.pi / 2, 1.0), (0.0, 0.8))          # (angle, length): up, then to the right
-
-
-def load() -> str:
-    return "load average %.2f %.2f %.2f" % os.getloadavg()
 
 
 def frame_fem(n_el: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
@@ -87,15 +82,6 @@ def fem_frequencies(K, M) -> np.ndarray:
     return np.sqrt(np.sort(lam))
 
 
-def best(fn, repeats):
-    t, out = np.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        t = min(t, time.perf_counter() - t0)
-    return t, out
-
-
 def main(repeats: int = 5) -> int:
     ok = True
     # 1. planar vs transverse, same members and modes
@@ -106,11 +92,11 @@ def main(repeats: int = 5) -> int:
     tm.modes(plan, n=N_MODES)
     t_t = t_p = np.inf
     for _ in range(repeats):
-        t_t = min(t_t, best(lambda: tm.modes(trans, n=N_MODES), 1)[0])
-        t_p = min(t_p, best(lambda: tm.modes(plan, n=N_MODES), 1)[0])
+        t_t = min(t_t, timed(lambda: tm.modes(trans, n=N_MODES))[0])
+        t_p = min(t_p, timed(lambda: tm.modes(plan, n=N_MODES))[0])
     ratio = t_p / t_t
     print(f"1. {N_MODES} modes of a {n}-element cantilever: transverse {t_t * 1e3:.1f} ms, planar "
-          f"{t_p * 1e3:.1f} ms; planar / transverse = {ratio:.2f} (target <= 3; {load()})")
+          f"{t_p * 1e3:.1f} ms; planar / transverse = {ratio:.2f} (target <= 3; {load_average()})")
     ok &= ratio <= 3.0
 
     # 2. L-frame of 2 x 50 members against the sparse frame FEM at 1e-6
@@ -134,14 +120,14 @@ def main(repeats: int = 5) -> int:
     err_f, err_max = float(errs[-1]), float(errs.max())
     t_m = t_f = np.inf
     for _ in range(repeats):
-        t_m = min(t_m, best(lambda: tm.modes(frame, n=N_MODES), 1)[0])
-        t_f = min(t_f, best(lambda: fem_frequencies(K, M), 1)[0])
+        t_m = min(t_m, timed(lambda: tm.modes(frame, n=N_MODES))[0])
+        t_f = min(t_f, timed(lambda: fem_frequencies(K, M))[0])
     print(f"2. L-frame 2 x 50 members, {N_MODES} modes: tm.modes {t_m * 1e3:.1f} ms, max relative "
           f"error {err_m:.1e} (target 1e-10), count verified: {verified}")
     print(f"   sparse frame FEM, {n_el} elements per member ({K.shape[0]} DOFs), eigsh sigma=0: "
           f"{t_f * 1e3:.1f} ms, relative error on mode {N_MODES} {err_f:.1e} (largest over the 20: "
           f"{err_max:.1e})")
-    print(f"   FEM time / MSTMM time = {t_f / t_m:.2f} (target >= 1; {load()})")
+    print(f"   FEM time / MSTMM time = {t_f / t_m:.2f} (target >= 1; {load_average()})")
     ok &= err_m <= 1e-10 and verified and t_m < t_f
     print("PASS" if ok else "FAIL")
     return 0 if ok else 1

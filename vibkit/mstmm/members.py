@@ -32,6 +32,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass, fields as dc_fields
+from functools import lru_cache
 
 import numpy as np
 
@@ -216,11 +217,18 @@ def _dof_rotation(angle: float, kind: str) -> np.ndarray:
 
 def _rotations(members, kind, dof=False):
     """Per-piece rotation matrices (P, n, n), or None when every member lies along x."""
-    angles = np.array([m.angle_in(kind) for m in members])
-    if not np.any(angles):
+    angles = tuple(m.angle_in(kind) for m in members)
+    if not any(angles):
         return None
+    return _rotation_stack(angles, kind, dof)
+
+
+@lru_cache(maxsize=64)
+def _rotation_stack(angles: tuple, kind: str, dof: bool) -> np.ndarray:
     f = _dof_rotation if dof else rotation
-    return np.stack([f(a, kind) for a in angles])
+    out = np.stack([f(a, kind) for a in angles])
+    out.flags.writeable = False
+    return out
 
 
 def _rotate_states(z, angle, kind):

@@ -194,9 +194,20 @@ def rigid_motions(chain) -> RigidMotions:
     ModelError
         If a rigid motion carries no inertia (its frequency is undefined).
     """
+    cached = chain.__dict__.get("_rigid_motions")        # a Chain is immutable: once per chain
+    if cached is None:
+        cached = _rigid_motions(chain)
+        chain.__dict__["_rigid_motions"] = cached
+    return cached
+
+
+def _rigid_motions(chain) -> RigidMotions:
     kind = chain.kind
     kd = KIND[kind]
     nc, nr = kd.nc, kd.n_rigid_coordinates
+    # a member (distributed mass over a length > 0) gives every rigid motion kinetic energy:
+    # its translation rows at two distinct points have full rank; then no inertia rows needed
+    carried = any(e.is_member for e in chain.elements)
     P = [_xy(p) for p in positions(chain)]
     ref = ((P[0][0] + P[-1][0]) / 2, (P[0][1] + P[-1][1]) / 2)
 
@@ -216,8 +227,9 @@ def rigid_motions(chain) -> RigidMotions:
         for comp, k, _, ground in e.springs(kind):
             if ground and k > 0:
                 elastic.append(_point_row(kind, rel(P[j]), unit(comp)))
-        for off, coeffs in e.inertia_directions(kind):
-            inertia.append(_point_row(kind, rel(P[j], off), coeffs))
+        if not carried:
+            for off, coeffs in e.inertia_directions(kind):
+                inertia.append(_point_row(kind, rel(P[j], off), coeffs))
     free = null_space(hard, nr)
 
     # rigid: free motions that stretch no ground spring; soft: a complement of them in free
@@ -233,7 +245,7 @@ def rigid_motions(chain) -> RigidMotions:
         if len(soft) + len(rigid) == len(free):
             break
     # each rigid motion must carry inertia: the inertia rows restricted to them have full rank
-    if rigid:
+    if rigid and not carried:
         on_rigid = [tuple(sum((r[i] * v[i] for i in range(nr)), _ZERO) for v in rigid) for r in inertia]
         massless = null_space(on_rigid, len(rigid))
         if massless:

@@ -229,11 +229,11 @@ class ScaledShooting:
         """State scales sigma per station, shape ``w.shape + (n_st, s)`` (z_scaled = sigma z)."""
         w = np.asarray(w, float)
         out = np.empty(w.shape + (self.n_st, self.s))
-        cache = {}
+        cache = {}                                  # equal members (a cut beam) share scales
         for k, e in enumerate(self.ref):
-            if id(e) not in cache:
-                cache[id(e)] = self._point_scales(w) if e is None else self._member_scales(e, w)
-            out[..., k, :] = cache[id(e)]
+            if e not in cache:
+                cache[e] = self._point_scales(w) if e is None else self._member_scales(e, w)
+            out[..., k, :] = cache[e]
         return out
 
     def _member_scales(self, e, w):
