@@ -74,57 +74,50 @@ def member_transfer(members, x, kind, w):
     w = np.asarray(w, float)
     s = KIND[kind].s
     out = np.empty(w.shape + (x.size, s, s))
-    groups = {}
+    # equal pieces (a beam cut into equal elements) are computed once
+    unique, where = {}, np.empty(x.size, int)
     for p, m in enumerate(members):
-        groups.setdefault(tuple(f.law for f in m.fields(kind)), []).append(p)
-    for idx in groups.values():
-        out[..., idx, :, :] = piece_transfer([members[p] for p in idx], x[idx], kind, w=w)
+        where[p] = unique.setdefault((m, float(x[p])), len(unique))
+    first = {u: p for p, u in reversed(list(enumerate(where)))}
+    reps = [first[u] for u in range(len(unique))]
+    groups = {}
+    for u, p in enumerate(reps):
+        groups.setdefault(tuple(f.law for f in members[p].fields(kind)), []).append(u)
+    Uu = np.empty(w.shape + (len(reps), s, s))
+    for us in groups.values():
+        Uu[..., us, :, :] = piece_transfer([members[reps[u]] for u in us], x[[reps[u] for u in us]],
+                                           kind, w=w)
+    out[...] = Uu[..., where, :, :]
     return out
 
 
 def banded_slogdet(Ab: np.ndarray, l: int, u: int):
-    """``(sign, log|det|)`` of banded matrices by LU with partial pivoting, vectorised.
+    """``(sign, log|det|)`` of banded matrices by LU with partial pivoting (LAPACK ``gbtrf``).
 
     ``Ab[..., r, k] = A[r, r - l + k]`` (``k = 0 .. l + u``), stacked over the leading axis.
+    ``sign`` is 0 and ``log|det|`` is ``-inf`` where a pivot is exactly zero.
     """
+    from scipy.linalg import get_lapack_funcs
+
     nw, N, _ = Ab.shape
-    w = l + u + 1
-    pad = np.zeros((nw, N + l + 1, w + l))          # rows padded with identity, fill columns
-    pad[:, :N, :w] = Ab
-    pad[:, N:, l] = 1.0
-    # window rows i .. i+l, columns i .. i+l+u (+ fill up to l+u)
-    W = np.zeros((nw, l + 1, l + u + 1))
-    for r in range(l + 1):
-        W[:, r, :u + r + 1] = pad[:, r, l - r:l + u + 1]
-    sgn = np.ones(nw)
-    logd = np.zeros(nw)
-    prod = np.ones(nw)
-    zero = np.zeros(nw, bool)
-    ar = np.arange(nw)
-    for i in range(N):
-        col = W[:, :, 0]
-        piv = np.argmax(np.abs(col), axis=1)
-        if piv.any():
-            top = W[ar, piv]
-            W[ar, piv] = W[:, 0]
-            W[:, 0] = top
-            sgn[piv != 0] *= -1.0
-        p = W[:, 0, 0]
-        z = p == 0
-        if z.any():
-            zero |= z
-            p = np.where(z, 1.0, p)
-        prod *= p
-        if i % 64 == 63:                       # keep the running product in range
-            logd += np.log(np.abs(prod))
-            sgn *= np.sign(prod)
-            prod[:] = 1.0
-        f = W[:, 1:, 0] / p[:, None]
-        W[:, :l, :l + u] = W[:, 1:, 1:] - f[:, :, None] * W[:, 0:1, 1:]
-        W[:, :l, l + u] = 0.0
-        W[:, l, :] = pad[:, i + l + 1, :l + u + 1]
-    logd += np.log(np.abs(prod))
-    sgn *= np.sign(prod)
+    # LAPACK layout with l extra rows for the fill: ab[2l + u - k, r - l + k] = Ab[r, k]
+    ab = np.zeros((nw, 2 * l + u + 1, N))
+    r = np.arange(N)
+    for k in range(l + u + 1):
+        c = r - l + k
+        ok = (c >= 0) & (c < N)
+        ab[:, 2 * l + u - k, c[ok]] = Ab[:, r[ok], k]
+    (gbtrf,) = get_lapack_funcs(("gbtrf",), (ab,))
+    diag = np.empty((nw, N))
+    swaps = np.empty(nw, int)
+    for i in range(nw):
+        lu, piv, _ = gbtrf(ab[i], l, u, overwrite_ab=True)
+        diag[i] = lu[l + u]
+        swaps[i] = np.count_nonzero(piv != r)
+    zero = np.any(diag == 0.0, axis=1)
+    sgn = np.where(swaps % 2, -1.0, 1.0) * np.prod(np.sign(diag), axis=1)
+    with np.errstate(divide="ignore"):
+        logd = np.sum(np.log(np.abs(diag)), axis=1)
     sgn[zero] = 0.0
     logd[zero] = -np.inf
     return sgn, logd
