@@ -62,7 +62,7 @@ def _infer_kind(elements, kind):
                 f"elements before it fit only {sorted(common)}: incompatible kinds in one chain")
         common = new
     if len(common) == 1:
-        return next(iter(common))
+        return _infer_kind(elements, next(iter(common)))      # with the element-specific checks
     if "longitudinal" in common:
         return _infer_kind(elements, "longitudinal")
     raise ModelError(f"cannot infer the chain kind: every element fits {sorted(common)}; "
