@@ -48,7 +48,7 @@ import numpy as np
 from ..errors import ModelError, ParameterError
 from .kinds import KIND
 from .members import to_local
-from .scaled_shooting import member_transfer, primary_components
+from .members import member_transfer
 
 __all__ = ["N_GAUSS", "ENERGY_SLOT", "ModeLayout", "AugmentedEigenvector", "AugmentedOrthogonality",
            "orthogonality"]
@@ -89,7 +89,7 @@ class ModeLayout:
         chain = system.chain
         self.kind = kind = chain.kind
         self.nc = KIND[kind].nc
-        self.primary = primary_components(kind)
+        self.primary = KIND[kind].translations
         els = chain.elements
         self.pieces = system.member_pieces()
         self.P = len(self.pieces)
@@ -464,7 +464,7 @@ def _within_free(vecs, basis, F, Yu, X, W, krows, omega, gram):
 def normalized(v, how: str):
     """Unit modal mass (or max |displacement| = 1), largest displacement positive.
 
-    The displacements compared are the translations (:func:`primary_components`) at the
+    The displacements compared are the translations (``Kind.translations``) at the
     points and inside the members; a chain without members compares every displacement
     component at its points."""
     lay = v.layout

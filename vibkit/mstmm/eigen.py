@@ -71,7 +71,8 @@ from ..errors import ModelError, ParameterError
 from .chain import check_chain
 from .dynamic_stiffness import DynamicStiffness
 from .augmented import ModeLayout
-from .scaled_shooting import ScaledShooting, primary_components
+from .kinds import KIND
+from .scaled_shooting import ScaledShooting
 from .roots import MAX_ROUNDS, NOISE_RTOL, POLISH_RTOL, TIGHTEN_RTOL, illinois, tighten
 
 __all__ = ["CLUSTER_RTOL", "MAX_MODES", "POLISH_RTOL", "ChainModes", "modes"]
@@ -247,12 +248,12 @@ def _log_scale(chain) -> float:
 
     Members: ``sqrt(S / rho) / L^2`` per bending field (``EI``, ``rhoA``), ``sqrt(S / rho) / L``
     per wave field (``EA`` or ``GJ``); point elements: ``sqrt(k / m)`` of the median spring
-    stiffness and inertia acting on the translations (:func:`primary_components`).  Only
+    stiffness and inertia acting on the translations (``Kind.translations``).  Only
     the start of the search (in logarithms, so nothing overflows): any unit system gives
     the same search.
     """
     kind = chain.kind
-    prim = primary_components(kind)
+    prim = KIND[kind].translations
     logs, ks, ms = [], [], []
     for e in chain.elements:
         if e.is_member:

@@ -90,6 +90,13 @@ class Kind:
         return len(self.state_names) // 2
 
     @property
+    def translations(self) -> tuple:
+        """Displacement components conjugate to a force (``sign`` +1): ``Y`` / ``X, Y``
+        (transverse / planar), the only displacement of the 1-D kinds; the others (``Theta``
+        of the bending kinds) are rotations, conjugate to ``M``."""
+        return tuple(i for i in range(self.nc) if self.sign[i] > 0)
+
+    @property
     def displacement_names(self) -> tuple:
         return self.state_names[:self.nc]
 

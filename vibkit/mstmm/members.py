@@ -43,7 +43,7 @@ from .base import Element, frequencies
 from .kinds import KIND
 
 __all__ = ["Member", "Beam", "Rod", "Shaft", "Field", "piece_transfer", "piece_stiffness",
-           "piece_clamped_count", "piece_phase", "piece_rigid_forces", "to_local", "rotation"]
+           "member_transfer", "piece_clamped_count", "piece_phase", "piece_rigid_forces", "to_local", "rotation"]
 
 
 @dataclass(frozen=True)
@@ -274,6 +274,30 @@ def piece_transfer(members, x, kind, *, w, aligned: bool = False):
     R = _rotations(members, kind)
     if R is not None:
         out = R @ out @ np.swapaxes(R, -1, -2)
+    return out
+
+
+def member_transfer(members, x, kind, w):
+    """Transfer matrices of member pieces over lengths ``x`` at frequencies ``w``, in global
+    axes: ``w.shape + (P, s, s)``; pieces of different field layouts are batched separately."""
+    x = np.asarray(x, float)
+    w = np.asarray(w, float)
+    s = KIND[kind].s
+    out = np.empty(w.shape + (x.size, s, s))
+    # equal pieces (a beam cut into equal elements) are computed once
+    unique, where = {}, np.empty(x.size, int)
+    for p, m in enumerate(members):
+        where[p] = unique.setdefault((m, float(x[p])), len(unique))
+    first = {u: p for p, u in reversed(list(enumerate(where)))}
+    reps = [first[u] for u in range(len(unique))]
+    groups = {}
+    for u, p in enumerate(reps):
+        groups.setdefault(tuple(f.law for f in members[p].fields(kind)), []).append(u)
+    Uu = np.empty(w.shape + (len(reps), s, s))
+    for us in groups.values():
+        Uu[..., us, :, :] = piece_transfer([members[reps[u]] for u in us], x[[reps[u] for u in us]],
+                                           kind, w=w)
+    out[...] = Uu[..., where, :, :]
     return out
 
 

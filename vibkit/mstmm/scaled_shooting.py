@@ -51,44 +51,12 @@ from ..errors import ModelError
 from . import fields as fl
 from .base import frequencies
 from .kinds import KIND
-from .members import piece_transfer, rotation
+from .members import member_transfer, rotation
 
-__all__ = ["GROUP_CAP", "ScaledShooting", "banded_slogdet", "member_transfer", "primary_components"]
+__all__ = ["GROUP_CAP", "ScaledShooting", "banded_slogdet"]
 
 #: Largest summed frequency parameter (beta l, kappa l) of one multiple-shooting step.
 GROUP_CAP = 5.0
-
-
-def primary_components(kind: str) -> tuple:
-    """Displacement components conjugate to a force (sign +1 in :mod:`vibkit.mstmm.kinds`):
-    the translations ``Y`` / ``X, Y`` (transverse / planar), the only displacement of the
-    1-D kinds.  The others (``Theta`` of bending kinds) are rotations, conjugate to ``M``."""
-    k = KIND[kind]
-    return tuple(i for i in range(k.nc) if k.sign[i] > 0)
-
-
-def member_transfer(members, x, kind, w):
-    """Transfer matrices of member pieces over lengths ``x`` at frequencies ``w``, in global
-    axes: ``w.shape + (P, s, s)``; pieces of different field layouts are batched separately."""
-    x = np.asarray(x, float)
-    w = np.asarray(w, float)
-    s = KIND[kind].s
-    out = np.empty(w.shape + (x.size, s, s))
-    # equal pieces (a beam cut into equal elements) are computed once
-    unique, where = {}, np.empty(x.size, int)
-    for p, m in enumerate(members):
-        where[p] = unique.setdefault((m, float(x[p])), len(unique))
-    first = {u: p for p, u in reversed(list(enumerate(where)))}
-    reps = [first[u] for u in range(len(unique))]
-    groups = {}
-    for u, p in enumerate(reps):
-        groups.setdefault(tuple(f.law for f in members[p].fields(kind)), []).append(u)
-    Uu = np.empty(w.shape + (len(reps), s, s))
-    for us in groups.values():
-        Uu[..., us, :, :] = piece_transfer([members[reps[u]] for u in us], x[[reps[u] for u in us]],
-                                           kind, w=w)
-    out[...] = Uu[..., where, :, :]
-    return out
 
 
 def banded_slogdet(Ab: np.ndarray, l: int, u: int):
@@ -242,7 +210,7 @@ class ScaledShooting:
         k_ref, m_ref, L = self._point_ref
         kr = k_ref + w**2 * m_ref                  # smooth in omega
         kd = KIND[self.kind]
-        prim = primary_components(self.kind)
+        prim = KIND[self.kind].translations
         sig = np.empty(w.shape + (self.s,))
         for c in range(kd.nc):
             length = 1.0 if c in prim else L
@@ -451,7 +419,7 @@ def _point_references(chain):
     """Reference stiffness, inertia and length ``(k, m, L)`` of stations without a member.
 
     Dimensionally consistent, so the scaled system is the same in every unit system: the
-    stiffness acts on the translations (:func:`primary_components`: N/m of springs and ground
+    stiffness acts on the translations (``Kind.translations``: N/m of springs and ground
     springs; rotational springs divided by the length squared; torsional chains: N m/rad),
     the inertia is a mass (a disk's J in torsion) and the length is the median distance
     between a rigid body's points, else a radius of gyration sqrt(J/m), else
@@ -461,7 +429,7 @@ def _point_references(chain):
     inertia at all: then it has no elastic mode).
     """
     kind = chain.kind
-    prim = primary_components(kind)
+    prim = KIND[kind].translations
     med = (lambda v: float(np.median(v)) if v else None)
     k_tr, k_rot, masses, inertias, lengths = [], [], [], [], []
     for e in chain.elements:
