@@ -60,8 +60,10 @@ notebooks: $(STAMP)
 portability: $(STAMP) browser-deps
 	$(NO_BROWSER) $(PY) tools/portability.py $(PORTABILITY_ARGS) -- $(SUITE)
 
+# Every benchmark in benchmarks/, one after another, then a table of all targets; exit 1 if any
+# is missed.  `make bench BENCH=widgets` runs the scripts whose names contain "widgets".
 bench: $(STAMP)
-	$(PY) benchmarks/run_all.py
+	$(PY) benchmarks/run_all.py $(BENCH)
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis
