@@ -40,7 +40,7 @@ from .kinds import NamedStates
 from .chain import Chain, check_chain
 from .loads import amplitude_samples, check_loads, is_time_dependent, point_jumps, real_amplitudes
 from .shooting import MAX_PHASE, RESONANCE_RCOND, RESONANCE_WINDOW, check_frequencies, check_resonance, \
-    check_restrained, entries, is_damped, member_ends, member_loads, member_state, solve
+    check_restrained, entries, layout, member_loads, member_state, solve
 
 __all__ = ["StateResponse", "Reaction", "static_response", "steady_state", "periodic_steady_state",
            "MAX_PHASE", "RESONANCE_WINDOW", "RESONANCE_RCOND"]
@@ -67,14 +67,10 @@ class Reaction:
     components: dict
 
 
-def _reaction(chain, point: int, where: str, held, values) -> tuple:
-    """``(point, where, {name: value})`` of the held components ``held`` (generalised forces)."""
-    names = chain.kind_info.displacement_names
-    return point, where, {names[c]: values[c] for c in held}
-
-
-def _reactions(chain: Chain, z: np.ndarray, jumps: np.ndarray) -> list:
-    """Reactions at the ends that hold something and at every Support, from the point states.
+def _reactions(chain: Chain, z: np.ndarray, jumps: np.ndarray, supports) -> list:
+    """Reactions ``(point, where, {name: value})`` at the ends that hold something and at
+    every Support, from the point states ``z`` and load jumps ``(n_points, s, H)`` (values of
+    shape ``(H,)``).
 
     By the sign rule of :mod:`vibkit.mstmm.kinds` the force conjugate to a held displacement
     ``c`` carries ``sign[c] *`` the generalised reaction on it: the state just right of the
@@ -82,29 +78,22 @@ def _reactions(chain: Chain, z: np.ndarray, jumps: np.ndarray) -> list:
     last point added), and the jump across a Support not caused by the loads there.
     """
     kd, n = chain.kind_info, len(chain.elements)
-    sign, conj = np.array(kd.sign), np.array(kd.conjugate)
+    names = kd.displacement_names
+    sign, conj = np.array(kd.sign)[:, None], np.array(kd.conjugate)
     out = []
+
+    def add(point, where, held, values):
+        out.append((point, where, {names[c]: values[c] for c in held}))
+
     if kd.fixed(chain.left):
-        out.append(_reaction(chain, 0, "left", kd.fixed(chain.left), sign * (z[0] - jumps[0])[conj]))
-    for i in chain.supports:
+        add(0, "left", kd.fixed(chain.left), sign * (z[0] - jumps[0])[conj])
+    for i in supports:
         jump = jumps[i + 1] if i + 1 < n else 0.0
-        out.append(_reaction(chain, i, f"Support (element {i})", chain.elements[i].fixed_components(chain.kind),
-                             sign * (z[i + 1] - z[i] - jump)[conj]))
+        add(i, f"Support (element {i})", chain.elements[i].fixed_components(chain.kind),
+            sign * (z[i + 1] - z[i] - jump)[conj])
     if kd.fixed(chain.right):
-        out.append(_reaction(chain, n, "right", kd.fixed(chain.right), -sign * (z[n] + jumps[n])[conj]))
+        add(n, "right", kd.fixed(chain.right), -sign * (z[n] + jumps[n])[conj])
     return out
-
-
-def _harmonic(chain: Chain, Omega: float, loads, ent, damped: bool) -> tuple[np.ndarray, list]:
-    """States at every point (n_points, s) and the reactions at one frequency.
-
-    ``ent``: this frequency's ``(rows, cols, vals, b)`` from :func:`shooting.entries` (a sweep
-    computes them for many frequencies in one vectorised call).
-    """
-    rows, cols, vals, b = ent
-    s, n = chain.state_size, len(chain.elements)
-    z = solve(rows, cols, vals, b, Omega, damped=damped).reshape(n + 1, s)
-    return z, _reactions(chain, z, point_jumps(chain, loads))
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -240,47 +229,43 @@ def _build(chain, kind, omegas, per_harmonic_loads, E, t, Omega):
     if np.any(omegas == 0):
         check_restrained(chain)
     check_resonance(chain, omegas, name)
-    damped = is_damped(chain)
-    zs, ins, outs, rs, qs = [], [], [], [], []
-    pre = {}
-    if kind == "sweep":             # same loads at every frequency: entries in blocks of 256
-        for k0 in range(0, len(omegas), 256):
-            sl = slice(k0, k0 + 256)
-            rows, cols, vals, b = entries(chain, omegas[sl], per_harmonic_loads[0])
-            for k in range(vals.shape[0]):
-                pre[k0 + k] = (rows, cols, vals[k], b[k])
-    for i, (w, lds) in enumerate(zip(omegas, per_harmonic_loads)):
-        ent = pre.pop(i, None)
-        if ent is None:
-            rows, cols, vals, b = entries(chain, omegas[i:i + 1], lds)
-            ent = (rows, cols, vals[0], b[0])
-        z, r = _harmonic(chain, float(w), lds, ent, damped)
-        zin, zout = member_ends(chain, z, lds)
-        zs.append(z)
-        ins.append(zin)
-        outs.append(zout)
-        rs.append(r)
-        qs.append(member_loads(chain, lds))
+    lay = layout(chain)
+    s, n = lay.s, lay.n
+    # harmonics that share their loads (a sweep) get their entries in blocks of 256
+    if kind == "sweep":
+        blocks = [(np.arange(k0, min(k0 + 256, omegas.size)), per_harmonic_loads[0])
+                  for k0 in range(0, omegas.size, 256)]
+    else:
+        blocks = [(np.array([i]), lds) for i, lds in enumerate(per_harmonic_loads)]
+    zs, js, qs = [], [], []
+    for idx, lds in blocks:
+        rows, cols, vals, b = entries(chain, omegas[idx], lds)
+        jumps, qh = point_jumps(chain, lds), member_loads(chain, lds)
+        for k, i in enumerate(idx):
+            zs.append(solve(rows, cols, vals[k], b[k], float(omegas[i]), damped=lay.damped).reshape(n + 1, s))
+            js.append(jumps)
+            qs.append(qh)
+    zall = np.stack(zs, -1)                                            # (n_points, s, H)
+    jall = np.stack(js, -1)                                            # load jumps, alike
+    zout = zall[1:].copy()                         # states at the element outputs: before
+    zout[:-1] -= jall[1:n]                         # the loads at the next point
     loaded = sorted({j for qh in qs for j in qh})          # {member: (H, n_fields)}
     q = {j: np.stack([qh[j] if j in qh else np.zeros(len(chain.elements[j].fields(chain.kind)), complex)
                       for qh in qs]) for j in loaded}
-    zall = np.stack(zs, -1)                                            # (n_points, s, H)
     resp = StateResponse.__new__(StateResponse)
-    fields = dict(chain=chain, kind=kind, x=readonly(chain.point_positions()), Omega=Omega,
-                  t=None if t is None else readonly(t.copy()), _zin=np.stack(ins, -1),
-                  _zout=np.stack(outs, -1), _q=q, _omegas=omegas,
-                  _E=E, states=None, reactions=())
+    fields = dict(chain=chain, kind=kind, x=readonly(lay.positions.copy()), Omega=Omega,
+                  t=None if t is None else readonly(t.copy()), _zin=zall[:-1],
+                  _zout=zout, _q=q, _omegas=omegas, _E=E, states=None, reactions=())
     for k, v in fields.items():
         object.__setattr__(resp, k, v)
     states = resp._combine(zall)
     reactions = []
     names = chain.kind_info.displacement_names
-    for idx in range(len(rs[0])):
-        point, where, _ = rs[0][idx]
+    for point, where, values in _reactions(chain, zall, jall, lay.supports):
         comps = {}
-        for name in rs[0][idx][2]:
-            v = resp._combine(np.array([r[idx][2][name] for r in rs], dtype=complex))
-            comps[name] = v if np.ndim(v) else v.item()
+        for nm, v in values.items():
+            v = resp._combine(v)
+            comps[nm] = v if np.ndim(v) else v.item()
         zero = 0.0 * next(iter(comps.values()))
         if chain.kind_info.planar:
             force = np.array([comps.get("X", zero), comps.get("Y", zero)])

@@ -27,6 +27,12 @@ chosen per frequency by its ``lambda = beta L``:
 A planar beam thus keeps both properties at once: its axial equations and its bending
 equations are each exact and bounded, and the rotation only combines their columns.
 
+What does not depend on the frequency or the loads -- where every entry sits, which members
+are equal -- is worked out once per chain (:class:`ShootingLayout`); the member blocks are
+computed for the distinct members only and vectorised over the frequencies
+(:func:`piece_blocks`: a beam cut into 100 equal elements costs one block per frequency),
+and a member's load states only when a uniform load acts on a member of its layout.
+
 The assembled band matrix is equilibrated (rows, then columns), factorised with partial
 pivoting (LAPACK ``gbtrf``) and refined iteratively, so every component is accurate to
 rounding, small ones included.  Whether the problem is regular is decided by structure
@@ -65,13 +71,14 @@ import numpy as np
 
 from ..errors import ParameterError, SingularStiffnessError
 from . import fields as fl
-from .kinds import KIND
+from .kinds import KIND, ZERO_COMPONENTS
 from .loads import PointLoad, UniformLoad, field_index, point_jumps
-from .members import piece_phase, rotation
+from .members import _law_arrays, _rotations, piece_phase, rotation
 
 __all__ = ["WAVE_LAMBDA", "MAX_PHASE", "RESONANCE_WINDOW", "RESONANCE_RCOND", "REFINEMENT_STEPS", "phases",
            "check_frequencies", "check_restrained", "check_resonance", "is_damped",
-           "member_blocks", "member_loads", "entries", "solve", "member_state"]
+           "piece_blocks", "member_blocks", "member_loads", "ShootingLayout", "layout", "entries", "solve",
+           "member_state"]
 
 #: Beams with lambda = beta L above this are written in the exponentially scaled wave form.
 WAVE_LAMBDA = 2.0
@@ -107,17 +114,21 @@ _W_INV = _W.T / np.array([4.0, 4.0, 2.0, 2.0])       # rows of _W are orthogonal
 def phases(chain, omegas: np.ndarray) -> np.ndarray:
     """Largest field parameter (``beta L`` of bending, ``kappa L`` of a wave field) of every
     member, ``(n_el, nW)``; 0 for point elements (:func:`~vibkit.mstmm.members.piece_phase`,
-    written without ``omega^2`` so that it cannot overflow)."""
-    w = np.asarray(omegas, float)
+    written without ``omega^2`` so that it cannot overflow; equal members computed once)."""
+    w = np.asarray(omegas, float).reshape(-1)
+    lay = layout(chain)
     out = np.zeros((len(chain.elements), w.size))
-    for i, e in enumerate(chain.elements):
-        if e.is_member:
-            out[i] = piece_phase([e], np.array([e.L]), w, chain.kind)[..., 0]
+    members = np.array(lay.members, int)
+    for pos, reps, where in lay.groups:
+        ph = piece_phase(reps, np.array([m.L for m in reps]), w, chain.kind)     # (nW, U)
+        out[members[pos]] = ph[:, where].T
     return out
 
 
 def check_frequencies(chain, omegas: np.ndarray, name: str = "Omega") -> np.ndarray:
     """Refuse frequencies whose total member phase exceeds :data:`MAX_PHASE`; return the phases."""
+    if not np.any(omegas):                            # statics: every phase is 0
+        return np.zeros((len(chain.elements), np.size(omegas)))
     lam = phases(chain, omegas)
     total = lam.sum(axis=0)
     if total.size and total.max() > MAX_PHASE:
@@ -133,28 +144,32 @@ def check_frequencies(chain, omegas: np.ndarray, name: str = "Omega") -> np.ndar
     return lam
 
 
-def _bending_blocks(f, ell: float, w: np.ndarray):
-    """Block ``R0 z_in + RL z_out = q rq`` of a bending field (module docstring), ``(nW, 4, 4)``
-    twice and ``(nW, 4)``: transfer form up to ``WAVE_LAMBDA``, wave form above."""
-    lam = fl.phase("bending", f.S, f.rho, ell, w)
+def _bending_blocks(S, rho, ell, w, loads: bool = True):
+    """Blocks ``R0 z_in + RL z_out = q rq`` of the bending fields (module docstring) of pieces
+    ``S, rho, ell`` (each ``(P,)``) at frequencies ``w`` ``(nW,)``: ``(nW, P, 4, 4)`` twice
+    and ``(nW, P, 4)`` (None unless ``loads``); transfer form up to ``WAVE_LAMBDA``, wave
+    form above."""
+    lam = fl.phase("bending", S, rho, ell, w[:, None])           # (nW, P)
     wave = lam > WAVE_LAMBDA
-    ws = np.where(wave, 0.0, w)                       # the transfer form only where it is used
-    R0 = -fl.transfer("bending", f.S, f.rho, ell, ws)
-    RL = np.broadcast_to(np.eye(4), w.shape + (4, 4)).copy()
-    rq = fl.load_state("bending", f.S, f.rho, ell, ws)
+    ws = np.where(wave, 0.0, w[:, None])                          # the transfer form only where used
+    R0 = -fl.transfer("bending", S, rho, ell, ws)
+    RL = np.broadcast_to(np.eye(4), R0.shape).copy()
+    rq = fl.load_state("bending", S, rho, ell, ws) if loads else None
     if np.any(wave):
-        lw, ww = lam[wave], w[wave]
-        b = lw / ell
+        iw, ip = np.nonzero(wave)
+        lw, ww = lam[iw, ip], w[iw]
+        b = lw / ell[ip]
         E, c, s = np.exp(-lw)[:, None], np.cos(lw)[:, None], np.sin(lw)[:, None]
         A0 = np.stack([np.broadcast_to(_ONE, (lw.size, 4)), E * _ALT, -c * _U + s * _V,
                        -s * _U - c * _V], 1)
         AL = np.stack([-E * _ONE, np.broadcast_to(-_ALT, (lw.size, 4)),
                        np.broadcast_to(_U, (lw.size, 4)), np.broadcast_to(_V, (lw.size, 4))], 1)
-        D = _bending_scale(f.S, b)[:, None, :]
-        R0[wave], RL[wave] = A0 * D, AL * D
-        zp = np.zeros((lw.size, 4))
-        zp[:, 0] = -1.0 / (f.rho * ww**2)
-        rq[wave] = np.einsum("kij,kj->ki", R0[wave] + RL[wave], zp)
+        D = _bending_scale(S[ip], b)[:, None, :]
+        R0[iw, ip], RL[iw, ip] = A0 * D, AL * D
+        if loads:
+            zp = np.zeros((lw.size, 4))
+            zp[:, 0] = -1.0 / (rho[ip] * ww**2)
+            rq[iw, ip] = np.einsum("kij,kj->ki", R0[iw, ip] + RL[iw, ip], zp)
     return R0, RL, rq
 
 
@@ -163,36 +178,46 @@ def _bending_scale(S, b):
     return np.stack([np.ones_like(b), 1 / b, 1 / (S * b**2), 1 / (S * b**3)], -1)
 
 
-def member_blocks(member, kind: str, omegas: np.ndarray):
-    """The member's block ``R0 z_in + RL z_out = sum_f q_f rq[:, f]`` at every frequency.
+def piece_blocks(members, kind: str, omegas: np.ndarray, loads: bool = True):
+    """The blocks ``R0 z_in + RL z_out = sum_f q_f rq[..., f, :]`` of members that share a
+    field layout, at every frequency, all at once.
 
-    Returns ``R0, RL`` of shape ``(nW, s, s)`` (acting on global states) and ``rq`` of shape
-    ``(nW, n_fields, s)`` (the right-hand sides of a unit uniform load along each field of
-    :meth:`~vibkit.mstmm.members.Member.fields`).  Each field's equations fill its own rows
-    (in member axes) and act on its state components of ``z_local = R^T z``.
+    Returns ``R0, RL`` of shape ``(nW, P, s, s)`` (acting on global states) and ``rq`` of
+    shape ``(nW, P, n_fields, s)`` (the right-hand sides of a unit uniform load along each
+    field of :meth:`~vibkit.mstmm.members.Member.fields`; None unless ``loads``).  Each
+    field's equations fill its own rows (in member axes) and act on its state components of
+    ``z_local = R^T z``.
     """
     k = KIND[kind]
-    w = np.asarray(omegas, float)
-    flds = member.fields(kind)
-    R0 = np.zeros(w.shape + (k.s, k.s))
-    RL = np.zeros(w.shape + (k.s, k.s))
-    rq = np.zeros(w.shape + (len(flds), k.s))
-    for i, f in enumerate(flds):
+    w = np.asarray(omegas, float).reshape(-1)
+    ell = np.array([m.L for m in members], float)
+    laws = _law_arrays(members, kind)
+    R0 = np.zeros((w.size, ell.size, k.s, k.s))
+    RL = np.zeros_like(R0)
+    rq = np.zeros((w.size, ell.size, len(laws), k.s)) if loads else None
+    for i, (f, S, rho) in enumerate(laws):
         if f.law == "bending":
-            r0, rl, q = _bending_blocks(f, member.L, w)
+            r0, rl, q = _bending_blocks(S, rho, ell, w, loads)
         else:
-            r0 = -fl.transfer(f.law, f.S, f.rho, member.L, w)
-            rl = np.broadcast_to(np.eye(2), w.shape + (2, 2))
-            q = fl.load_state(f.law, f.S, f.rho, member.L, w)
+            r0 = -fl.transfer(f.law, S, rho, ell, w[:, None])
+            rl = np.eye(2)
+            q = fl.load_state(f.law, S, rho, ell, w[:, None]) if loads else None
         st = np.array(f.state)
         R0[..., st[:, None], st] = r0
         RL[..., st[:, None], st] = rl
-        rq[..., i, st] = q
-    angle = member.angle_in(kind)
-    if angle != 0.0:
-        Rt = rotation(angle, kind).T                  # z_local = R^T z
+        if loads:
+            rq[..., i, st] = q
+    R = _rotations(members, kind)
+    if R is not None:                                 # z_local = R^T z
+        Rt = np.swapaxes(R, -1, -2)
         R0, RL = R0 @ Rt, RL @ Rt
     return R0, RL, rq
+
+
+def member_blocks(member, kind: str, omegas: np.ndarray):
+    """:func:`piece_blocks` of one member: ``R0, RL`` ``(nW, s, s)``, ``rq`` ``(nW, n_fields, s)``."""
+    R0, RL, rq = piece_blocks([member], kind, omegas)
+    return R0[:, 0], RL[:, 0], rq[:, 0]
 
 
 def member_loads(chain, loads) -> dict:
@@ -206,51 +231,159 @@ def member_loads(chain, loads) -> dict:
     return q
 
 
+def _unique(items):
+    """``(representatives, where)``: equal items (frozen elements compare by value) once."""
+    index, reps, where = {}, [], []
+    for it in items:
+        try:
+            u = index.setdefault(it, len(reps))
+        except TypeError:                          # pragma: no cover - unhashable field values
+            u = len(reps)
+        if u == len(reps):
+            reps.append(it)
+        where.append(u)
+    return reps, np.array(where, int)
+
+
+class ShootingLayout:
+    """Where every entry of a chain's loaded shooting equations sits (built once per chain).
+
+    The equations are those of :meth:`~vibkit.mstmm.Chain.point_entries` (left boundary,
+    one block of ``s`` rows per element, right boundary; a :class:`Support` holds its
+    displacements), with every member block in the form of :func:`piece_blocks`.  The
+    index arrays do not depend on the frequency or the loads, so they are built once per
+    chain; the member blocks are computed for the distinct members only (a beam cut into
+    equal elements: once), vectorised over the frequencies.
+
+    Attributes
+    ----------
+    rows, cols : ndarray
+        Row and column of every entry: the constant entries (``const``: boundaries,
+        identities, supports), then the ``s x s`` block ``-U`` of every point element
+        (``points``), then ``[R0, RL]`` of every member (``members``).
+    """
+
+    def __init__(self, chain):
+        kind, els = chain.kind, chain.elements
+        kd = KIND[kind]
+        self.kind, self.s = kind, kd.s
+        s, half, n = kd.s, kd.s // 2, len(els)
+        self.n, self.N = n, s * (n + 1)
+        self.zl = np.array(ZERO_COMPONENTS[kind][chain.left])
+        self.zr = np.array(ZERO_COMPONENTS[kind][chain.right])
+        self.positions = chain.point_positions()
+        self.supports = chain.supports
+        self.damped = any(c > 0 for e in els for _, _, c, _ in e.springs(kind))
+        a = np.arange(s)
+        sup = set(self.supports)
+        self.members = [i for i, e in enumerate(els) if e.is_member]
+        self.points = [i for i, e in enumerate(els) if not e.is_member and i not in sup]
+        rc, cc, vc = [np.arange(half)], [self.zl], [np.ones(half)]
+        self.free_rows = np.ones((n, s), bool)           # rows of the element blocks that take jumps
+        for i in sorted(sup):                            # z_{i+1} = z_i but the held displacements
+            r0, c0 = half + s * i, s * i
+            held = els[i].fixed_components(kind)
+            react = [kd.conjugate[c] for c in held]
+            keep = np.array([c for c in range(s) if c not in react])
+            rc += [r0 + keep, r0 + keep, r0 + np.array(react)]
+            cc += [c0 + s + keep, c0 + keep, c0 + np.array(held)]
+            vc += [np.ones(keep.size), -np.ones(keep.size), np.ones(len(held))]
+            self.free_rows[i, react] = False
+        pts, mem = np.array(self.points, int), np.array(self.members, int)
+        rc.append((half + s * pts[:, None] + a).ravel())          # identity on z_{i+1}
+        cc.append((s * pts[:, None] + s + a).ravel())
+        vc.append(np.ones(pts.size * s))
+        rc.append(self.N - half + np.arange(half))
+        cc.append(s * n + self.zr)
+        vc.append(np.ones(half))
+        self.const = np.concatenate(vc)
+        # -U of every point element, row-major; [R0, RL] of every member, row-major
+        pr = np.repeat(half + s * pts[:, None] + a, s, axis=1)
+        pc = np.tile(s * pts[:, None] + a, s)
+        mr = np.repeat(half + s * mem[:, None] + a, 2 * s, axis=1)
+        mc = np.tile(np.concatenate([s * mem[:, None] + a, s * mem[:, None] + s + a], 1), s)
+        self.rows = np.concatenate(rc + [pr.ravel(), mr.ravel()])
+        self.cols = np.concatenate(cc + [pc.ravel(), mc.ravel()])
+        self.point_elements, self.point_where = _unique([els[i] for i in self.points])
+        # members batched per field layout, equal members once
+        self.groups = []
+        by_layout = {}
+        for p, i in enumerate(self.members):
+            by_layout.setdefault(tuple(f.law for f in els[i].fields(kind)), []).append(p)
+        for pos in by_layout.values():
+            reps, where = _unique([els[self.members[p]] for p in pos])
+            self.groups.append((np.array(pos, int), reps, where))
+
+    def member_arrays(self, w, loaded=()):
+        """``R0, RL`` ``(nW, n_members, s, s)`` at frequencies ``w``, and ``{element: rq}``
+        (``(nW, n_fields, s)``) for the members in ``loaded`` (uniform loads: only their
+        layouts' load states are computed)."""
+        s, m = self.s, len(self.members)
+        R0 = np.empty((w.size, m, s, s))
+        RL = np.empty_like(R0)
+        rq = {}
+        for pos, reps, where in self.groups:
+            want = [p for p in pos if self.members[p] in loaded]
+            r0, rl, q = piece_blocks(reps, self.kind, w, loads=bool(want))
+            R0[:, pos], RL[:, pos] = r0[:, where], rl[:, where]
+            for p in want:
+                rq[self.members[p]] = q[:, where[np.searchsorted(pos, p)]]
+        return R0, RL, rq
+
+
+def layout(chain) -> ShootingLayout:
+    """The :class:`ShootingLayout` of ``chain`` (built on first use; a Chain is immutable)."""
+    cached = chain.__dict__.get("_shooting_layout")
+    if cached is None:
+        cached = ShootingLayout(chain)
+        chain.__dict__["_shooting_layout"] = cached
+    return cached
+
+
 def entries(chain, omegas: np.ndarray, loads):
-    """:meth:`Chain.point_entries` at ``omegas`` (nW,) with every member block in the form of
-    :func:`member_blocks`.  Returns ``(rows, cols, vals (nW, nnz), b (nW, N))``.
+    """The shooting equations of ``chain`` at ``omegas`` (nW,) under ``loads``: the entries of
+    :meth:`Chain.point_entries` with every member block in the form of :func:`piece_blocks`.
+    Returns ``(rows, cols, vals (nW, nnz), b (nW, N))``.
 
     Raises ParameterError if a term (such as ``m Omega^2``) overflows double precision.
     """
-    w = np.asarray(omegas, float)
-    els, kind, s = chain.elements, chain.kind, chain.state_size
-    half = s // 2
-    members = [i for i, e in enumerate(els) if e.is_member]
-    plain = tuple(ld for ld in loads if isinstance(ld, PointLoad))    # uniform loads: on members
+    w = np.asarray(omegas, float).reshape(-1)
+    lay = layout(chain)
+    s, n = lay.s, lay.n
+    kind = chain.kind
     q = member_loads(chain, loads)
+    jumps = point_jumps(chain, tuple(ld for ld in loads if isinstance(ld, PointLoad)))
+    nxt = np.zeros((n, s), dtype=jumps.dtype)
+    nxt[:n - 1] = jumps[1:n]                          # jump_{i+1}; the right end's is in its rows
+    nxt *= lay.free_rows
     with np.errstate(over="ignore", invalid="ignore"):
-        mats = [None if e.fixed_components(kind) else
-                (np.zeros(w.shape + (s, s)) if e.is_member else e.transfer(w, kind))
-                for e in els]
-        rows, cols, vals, b = chain.point_entries(w, plain, matrices=mats)
-        if members:
-            N = b.shape[-1]
-            in_member = np.zeros(N, bool)
-            extra_r, extra_c, extra_v = [], [], []
-            a = np.arange(s)
-            dtype = np.result_type(vals, b, *[v for v in q.values() if np.any(v.imag)] or [float])
-            b = b.astype(dtype)
-            for i in members:
-                r0, c0 = half + s * i, s * i
-                in_member[r0:r0 + s] = True
-                R0, RL, rq = member_blocks(els[i], kind, w)
-                jump = b[:, r0:r0 + s].copy()          # jump_{i+1} (the loads at point i+1)
-                b[:, r0:r0 + s] = np.einsum("kij,kj->ki", RL, jump)
-                if i in q:
-                    b[:, r0:r0 + s] += np.einsum("f,kfi->ki", q[i] if dtype.kind == "c" else q[i].real, rq)
-                extra_r.append(np.repeat(r0 + a, 2 * s))
-                extra_c.append(np.tile(np.concatenate([c0 + a, c0 + s + a]), s))
-                extra_v.append(np.concatenate([R0, RL], -1).reshape(w.shape + (2 * s * s,)))
-            keep = ~in_member[rows]
-            rows = np.concatenate([rows[keep]] + extra_r)
-            cols = np.concatenate([cols[keep]] + extra_c)
-            vals = np.concatenate([vals[..., keep]] + extra_v, -1).astype(dtype)
+        Up = [e.transfer(w, kind) for e in lay.point_elements]
+        R0, RL, rq = lay.member_arrays(w, q)
+    parts = [np.broadcast_to(lay.const, (w.size, lay.const.size))]
+    if Up:
+        parts.append(-np.stack(Up, 1)[:, lay.point_where].reshape(w.size, -1))
+    if lay.members:
+        parts.append(np.concatenate([R0, RL], -1).reshape(w.size, -1))
+    cplx = [v for v in q.values() if np.any(v.imag)]
+    dtype = np.result_type(float, jumps, *Up, *cplx)
+    vals = np.concatenate(parts, -1).astype(dtype, copy=False)
+    blocks = np.broadcast_to(nxt, (w.size, n, s)).astype(dtype)
+    if lay.members:
+        m = np.array(lay.members)
+        blocks[:, m] = np.einsum("kmij,mj->kmi", RL, nxt[m])
+        for i, amp in q.items():
+            blocks[:, i] += np.einsum("f,kfi->ki", amp if dtype.kind == "c" else amp.real, rq[i])
+    b = np.zeros((w.size, lay.N), dtype=dtype)
+    half = s // 2
+    b[:, :half] = jumps[0, lay.zl]                    # left boundary: (z_0 - jump_0)[c] = 0
+    b[:, half:half + s * n] = blocks.reshape(w.size, -1)
+    b[:, lay.N - half:] = -jumps[n, lay.zr]           # right boundary: (z_n + jump_n)[c] = 0
     if not (np.all(np.isfinite(vals)) and np.all(np.isfinite(b))):
         k = int(np.flatnonzero(~(np.isfinite(vals).all(-1) & np.isfinite(b).all(-1)))[0])
         raise ParameterError(
             f"Omega={float(w[k]):g} rad/s overflows double precision in this chain (a term such "
             "as m Omega^2 or k + i Omega c exceeds 1.8e308); lower Omega or rescale the units")
-    return rows, cols, vals, b
+    return lay.rows, lay.cols, vals, b
 
 
 def check_restrained(chain) -> None:
@@ -280,7 +413,7 @@ def check_restrained(chain) -> None:
 
 def is_damped(chain) -> bool:
     """True if any spring of the chain has a damper (``c > 0``, :meth:`Element.springs`)."""
-    return any(c > 0 for e in chain.elements for _, _, c, _ in e.springs(chain.kind))
+    return layout(chain).damped
 
 
 def check_resonance(chain, omegas: np.ndarray, name: str = "Omega") -> None:
@@ -322,9 +455,11 @@ def solve(rows, cols, vals, b, Omega: float, *, damped: bool = True) -> np.ndarr
     dampers do not reach, at resonance.
 
     Rows, then columns, are scaled to unit largest entry; the band matrix is factorised with
-    partial pivoting (LAPACK ``gbtrf``) and its 1-norm reciprocal condition number estimated
-    (``gbcon``) before solving (``gbtrs``), then :data:`REFINEMENT_STEPS` steps of iterative
-    refinement: ``O(N)`` work for a chain of ``N / s`` points.
+    partial pivoting (LAPACK ``gbtrf``), for a damped chain at ``Omega > 0`` its 1-norm
+    reciprocal condition number estimated (``gbcon``), then solved (``gbtrs``) with
+    :data:`REFINEMENT_STEPS` steps of iterative refinement: ``O(N)`` work for a chain of
+    ``N / s`` points.  Each ``(row, col)`` occurs at most once in ``rows, cols`` (as in
+    :func:`entries`).
     """
     from scipy.linalg import get_lapack_funcs
 
@@ -338,12 +473,12 @@ def solve(rows, cols, vals, b, Omega: float, *, damped: bool = True) -> np.ndarr
     v = v / c[cols]
     kl, ku = int(np.max(rows - cols)), int(np.max(cols - rows))
     ab = np.zeros((2 * kl + ku + 1, N), dtype=np.result_type(v, b))
-    np.add.at(ab, (kl + ku + rows - cols, cols), v)
-    anorm = float(np.max(np.bincount(cols, weights=np.abs(v), minlength=N)))
+    ab[kl + ku + rows - cols, cols] = v                 # every (row, col) occurs once
     gbtrf, gbtrs, gbcon = get_lapack_funcs(("gbtrf", "gbtrs", "gbcon"), (ab,))
     lu, piv, info = gbtrf(ab, kl, ku)
     rcond = 0.0
-    if info == 0:
+    if info == 0 and damped and Omega != 0.0:         # only a damped chain's test needs it
+        anorm = float(np.max(np.bincount(cols, weights=np.abs(v), minlength=N)))
         rcond, _ = gbcon(kl, ku, lu, piv, anorm)
     if Omega == 0.0 and info != 0:
         raise ParameterError(
@@ -364,16 +499,6 @@ def solve(rows, cols, vals, b, Omega: float, *, damped: bool = True) -> np.ndarr
             res = res - 1j * np.bincount(rows, weights=(v * y[cols]).imag, minlength=N)
         y = y + gbtrs(lu, kl, ku, res[:, None], piv)[0][:, 0]
     return y / c
-
-
-def member_ends(chain, z: np.ndarray, loads) -> tuple[np.ndarray, np.ndarray]:
-    """States at the input and output of every element, ``(n_el, s)`` each, from the point
-    states ``z`` (state just right of each point; the last point just left of the right end)."""
-    n = len(chain.elements)
-    jumps = point_jumps(chain, loads)
-    zout = z[1:].copy()
-    zout[:-1] -= jumps[1:n]
-    return z[:-1], zout
 
 
 def member_state(e, kind: str, omegas: np.ndarray, zin: np.ndarray, zout: np.ndarray,
