@@ -42,11 +42,19 @@ _N_TERMS = 18
 MAX_LAMBDA = 700.0
 
 
-def _series(mu: np.ndarray, j: int) -> np.ndarray:
-    """s_j = sum_k mu^k / (4k + j)!  (mu = lambda^4), by Horner."""
-    out = np.full(mu.shape, 1.0 / factorial(4 * (_N_TERMS - 1) + j))
+#: 1 / (4k + j)! for k = 0 .. _N_TERMS - 1 (rows) and j = 0 .. 4 (columns).
+_INV_FACT = np.array([[1.0 / factorial(4 * k + j) for j in range(5)] for k in range(_N_TERMS)])
+
+
+def _series(mu: np.ndarray) -> np.ndarray:
+    """``s_j = sum_k mu^k / (4k + j)!`` (``mu = lambda^4``) for j = 0 .. 4, by Horner: shape
+    ``(5,) + mu.shape``."""
+    m = mu[None]
+    coef = _INV_FACT.reshape((_N_TERMS, 5) + (1,) * mu.ndim)
+    out = np.broadcast_to(coef[-1], (5,) + mu.shape).copy()
     for k in range(_N_TERMS - 2, -1, -1):
-        out = out * mu + 1.0 / factorial(4 * k + j)
+        out *= m
+        out += coef[k]
     return out
 
 
@@ -63,7 +71,7 @@ def beam_functions(lam) -> tuple[np.ndarray, ...]:
             f"{MAX_LAMBDA:g} (cosh overflows); split the beam into shorter Beam elements")
     mu = lam**4
     small = lam <= SERIES_LAMBDA
-    out = [_series(np.where(small, mu, 0.0), j) for j in range(5)]
+    out = list(_series(np.where(small, mu, 0.0)))
     if not np.all(small):
         L = np.where(small, 1.0, lam)
         ch, sh, c, s = np.cosh(L), np.sinh(L), np.cos(L), np.sin(L)

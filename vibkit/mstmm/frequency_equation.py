@@ -36,7 +36,7 @@ from ..errors import ParameterError
 from .base import frequencies
 from .chain import check_chain
 from .dofs import redundant_supports
-from .scaled_shooting import ScaledShooting, banded_slogdet
+from .scaled_shooting import ScaledShooting
 
 __all__ = ["SignChanges", "characteristic", "naive_determinant", "scan_sign_changes"]
 
@@ -250,9 +250,7 @@ def characteristic(chain, omega) -> np.ndarray:
             groups[key] = (sysm, idx)
     for sysm, idx in groups.values():
         wi = flat[idx]
-        Ab, l, u, rows = sysm.band(wi, row_log=True)
-        sg, ld = banded_slogdet(Ab, l, u)
-        logf = ld + rows - sysm.log_envelope(wi)
+        sg, logf = sysm.log_characteristic(wi)
         with np.errstate(over="ignore", under="ignore"):
             out[idx] = np.where(sg == 0, 0.0, sg * np.exp(np.where(sg == 0, 0.0, logf)))
     return out.reshape(w.shape)

@@ -277,14 +277,10 @@ def piece_transfer(members, x, kind, *, w, aligned: bool = False):
     return out
 
 
-def member_transfer(members, x, kind, w):
-    """Transfer matrices of member pieces over lengths ``x`` at frequencies ``w``, in global
-    axes: ``w.shape + (P, s, s)``; pieces of different field layouts are batched separately."""
+def transfer_plan(members, x, kind):
+    """How :func:`member_transfer` batches pieces: ``(where, batches)`` -- equal pieces (a
+    beam cut into equal elements) share one matrix, pieces of one field layout one call."""
     x = np.asarray(x, float)
-    w = np.asarray(w, float)
-    s = KIND[kind].s
-    out = np.empty(w.shape + (x.size, s, s))
-    # equal pieces (a beam cut into equal elements) are computed once
     unique, where = {}, np.empty(x.size, int)
     for p, m in enumerate(members):
         where[p] = unique.setdefault((m, float(x[p])), len(unique))
@@ -293,12 +289,21 @@ def member_transfer(members, x, kind, w):
     groups = {}
     for u, p in enumerate(reps):
         groups.setdefault(tuple(f.law for f in members[p].fields(kind)), []).append(u)
-    Uu = np.empty(w.shape + (len(reps), s, s))
-    for us in groups.values():
-        Uu[..., us, :, :] = piece_transfer([members[reps[u]] for u in us], x[[reps[u] for u in us]],
-                                           kind, w=w)
-    out[...] = Uu[..., where, :, :]
-    return out
+    batches = [(us, [members[reps[u]] for u in us], x[[reps[u] for u in us]]) for us in groups.values()]
+    return where, len(reps), batches
+
+
+def member_transfer(members, x, kind, w, plan=None):
+    """Transfer matrices of member pieces over lengths ``x`` at frequencies ``w``, in global
+    axes: ``w.shape + (P, s, s)``; pieces of different field layouts are batched separately
+    (``plan``: :func:`transfer_plan` of the same pieces, when the caller keeps it)."""
+    w = np.asarray(w, float)
+    s = KIND[kind].s
+    where, n_unique, batches = transfer_plan(members, x, kind) if plan is None else plan
+    Uu = np.empty(w.shape + (n_unique, s, s))
+    for us, ms, xs in batches:
+        Uu[..., us, :, :] = piece_transfer(ms, xs, kind, w=w)
+    return Uu[..., where, :, :]
 
 
 def piece_stiffness(members, ell, w, kind):

@@ -4,7 +4,6 @@
   multiple-shooting determinant (:class:`~vibkit.mstmm.scaled_shooting.ScaledShooting`),
   vectorised over brackets, each accepted only where the determinant changes sign across
   ``omega (1 -+ VERIFY_RTOL)``;
-* :func:`tighten` -- bisection on the exact Wittrick-Williams count.
 
 All tolerances are relative to the frequency (no absolute frequency enters).
 """
@@ -13,8 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["POLISH_RTOL", "STEP_RTOL", "VERIFY_RTOL", "TIGHTEN_RTOL", "NOISE_RTOL", "MAX_ROUNDS",
-           "illinois", "tighten"]
+__all__ = ["POLISH_RTOL", "STEP_RTOL", "VERIFY_RTOL", "NOISE_RTOL", "MAX_ROUNDS", "illinois"]
 
 #: Relative bracket width at which polishing stops.
 POLISH_RTOL = 4 * np.finfo(float).eps
@@ -22,8 +20,6 @@ POLISH_RTOL = 4 * np.finfo(float).eps
 STEP_RTOL = 1e-11
 #: Half-width of the sign check that accepts a polished root.
 VERIFY_RTOL = 4e-15
-#: Relative bracket width reached by count bisection before polishing.
-TIGHTEN_RTOL = 1e-3
 #: Relative widening of a bracket whose ends show no sign change (count rounding window).
 NOISE_RTOL = 1e-6
 #: Most rounds of count bisection and of polishing (200 halvings of a bracket go far beyond
@@ -32,9 +28,18 @@ MAX_ROUNDS = 200
 
 
 def illinois(sysm, a, b):
-    """Polish roots bracketed in [a, b) (one sign change each), vectorised."""
-    sa, la = sysm.slogdet(a)
-    sb, lb = sysm.slogdet(b)
+    """Polish roots bracketed in [a, b) (one sign change each), vectorised.
+
+    The values interpolated are those of the characteristic function ``f = det A / G``
+    (:meth:`~vibkit.mstmm.scaled_shooting.ScaledShooting.log_characteristic`): smooth and
+    O(1), ``~cos(beta L)`` for a cantilever, so regula falsi converges from brackets as wide
+    as the count leaves them (measured on cantilevers of 1 and 100 elements, 20 and 100
+    modes: 9.5 evaluations per root from brackets of half the root spacing; the row-equilibrated
+    determinant, kinked by the row maxima and growing like ``cosh(beta L)``, took 16-17).
+    """
+    F = sysm.log_characteristic
+    sa, la = F(a)
+    sb, lb = F(b)
     a, b = a.copy(), b.copy()
     root = np.full(a.shape, np.nan)
     root[sa == 0] = a[sa == 0]
@@ -53,7 +58,7 @@ def illinois(sysm, a, b):
         x = A + (B - A) * t
         mid = 0.5 * (A + B)
         x = np.where((x <= A) | (x >= B) | ~np.isfinite(x), mid, x)
-        sx, lx = sysm.slogdet(x)
+        sx, lx = F(x)
         hit = sx == 0
         root[idx[hit]] = x[hit]
         left = (sx == sa[idx]) & ~hit           # root in [x, b)
@@ -87,7 +92,7 @@ def illinois(sysm, a, b):
             ic = idx[cand]
             xc = final[cand]
             lo_, hi_ = xc * (1 - VERIFY_RTOL), xc * (1 + VERIFY_RTOL)
-            sv, lv = sysm.slogdet(np.concatenate([lo_, hi_]))
+            sv, lv = F(np.concatenate([lo_, hi_]))
             k = ic.size
             s_lo, s_hi, l_lo, l_hi = sv[:k], sv[k:], lv[:k], lv[k:]
             good = (s_lo != 0) & (s_hi != 0) & (s_lo != s_hi)
@@ -101,19 +106,3 @@ def illinois(sysm, a, b):
                 b[ic[to_b]], lb[ic[to_b]] = pts[to_b], lg[to_b]
         active = np.isnan(root) & ~bad
     return root, bad
-
-
-def tighten(model, a, b, ca, rtol):
-    """Bisection on the count: shrink [a, b) to relative width rtol keeping one root inside."""
-    a, b = a.copy(), b.copy()
-    for _ in range(MAX_ROUNDS):
-        open_ = (b - a) > rtol * b
-        if not open_.any():
-            break
-        idx = np.flatnonzero(open_)
-        m = 0.5 * (a[idx] + b[idx])
-        cm = model.count(m)
-        lo = cm <= ca[idx]
-        a[idx[lo]] = m[lo]
-        b[idx[~lo]] = m[~lo]
-    return a, b

@@ -44,6 +44,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -51,7 +52,7 @@ from ..errors import ModelError
 from . import fields as fl
 from .base import frequencies
 from .kinds import KIND
-from .members import member_transfer, rotation
+from .members import member_transfer, rotation, transfer_plan
 
 __all__ = ["GROUP_CAP", "ScaledShooting", "banded_slogdet"]
 
@@ -69,12 +70,11 @@ def banded_slogdet(Ab: np.ndarray, l: int, u: int):
 
     nw, N, _ = Ab.shape
     # LAPACK layout with l extra rows for the fill: ab[2l + u - k, r - l + k] = Ab[r, k]
-    ab = np.zeros((nw, 2 * l + u + 1, N))
+    src, dst = _lapack_layout(N, l, u)
+    ab = np.zeros((nw, (2 * l + u + 1) * N))
+    ab[:, dst] = Ab.reshape(nw, -1)[:, src]
+    ab = ab.reshape(nw, 2 * l + u + 1, N)
     r = np.arange(N)
-    for k in range(l + u + 1):
-        c = r - l + k
-        ok = (c >= 0) & (c < N)
-        ab[:, 2 * l + u - k, c[ok]] = Ab[:, r[ok], k]
     (gbtrf,) = get_lapack_funcs(("gbtrf",), (ab,))
     diag = np.empty((nw, N))
     swaps = np.empty(nw, int)
@@ -89,6 +89,18 @@ def banded_slogdet(Ab: np.ndarray, l: int, u: int):
     sgn[zero] = 0.0
     logd[zero] = -np.inf
     return sgn, logd
+
+
+@lru_cache(maxsize=64)
+def _lapack_layout(N: int, l: int, u: int):
+    """Flat source (``Ab``) and destination (LAPACK ``ab`` with fill rows) indices."""
+    r = np.arange(N)[:, None]
+    k = np.arange(l + u + 1)[None, :]
+    c = r - l + k
+    ok = (c >= 0) & (c < N)
+    src = (r * (l + u + 1) + k)[ok]
+    dst = ((2 * l + u - k) * N + c)[ok]
+    return src, dst
 
 
 class ScaledShooting:
@@ -128,11 +140,20 @@ class ScaledShooting:
         self.n_st = len(self.steps) + 1
         self.N = self.s * self.n_st
         self.point_loc = self._point_locations()
+        self._point_reps = self._representatives()
+        self._held_rows = [(k, dict((f, c) for c, f in self._held(k)))
+                           for k in range(len(self.steps)) if self._held(k)]
         self.ref = self._station_members()
+        self._envelope_points = self._envelope_groups()
+        self._plan = None                    # member_transfer batching, on first use
         self._groups = _isotropic_groups(self.kind)
         self._point_ref = _point_references(chain)
         # wavelength scaling floor: 1 / (total member length), i.e. the static wavelength
         self._ltot = float(sum(e.length for e in chain.elements if e.is_member)) or 1.0
+        # sum of the bending fields' lambda = this times sqrt(omega) (fields.phase)
+        self._bending_rate = float(sum(e.length * (f.rho ** 0.25 / f.S ** 0.25)
+                                       for e in chain.elements if e.is_member
+                                       for f in e.fields(self.kind) if f.law == "bending"))
 
     # -- phases of the construction ----------------------------------------------------
     @staticmethod
@@ -224,6 +245,28 @@ class ScaledShooting:
         return [(k, q, j, x0, ell) for k, st in enumerate(self.steps)
                 for q, (j, x0, ell, _) in enumerate(st) if ell]
 
+    def point_matrices(self, w):
+        """``{j: undamped transfer matrix}`` of every point element at ``w`` (1-D), each
+        distinct element computed once (a chain of 50 equal masses: one call)."""
+        out, done = {}, {}
+        for j, rep in self._point_reps.items():
+            if rep not in done:
+                done[rep] = self.point_transfer(rep, w)
+            out[j] = done[rep]
+        return out
+
+    def _representatives(self):
+        """Point element -> the first equal one (equal undamped elements share a matrix)."""
+        reps, first = {}, {}
+        for j, e in enumerate(self.undamped):
+            if self.chain.elements[j].is_member:
+                continue
+            try:
+                reps[j] = first.setdefault((type(e), e), j)
+            except TypeError:                       # an element holding an array: by identity
+                reps[j] = first.setdefault(id(e), j)
+        return reps
+
     def point_transfer(self, j, w):
         """Undamped transfer matrix of point element ``j`` (identity for a support or a pure
         damper: a support's rows are written by :meth:`band`)."""
@@ -232,26 +275,51 @@ class ScaledShooting:
             return np.broadcast_to(np.eye(self.s), np.shape(w) + (self.s, self.s))
         return e.transfer(w, self.kind)
 
-    def step_matrices(self, w):
-        """Unscaled transfer matrix of every step, a list of ``w.shape + (s, s)`` arrays.
+    def step_matrices(self, w, points=None):
+        """Unscaled transfer matrix of every step, shape ``w.shape + (n_steps, s, s)``.
 
-        The matrices of all member pieces are computed in one vectorised call per layout.
+        The matrices of all member pieces are computed in one vectorised call per layout;
+        ``points`` (:meth:`point_matrices` at ``w``) when the caller has them already.
         """
         w = np.asarray(w, float)
+        if points is None:
+            points = self.point_matrices(w)
+        if self._plan is None:
+            self._plan = self._step_plan()
+        plan, single, multi, at_points = self._plan
+        out = np.empty(w.shape + (len(self.steps), self.s, self.s))
+        Ue = member_transfer(None, None, self.kind, w, plan) if plan else None
+        if single[0].size:                              # steps of one member piece
+            out[..., single[0], :, :] = Ue[..., single[1], :, :]
+        for k, j in at_points:
+            out[..., k, :, :] = points[j]
+        for k, parts in multi:                          # steps of several pieces
+            U = None
+            for i, j in parts:
+                Uj = Ue[..., i, :, :] if i is not None else points[j]
+                U = Uj if U is None else Uj @ U
+            out[..., k, :, :] = U
+        return out
+
+    def _step_plan(self):
+        """How :meth:`step_matrices` fills its steps (computed once): the member pieces'
+        :func:`~vibkit.mstmm.members.transfer_plan`, the steps of one member piece with
+        its index, the steps of several pieces, and the steps of one point element."""
         els = self.chain.elements
         cont = self.member_pieces()
-        piece_U = {}
-        if cont:
-            Ue = member_transfer([els[c[2]] for c in cont], [c[4] for c in cont], self.kind, w)
-            piece_U = {(c[0], c[1]): Ue[..., i, :, :] for i, c in enumerate(cont)}
-        out = []
+        index = {(c[0], c[1]): i for i, c in enumerate(cont)}
+        plan = transfer_plan([els[c[2]] for c in cont], [c[4] for c in cont], self.kind) if cont else None
+        single_k, single_i, multi, at_points = [], [], [], []
         for k, st in enumerate(self.steps):
-            U = None
-            for q, (j, _, ell, _) in enumerate(st):
-                Uj = piece_U[(k, q)] if ell else self.point_transfer(j, w)
-                U = Uj if U is None else Uj @ U
-            out.append(U)
-        return out
+            parts = [(index.get((k, q)), j) for q, (j, _, _, _) in enumerate(st)]
+            if len(parts) > 1:
+                multi.append((k, parts))
+            elif parts[0][0] is not None:
+                single_k.append(k)
+                single_i.append(parts[0][0])
+            else:
+                at_points.append((k, parts[0][1]))
+        return plan, (np.array(single_k, int), np.array(single_i, int)), multi, at_points
 
     # -- the matrix ---------------------------------------------------------------------
     def _held(self, k):
@@ -261,11 +329,12 @@ class ScaledShooting:
         return [(c, kd.conjugate[c]) for c in self.chain.elements[j].fixed_components(self.kind)
                 if (j, c) not in self.passive]
 
-    def band(self, w, *, row_log: bool = False):
+    def band(self, w, *, row_log: bool = False, points=None):
         """Band storage of the scaled multiple-shooting matrix at frequencies ``w`` (1-D).
 
         The rows are equilibrated (divided by their largest entry); with ``row_log=True``
         the sum of the logarithms of those factors is returned too, shape ``w.shape``.
+        ``points``: :meth:`point_matrices` at ``w``, when the caller has them.
         """
         w = np.asarray(w, float)
         s, h, N = self.s, self.h, self.N
@@ -275,17 +344,18 @@ class ScaledShooting:
         Ab = np.zeros(w.shape + (N, l + u + 1))
         for r, c in enumerate(kd.boundaries[self.chain.left]):
             Ab[:, r, l + c - r] = 1.0
-        for k, U in enumerate(self.step_matrices(w)):
-            held = dict((f, c) for c, f in self._held(k))
-            Us = sig[:, k + 1, :, None] * U / sig[:, k, None, :]
-            c0 = s * k
-            for i in range(s):
-                r = h + c0 + i
-                if i in held:                           # held displacement at the support = 0
-                    Ab[:, r, l + c0 + held[i] - r] = 1.0
-                    continue
-                Ab[:, r, l + c0 - r: l + c0 - r + s] = -Us[:, i, :]     # -Us[i, :] on z_k
-                Ab[:, r, l + c0 + s + i - r] = 1.0                       # identity on z_{k+1}
+        n_steps = len(self.steps)
+        Us = sig[:, 1:, :, None] * self.step_matrices(w, points) / sig[:, :-1, None, :]
+        # step k, row i: -Us[k][i, :] on z_k and 1 on z_{k+1}[i]; in band columns the offsets
+        # do not depend on k (row h + s k + i, column s k + c -> band position l - h - i + c)
+        steps = Ab[:, h:h + s * n_steps].reshape(w.shape + (n_steps, s, l + u + 1))
+        for i in range(s):
+            steps[:, :, i, l - h - i:l - h - i + s] = -Us[:, :, i, :]
+            steps[:, :, i, l + s - h] = 1.0
+        for k, held in self._held_rows:                 # held displacement at the support = 0
+            for f, c in held.items():
+                steps[:, k, f, :] = 0.0
+                steps[:, k, f, l - h - f + c] = 1.0
         for r, c in enumerate(kd.boundaries[self.chain.right]):
             row = N - h + r
             Ab[:, row, l + (N - s + c) - row] = 1.0
@@ -304,29 +374,50 @@ class ScaledShooting:
         sg, ld = banded_slogdet(Ab, l, u)
         return sg.reshape(shape), ld.reshape(shape)
 
-    def log_envelope(self, w):
+    def log_characteristic(self, w):
+        """``(sign, log|f|)`` of the characteristic function ``f = det A / G`` at frequencies
+        ``w`` (1-D, checked by the caller): the signs of :meth:`slogdet` (the row factors
+        and ``G`` are positive), the smooth, O(1) values of
+        :func:`~vibkit.mstmm.characteristic` (the row factors multiplied back, the envelope
+        :meth:`log_envelope` divided out)."""
+        w = np.asarray(w, float)
+        points = self.point_matrices(w)
+        Ab, l, u, rows = self.band(w, row_log=True, points=points)
+        sg, ld = banded_slogdet(Ab, l, u)
+        return sg, ld + rows - self.log_envelope(w, points)
+
+    def log_envelope(self, w, points=None):
         r"""``log G(omega)`` of :func:`~vibkit.mstmm.characteristic`, shape ``w.shape``:
         ``G = cosh(sum of the bending fields' lambda) / 2`` times
         ``prod sqrt(1 + ||P_j - I||_F^2)`` over the point elements' scaled matrices ``P_j``
         (wave fields oscillate and need no factor)."""
         w = np.asarray(w, float)
-        lam = np.zeros(w.shape)
-        for e in self.chain.elements:
-            if e.is_member:
-                for f in e.fields(self.kind):
-                    if f.law == "bending":
-                        lam = lam + fl.phase(f.law, f.S, f.rho, e.length, w)
+        lam = self._bending_rate * np.sqrt(w)
         g = np.logaddexp(lam, -lam) - np.log(4.0)          # log(cosh / 2), no overflow
+        if not self._envelope_points:
+            return g
+        if points is None:
+            points = self.point_matrices(w)
         sig = self.scales(w)
         eye = np.eye(self.s)
+        for k, j, times in self._envelope_points:
+            P = sig[..., k, :, None] * points[j] / sig[..., k, None, :]
+            g = g + times * (0.5 * np.log1p(((P - eye) ** 2).sum(axis=(-2, -1))))
+        return g
+
+    def _envelope_groups(self):
+        """``(station, element, times)`` of the point elements in the envelope: equal
+        elements at equally scaled stations are one entry, counted ``times``."""
+        groups = {}
         for k, st in enumerate(self.steps):
             j, _, ell, _ = st[0]
             e = self.undamped[j]
             if ell or e is None or e.fixed_components(self.kind):
                 continue
-            P = sig[..., k, :, None] * e.transfer(w, self.kind) / sig[..., k, None, :]
-            g = g + 0.5 * np.log1p(((P - eye) ** 2).sum(axis=(-2, -1)))
-        return g
+            key = (self._point_reps[j], id(self.ref[k]))
+            k0, j0, n = groups.get(key, (k, j, 0))
+            groups[key] = (k0, j0, n + 1)
+        return list(groups.values())
 
     # -- null vectors ---------------------------------------------------------------------
     def residuals(self, w: float, Z: np.ndarray) -> np.ndarray:
