@@ -40,7 +40,7 @@ from .kinds import NamedStates
 from .chain import Chain, check_chain
 from .loads import amplitude_samples, check_loads, is_time_dependent, point_jumps, real_amplitudes
 from .shooting import MAX_PHASE, RESONANCE_RCOND, RESONANCE_WINDOW, check_frequencies, check_resonance, \
-    check_restrained, entries, layout, member_loads, member_state, solve
+    check_restrained, layout, member_loads, member_state, solve
 
 __all__ = ["StateResponse", "Reaction", "static_response", "steady_state", "periodic_steady_state",
            "MAX_PHASE", "RESONANCE_WINDOW", "RESONANCE_RCOND"]
@@ -239,10 +239,10 @@ def _build(chain, kind, omegas, per_harmonic_loads, E, t, Omega):
         blocks = [(np.array([i]), lds) for i, lds in enumerate(per_harmonic_loads)]
     zs, js, qs = [], [], []
     for idx, lds in blocks:
-        rows, cols, vals, b = entries(chain, omegas[idx], lds)
         jumps, qh = point_jumps(chain, lds), member_loads(chain, lds)
+        vals, b = lay.entries(omegas[idx], jumps, qh)
         for k, i in enumerate(idx):
-            zs.append(solve(rows, cols, vals[k], b[k], float(omegas[i]), damped=lay.damped).reshape(n + 1, s))
+            zs.append(solve(lay, vals[k], b[k], float(omegas[i]), damped=lay.damped).reshape(n + 1, s))
             js.append(jumps)
             qs.append(qh)
     zall = np.stack(zs, -1)                                            # (n_points, s, H)

@@ -304,6 +304,14 @@ class ShootingLayout:
         mc = np.tile(np.concatenate([s * mem[:, None] + a, s * mem[:, None] + s + a], 1), s)
         self.rows = np.concatenate(rc + [pr.ravel(), mr.ravel()])
         self.cols = np.concatenate(cc + [pc.ravel(), mc.ravel()])
+        self.member_index = mem
+        # band storage for LAPACK: every (row, col) once; rows and columns grouped for their maxima
+        self.kl, self.ku = int(np.max(self.rows - self.cols)), int(np.max(self.cols - self.rows))
+        self.band_rows = self.kl + self.ku + self.rows - self.cols
+        self.by_row = np.argsort(self.rows, kind="stable")
+        self.by_col = np.argsort(self.cols, kind="stable")
+        self.row_starts = np.searchsorted(self.rows[self.by_row], np.arange(self.N))
+        self.col_starts = np.searchsorted(self.cols[self.by_col], np.arange(self.N))
         self.point_elements, self.point_where = _unique([els[i] for i in self.points])
         # members batched per field layout, equal members once
         self.groups = []
@@ -314,21 +322,47 @@ class ShootingLayout:
             reps, where = _unique([els[self.members[p]] for p in pos])
             self.groups.append((np.array(pos, int), reps, where))
 
-    def member_arrays(self, w, loaded=()):
-        """``R0, RL`` ``(nW, n_members, s, s)`` at frequencies ``w``, and ``{element: rq}``
-        (``(nW, n_fields, s)``) for the members in ``loaded`` (uniform loads: only their
-        layouts' load states are computed)."""
-        s, m = self.s, len(self.members)
-        R0 = np.empty((w.size, m, s, s))
-        RL = np.empty_like(R0)
-        rq = {}
-        for pos, reps, where in self.groups:
-            want = [p for p in pos if self.members[p] in loaded]
-            r0, rl, q = piece_blocks(reps, self.kind, w, loads=bool(want))
-            R0[:, pos], RL[:, pos] = r0[:, where], rl[:, where]
-            for p in want:
-                rq[self.members[p]] = q[:, where[np.searchsorted(pos, p)]]
-        return R0, RL, rq
+    def entries(self, w, jumps, q):
+        """``(vals (nW, nnz), b (nW, N))`` at frequencies ``w`` (1-D) for the point-load
+        jumps ``jumps`` ``(n_points, s)`` and the uniform loads ``q`` (:func:`member_loads`)."""
+        s, n, nw = self.s, self.n, w.size
+        half = s // 2
+        with np.errstate(over="ignore", invalid="ignore"):
+            Up = [e.transfer(w, self.kind) for e in self.point_elements]
+        cplx = [v for v in q.values() if np.any(v.imag)]
+        dtype = np.result_type(float, jumps, *Up, *cplx)
+        vals = np.empty((nw, self.rows.size), dtype)
+        nc, npt = self.const.size, len(self.points) * s * s
+        vals[:, :nc] = self.const
+        if Up:
+            vals[:, nc:nc + npt] = -np.stack(Up, 1)[:, self.point_where].reshape(nw, -1)
+        b = np.zeros((nw, self.N), dtype)
+        b[:, :half] = jumps[0, self.zl]                  # left boundary: (z_0 - jump_0)[c] = 0
+        b[:, self.N - half:] = -jumps[n, self.zr]        # right boundary: (z_n + jump_n)[c] = 0
+        nxt = np.zeros((n, s), dtype=jumps.dtype)
+        nxt[:n - 1] = jumps[1:n] * self.free_rows[:n - 1]    # jump_{i+1} (the right end's: its rows)
+        rhs = b[:, half:half + s * n].reshape(nw, n, s)
+        rhs[:] = nxt
+        if self.members:
+            blocks = vals[:, nc + npt:].reshape(nw, len(self.members), s, 2 * s)    # [R0, RL]
+            loaded = []
+            with np.errstate(over="ignore", invalid="ignore"):
+                for pos, reps, where in self.groups:
+                    want = [p for p in pos if self.members[p] in q]
+                    r0, rl, rq = piece_blocks(reps, self.kind, w, loads=bool(want))
+                    blocks[:, pos, :, :s], blocks[:, pos, :, s:] = r0[:, where], rl[:, where]
+                    loaded += [(self.members[p], rq[:, where[np.searchsorted(pos, p)]]) for p in want]
+            m = self.member_index
+            rhs[:, m] = np.einsum("kmij,mj->kmi", blocks[..., s:], nxt[m])     # RL jump_{i+1}
+            for i, rq_i in loaded:                                          # + sum_f q_f rq_f
+                rhs[:, i] += np.einsum("f,kfi->ki", q[i] if dtype.kind == "c" else q[i].real, rq_i)
+        if not (np.isfinite(vals).all() and np.isfinite(b).all()):
+            k = int(np.flatnonzero(~(np.isfinite(vals).all(-1) & np.isfinite(b).all(-1)))[0])
+            raise ParameterError(
+                f"Omega={float(w[k]):g} rad/s overflows double precision in this chain (a term "
+                "such as m Omega^2 or k + i Omega c exceeds 1.8e308); lower Omega or rescale the "
+                "units")
+        return vals, b
 
 
 def layout(chain) -> ShootingLayout:
@@ -347,42 +381,9 @@ def entries(chain, omegas: np.ndarray, loads):
 
     Raises ParameterError if a term (such as ``m Omega^2``) overflows double precision.
     """
-    w = np.asarray(omegas, float).reshape(-1)
     lay = layout(chain)
-    s, n = lay.s, lay.n
-    kind = chain.kind
-    q = member_loads(chain, loads)
     jumps = point_jumps(chain, tuple(ld for ld in loads if isinstance(ld, PointLoad)))
-    nxt = np.zeros((n, s), dtype=jumps.dtype)
-    nxt[:n - 1] = jumps[1:n]                          # jump_{i+1}; the right end's is in its rows
-    nxt *= lay.free_rows
-    with np.errstate(over="ignore", invalid="ignore"):
-        Up = [e.transfer(w, kind) for e in lay.point_elements]
-        R0, RL, rq = lay.member_arrays(w, q)
-    parts = [np.broadcast_to(lay.const, (w.size, lay.const.size))]
-    if Up:
-        parts.append(-np.stack(Up, 1)[:, lay.point_where].reshape(w.size, -1))
-    if lay.members:
-        parts.append(np.concatenate([R0, RL], -1).reshape(w.size, -1))
-    cplx = [v for v in q.values() if np.any(v.imag)]
-    dtype = np.result_type(float, jumps, *Up, *cplx)
-    vals = np.concatenate(parts, -1).astype(dtype, copy=False)
-    blocks = np.broadcast_to(nxt, (w.size, n, s)).astype(dtype)
-    if lay.members:
-        m = np.array(lay.members)
-        blocks[:, m] = np.einsum("kmij,mj->kmi", RL, nxt[m])
-        for i, amp in q.items():
-            blocks[:, i] += np.einsum("f,kfi->ki", amp if dtype.kind == "c" else amp.real, rq[i])
-    b = np.zeros((w.size, lay.N), dtype=dtype)
-    half = s // 2
-    b[:, :half] = jumps[0, lay.zl]                    # left boundary: (z_0 - jump_0)[c] = 0
-    b[:, half:half + s * n] = blocks.reshape(w.size, -1)
-    b[:, lay.N - half:] = -jumps[n, lay.zr]           # right boundary: (z_n + jump_n)[c] = 0
-    if not (np.all(np.isfinite(vals)) and np.all(np.isfinite(b))):
-        k = int(np.flatnonzero(~(np.isfinite(vals).all(-1) & np.isfinite(b).all(-1)))[0])
-        raise ParameterError(
-            f"Omega={float(w[k]):g} rad/s overflows double precision in this chain (a term such "
-            "as m Omega^2 or k + i Omega c exceeds 1.8e308); lower Omega or rescale the units")
+    vals, b = lay.entries(np.asarray(omegas, float).reshape(-1), jumps, member_loads(chain, loads))
     return lay.rows, lay.cols, vals, b
 
 
@@ -444,8 +445,11 @@ def check_resonance(chain, omegas: np.ndarray, name: str = "Omega") -> None:
             "(Spring/GroundSpring c) or move Omega off the resonance")
 
 
-def solve(rows, cols, vals, b, Omega: float, *, damped: bool = True) -> np.ndarray:
+def solve(lay, vals, b, Omega: float, *, damped: bool = True) -> np.ndarray:
     """Equilibrated band-LU solve with a resonance test (raises a vibkit error, never NaN).
+
+    ``lay``: the chain's :class:`ShootingLayout`; ``vals`` ``(nnz,)`` and ``b`` ``(N,)``: one
+    frequency's entries and right-hand side (:meth:`ShootingLayout.entries`).
 
     The caller decides regularity by structure where it can: at ``Omega = 0`` that the chain
     is restrained (:func:`check_restrained`), for an undamped chain that ``Omega`` is no
@@ -458,27 +462,22 @@ def solve(rows, cols, vals, b, Omega: float, *, damped: bool = True) -> np.ndarr
     partial pivoting (LAPACK ``gbtrf``), for a damped chain at ``Omega > 0`` its 1-norm
     reciprocal condition number estimated (``gbcon``), then solved (``gbtrs``) with
     :data:`REFINEMENT_STEPS` steps of iterative refinement: ``O(N)`` work for a chain of
-    ``N / s`` points.  Each ``(row, col)`` occurs at most once in ``rows, cols`` (as in
-    :func:`entries`).
+    ``N / s`` points.
     """
     from scipy.linalg import get_lapack_funcs
 
-    N = b.shape[-1]
-    mag = np.abs(vals)
-    r = np.zeros(N)
-    np.maximum.at(r, rows, mag)
+    rows, cols, N, kl, ku = lay.rows, lay.cols, lay.N, lay.kl, lay.ku
+    r = np.maximum.reduceat(np.abs(vals)[lay.by_row], lay.row_starts)
     v = vals / r[rows]
-    c = np.zeros(N)
-    np.maximum.at(c, cols, np.abs(v))
+    c = np.maximum.reduceat(np.abs(v)[lay.by_col], lay.col_starts)
     v = v / c[cols]
-    kl, ku = int(np.max(rows - cols)), int(np.max(cols - rows))
     ab = np.zeros((2 * kl + ku + 1, N), dtype=np.result_type(v, b))
-    ab[kl + ku + rows - cols, cols] = v                 # every (row, col) occurs once
+    ab[lay.band_rows, cols] = v                     # every (row, col) occurs once
     gbtrf, gbtrs, gbcon = get_lapack_funcs(("gbtrf", "gbtrs", "gbcon"), (ab,))
     lu, piv, info = gbtrf(ab, kl, ku)
     rcond = 0.0
     if info == 0 and damped and Omega != 0.0:         # only a damped chain's test needs it
-        anorm = float(np.max(np.bincount(cols, weights=np.abs(v), minlength=N)))
+        anorm = float(np.max(np.add.reduceat(np.abs(v)[lay.by_col], lay.col_starts)))
         rcond, _ = gbcon(kl, ku, lu, piv, anorm)
     if Omega == 0.0 and info != 0:
         raise ParameterError(
