@@ -81,6 +81,9 @@ __all__ = ["CLUSTER_RTOL", "MAX_MODES", "POLISH_RTOL", "ChainModes", "modes"]
 #: 64 rounding units of the frequency (the count's sign decisions are exact integers; below
 #: this width the brackets' ends are a few ulps apart and nothing smaller is resolvable).
 CLUSTER_RTOL = 64 * np.finfo(float).eps
+#: Largest relative distance between a polished root (characteristic function) and the jump
+#: of the count that bracketed it; beyond it the two disagree and a ModelError is raised.
+AGREE_RTOL = 1e4 * NOISE_RTOL
 #: Largest relative residual of a null vector accepted as part of a multiple root (a sanity
 #: check: at a multiple root the residuals are at rounding level, ~1e-15).
 NULLITY_RTOL = 1e-8
@@ -434,7 +437,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
                 f"omega_max={omega_max:g} rad/s lies above {c_max} natural frequencies, more than "
                 f"MAX_MODES={MAX_MODES} per call (the work grows as n^2); lower omega_max or "
                 "pass n")
-    fine = DynamicStiffness(chain, omega_top)
+    fine = coarse if coarse.splits_like(omega_top) else DynamicStiffness(chain, omega_top)
     sysm = ScaledShooting(chain, omega_top, coarse.redundant_supports)
     c_top = int(fine.count(np.array(omega_top)))
     target = c_top if n is None else min(n, c_top)
@@ -580,6 +583,23 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
                     "stiffnesses differ by more than double precision resolves there (e.g. a "
                     "spring 1e15 times stiffer, or softer, than the members it joins); make the "
                     "joint rigid (one member) or the spring a Support")
+        # the count must jump within AGREE_RTOL of every polished root (one count call): the
+        # characteristic function's root and the count's jump are the same root
+        # (never past a neighbouring bracket, whose root would be counted too)
+        sca, pos = ca[simple], np.flatnonzero(simple)
+        lo = np.maximum(rt * (1 - AGREE_RTOL), np.where(pos > 0, b[np.maximum(pos - 1, 0)], 0.0))
+        hi = np.minimum(rt * (1 + AGREE_RTOL),
+                        np.where(pos < a.size - 1, a[np.minimum(pos + 1, a.size - 1)], np.inf))
+        c2 = fine.count(np.concatenate([lo, hi]))
+        off = (c2[:rt.size] != sca) | (c2[rt.size:] != sca + 1)
+        if off.any():
+            raise ModelError(
+                f"the frequency count and the characteristic function disagree near "
+                f"{float(rt[off][0]):.10g} rad/s by more than {AGREE_RTOL:g} (relative): the "
+                "count rounds relative to the largest stiffness at a node, and this chain's "
+                "stiffnesses differ by more than double precision resolves there (e.g. a "
+                "spring 1e15 times stiffer, or softer, than the members it joins); make the "
+                "joint rigid (one member) or the spring a Support")
         roots[simple] = rt
     roots[~simple] = 0.5 * (a[~simple] + b[~simple])
     # a multiple root must have a null space of that dimension: the count's jump is checked
