@@ -173,27 +173,9 @@ class ChainModes:
         (:func:`~vibkit.mstmm.augmented.refined`): at low frequencies the shooting matrix
         cannot tell a mode from a rigid motion, the augmented operators can.
         """
-        from .augmented import AugmentedEigenvector, m_orthonormal, normalized, refined
+        from .mode_vectors import chain_vectors          # all modes at once
 
-        lay = self.layout
-        sysm = lay.system
-        n = self.omega.size
-        free = [AugmentedEigenvector(self.chain, 0.0, Z, lay) for Z in self._free]
-        out = []
-        if self._n_rigid:
-            vecs = m_orthonormal(free[len(free) - self._n_rigid:])
-            out += [normalized(v, self.normalization) for v in vecs[:n]]
-        k = len(out)
-        while k < n:
-            m = int(self.multiplicity[k])
-            w = float(self.omega[k])
-            Z = sysm.null_states(w, m)
-            vecs = [AugmentedEigenvector(self.chain, w, Z[i], lay) for i in range(m)]
-            if m > 1 or free:
-                vecs = refined(vecs, free, w)
-            out += [normalized(v, self.normalization) for v in vecs[:n - k]]
-            k += m
-        return tuple(out)
+        return chain_vectors(self)
 
     def __getitem__(self, k):
         if isinstance(k, slice):
@@ -585,11 +567,11 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
                     "joint rigid (one member) or the spring a Support")
         # the count must jump within AGREE_RTOL of every polished root (one count call): the
         # characteristic function's root and the count's jump are the same root
-        # (never past a neighbouring bracket, whose root would be counted too)
-        sca, pos = ca[simple], np.flatnonzero(simple)
-        lo = np.maximum(rt * (1 - AGREE_RTOL), np.where(pos > 0, b[np.maximum(pos - 1, 0)], 0.0))
-        hi = np.minimum(rt * (1 + AGREE_RTOL),
-                        np.where(pos < a.size - 1, a[np.minimum(pos + 1, a.size - 1)], np.inf))
+        # (never past the sampled points where the count is still ca below and ca + 1 above,
+        # so that no neighbouring root is counted)
+        sca = ca[simple]
+        lo = np.maximum(rt * (1 - AGREE_RTOL), pts[np.searchsorted(cnt, sca, "left")])
+        hi = np.minimum(rt * (1 + AGREE_RTOL), pts[np.searchsorted(cnt, sca + 1, "right") - 1])
         c2 = fine.count(np.concatenate([lo, hi]))
         off = (c2[:rt.size] != sca) | (c2[rt.size:] != sca + 1)
         if off.any():
