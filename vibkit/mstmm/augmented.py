@@ -47,8 +47,7 @@ import numpy as np
 
 from ..errors import ModelError, ParameterError
 from .kinds import KIND
-from .members import to_local
-from .members import member_transfer
+from .members import member_transfer, to_local
 
 __all__ = ["N_GAUSS", "ENERGY_SLOT", "ModeLayout", "AugmentedEigenvector", "AugmentedOrthogonality",
            "orthogonality"]
@@ -117,47 +116,79 @@ class ModeLayout:
         """Rows ``(weights, values)`` with ``<M u, v> = sum w u_row v_row``: every field's
         displacement in member axes (``local``, states at the Gauss points ``(P, N_GAUSS,
         s)``) with weight ``rho dx``, every body's ``C d`` (``points``, states or
-        displacements at the connection points) with ``W``."""
+        displacements at the connection points) with ``W``.  Leading axes of ``local`` and
+        ``points`` (several vectors) are kept: values ``(..., rows)``."""
         w, vals = [], []
+        lead = np.shape(points)[:-2]
         if self.P:
             p, slot, rho, _, _ = self.fields
             w.append((self.gw[p] * rho[:, None]).ravel())
-            vals.append(local[p, :, slot].ravel())
+            vals.append(_field_values(local, self._field_index(slot), lead))
         for (j, Mb), (W, C) in zip(self.bodies, self.body_factors):
             w.append(W)
-            vals.append(C @ points[j, :Mb.shape[0]])
-        return _rows(w, vals)
+            vals.append(points[..., j, :Mb.shape[0]] @ C.T)
+        return _rows(w, vals, lead)
 
     def stiffness_rows(self, local, points):
         """Rows with ``<K u, v> = sum w u_row v_row``: every field's energy resultant (``M``,
         ``N``, member axes) with weight ``dx / S``, every spring's stretch (connection:
-        ``d_O - d_I`` of its component; ground: ``d_I``) with ``k``."""
+        ``d_O - d_I`` of its component; ground: ``d_I``) with ``k`` (leading axes as
+        :meth:`mass_rows`)."""
         w, vals = [], []
+        lead = np.shape(points)[:-2]
         if self.P:
             p, _, _, S, energy = self.fields
             w.append((self.gw[p] / S[:, None]).ravel())
-            vals.append(local[p, :, energy].ravel())
+            vals.append(_field_values(local, self._field_index(energy), lead))
         for j, comp, k, ground in self.springs:
             w.append(np.array([k]))
-            vals.append(np.array([points[j, comp] if ground else points[j + 1, comp] - points[j, comp]]))
-        return _rows(w, vals)
+            d = points[..., j, comp] if ground else points[..., j + 1, comp] - points[..., j, comp]
+            vals.append(np.asarray(d)[..., None])
+        return _rows(w, vals, lead)
 
-    def piece_transfer(self, w: float) -> np.ndarray:
-        """Transfer matrices over every whole piece at ``w``: ``(P, s, s)``."""
-        return member_transfer(self.members, [p[4] for p in self.pieces], self.kind, np.array(w))
+    @cached_property
+    def _distinct(self):
+        """Equal pieces (the same member, the same length) once: ``(members, lengths, where)``."""
+        index, ms, ls, where = {}, [], [], []
+        for m, (_, _, _, _, ell) in zip(self.members, self.pieces):
+            u = index.setdefault((m, ell), len(ms))
+            if u == len(ms):
+                ms.append(m)
+                ls.append(ell)
+            where.append(u)
+        return ms, np.array(ls, float), np.array(where, int)
 
-    def gauss_transfer(self, w: float) -> np.ndarray:
-        """Matrices from each piece's start to its Gauss points: ``(P, N_GAUSS, s, s)``."""
+    def piece_transfer(self, w) -> np.ndarray:
+        """Transfer matrices over every whole piece at ``w`` (any shape): ``w.shape + (P, s, s)``."""
+        ms, ls, where = self._distinct
+        return member_transfer(ms, ls, self.kind, np.asarray(w, float))[..., where, :, :]
+
+    def gauss_transfer(self, w) -> np.ndarray:
+        """Matrices from each piece's start to its Gauss points at ``w`` (any shape):
+        ``w.shape + (P, N_GAUSS, s, s)``."""
+        w = np.asarray(w, float)
         s = KIND[self.kind].s
-        U = member_transfer([m for m in self.members for _ in range(N_GAUSS)], self.gx.ravel(),
-                            self.kind, np.array(w))
-        return U.reshape(self.P, N_GAUSS, s, s)
+        ms, ls, where = self._distinct
+        gx = (0.5 * (_GL[0][None, :] + 1.0)) * ls[:, None]        # as self.gx, per distinct piece
+        U = member_transfer([m for m in ms for _ in range(N_GAUSS)], gx.ravel(), self.kind, w)
+        return U.reshape(w.shape + (len(ms), N_GAUSS, s, s))[..., where, :, :, :]
+
+    def _field_index(self, slot):
+        """Flat indices into ``(P, N_GAUSS, s)`` of every field's ``slot`` at the Gauss points."""
+        p = self.fields[0]
+        s = KIND[self.kind].s
+        return ((p[:, None] * N_GAUSS + np.arange(N_GAUSS)) * s + slot[:, None]).ravel()
 
 
-def _rows(w, vals):
+def _field_values(local, index, lead):
+    """``local`` ``lead + (P, N_GAUSS, s)`` at the flat indices ``index``: ``lead + (F G,)``."""
+    return np.asarray(local).reshape(lead + (-1,))[..., index]
+
+
+def _rows(w, vals, lead=()):
     if not w:
-        return np.zeros(0), np.zeros(0)
-    return np.concatenate(w), np.concatenate(vals)
+        return np.zeros(0), np.zeros(lead + (0,))
+    return np.concatenate(w), np.concatenate(vals, -1)
 
 
 @dataclass(frozen=True, repr=False, eq=False)
