@@ -117,7 +117,8 @@ class PointDofs:
                 ell = float(sum(els[i].L for i in range(j, run))) / nsub
                 prev = a
                 for p in range(1, nsub + 1):
-                    nxt = self._node(tuple(P[j][i] + (P[run][i] - P[j][i]) * p / nsub for i in (0, 1)))
+                    nxt = self._node(P[run] if p == nsub else
+                                     tuple(P[j][i] + (P[run][i] - P[j][i]) * p / nsub for i in (0, 1)))
                     self.pieces.append((j, prev, nxt, ell))
                     prev = nxt
                 self.point_node += [None] * (run - j - 1) + [prev]

@@ -228,27 +228,6 @@ class DynamicStiffness:
         """:meth:`PointDofs.mass_rank`."""
         return self.dofs.mass_rank()
 
-    def splits_like(self, omega_design: float) -> bool:
-        """True when ``DynamicStiffness(chain, omega_design)`` would cut every member into
-        the same pieces as this one (then it is this one: same matrix at every omega)."""
-        split = self._splitter(float(omega_design))
-        return all(split(j) == (run, len([p for p in self.dofs.pieces if p[0] == j]))
-                   for j, run in self._runs())
-
-    def _runs(self):
-        """``(first element, end)`` of every run of equal consecutive members."""
-        els, kind, j, out = self.chain.elements, self.kind, 0, []
-        while j < len(els):
-            if not els[j].is_member:
-                j += 1
-                continue
-            key, run = els[j].identity(kind), j + 1
-            while run < len(els) and els[run].is_member and els[run].identity(kind) == key:
-                run += 1
-            out.append((j, run))
-            j = run
-        return out
-
     # -- phases ------------------------------------------------------------------------------
     def _splitter(self, omega_design):
         els, kind = self.chain.elements, self.kind

@@ -399,6 +399,8 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
             f"n={n} is more than MAX_MODES={MAX_MODES} modes per call: the work grows as n^2 "
             "(n = 1000 takes minutes); ask for fewer modes" +
             (" (the chain has beams, rods or shafts, so it has infinitely many)" if members else ""))
+    # the count's model: one piece per member (the model of count_below; exact for any
+    # piece length, J_0 accounts for member poles)
     coarse = DynamicStiffness(chain, 0.0)
     r = coarse.n_rigid
     log_s = _log_scale(chain)
@@ -419,12 +421,11 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
                 f"omega_max={omega_max:g} rad/s lies above {c_max} natural frequencies, more than "
                 f"MAX_MODES={MAX_MODES} per call (the work grows as n^2); lower omega_max or "
                 "pass n")
-    fine = coarse if coarse.splits_like(omega_top) else DynamicStiffness(chain, omega_top)
     sysm = ScaledShooting(chain, omega_top, coarse.redundant_supports)
-    c_top = int(fine.count(np.array(omega_top)))
+    c_top = int(coarse.count(np.array(omega_top)))
     target = c_top if n is None else min(n, c_top)
     target = max(target, 0)
-    roots, mult = _elastic_roots(fine, sysm, omega_top, r, target)
+    roots, mult = _elastic_roots(coarse, sysm, omega_top, r, target)
     omega = np.concatenate([np.zeros(r), np.repeat(roots, mult)])
     multiplicity = np.concatenate([np.full(r, r, int) if r else np.zeros(0, int),
                                    np.repeat(mult, mult)])
@@ -438,7 +439,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
                     "count jump")
     if not members and omega.size == coarse.mass_rank():
         # finitely many modes, all returned: say so, and count well above the highest one
-        omega_top, c_top, verification, ok = _finite_verification(fine, omega, r, log_s)
+        omega_top, c_top, verification, ok = _finite_verification(coarse, omega, r, log_s)
     if not ok:                                   # pragma: no cover - would be a bug
         raise ModelError(f"internal inconsistency in the mode count ({verification})")
     return ChainModes(chain, readonly(omega), readonly(rigid), readonly(multiplicity),
@@ -491,7 +492,7 @@ class _PhaseScale:
         return mid
 
 
-def _elastic_roots(fine, sysm, omega_top, r, target):
+def _elastic_roots(model, sysm, omega_top, r, target):
     """Elastic roots below ``omega_top`` (bracketed above 0 by the count) and multiplicities.
 
     The count is sampled on a grid even in the summed frequency parameter (:class:`_PhaseScale`,
@@ -499,13 +500,13 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
     holds one (or is a cluster), and every isolated root is polished by :func:`illinois` from
     its bracket as the count left it.
     """
-    scale = _PhaseScale(fine.chain)
+    scale = _PhaseScale(model.chain)
     npts = max(8, 2 * target)
     grid = scale.inverse(np.linspace(0.0, float(scale.forward(omega_top)), npts + 1)[1:])
     grid[-1] = omega_top
     grid = np.unique(grid[grid > 0])
     pts = np.concatenate([[0.0], grid])
-    cnt = np.concatenate([[r], fine.count(pts[1:])])
+    cnt = np.concatenate([[r], model.count(pts[1:])])
     cnt = np.maximum.accumulate(cnt)
     for _ in range(MAX_ROUNDS):
         a, b, ca, cb = pts[:-1], pts[1:], cnt[:-1], cnt[1:]
@@ -516,7 +517,7 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
         if not split.any():
             break
         mids = scale.midpoints(a[split], b[split])
-        cm = fine.count(mids)
+        cm = model.count(mids)
         pts = np.concatenate([pts, mids])
         cnt = np.concatenate([cnt, cm])
         order = np.argsort(pts, kind="stable")
@@ -549,7 +550,7 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
             for widen in (NOISE_RTOL, 100 * NOISE_RTOL, 1e4 * NOISE_RTOL):
                 wa = np.maximum(sa[idx] * (1 - widen), prev_end)
                 wb = np.minimum(sb[idx] * (1 + widen), next_start)
-                ok = fine.count(wb) - fine.count(wa) == 1
+                ok = model.count(wb) - model.count(wa) == 1
                 rt2, bad2 = illinois(sysm, wa, wb)
                 good = ok & ~bad2
                 rt[idx[good]] = rt2[good]
@@ -572,7 +573,7 @@ def _elastic_roots(fine, sysm, omega_top, r, target):
         sca = ca[simple]
         lo = np.maximum(rt * (1 - AGREE_RTOL), pts[np.searchsorted(cnt, sca, "left")])
         hi = np.minimum(rt * (1 + AGREE_RTOL), pts[np.searchsorted(cnt, sca + 1, "right") - 1])
-        c2 = fine.count(np.concatenate([lo, hi]))
+        c2 = model.count(np.concatenate([lo, hi]))
         off = (c2[:rt.size] != sca) | (c2[rt.size:] != sca + 1)
         if off.any():
             raise ModelError(

@@ -49,6 +49,9 @@ def illinois(sysm, a, b):
     prev = np.full(a.shape, np.nan)            # previous iterate and its (sign, log|F|)
     sprev = np.zeros(a.shape)
     lprev = np.zeros(a.shape)
+    prev0 = np.full(a.shape, np.nan)           # the one before
+    sprev0 = np.zeros(a.shape)
+    lprev0 = np.zeros(a.shape)
     for _ in range(MAX_ROUNDS):
         if not active.any():
             break
@@ -58,6 +61,15 @@ def illinois(sysm, a, b):
         x = A + (B - A) * t
         mid = 0.5 * (A + B)
         x = np.where((x <= A) | (x >= B) | ~np.isfinite(x), mid, x)
+        # a secant step through the last two iterates where it stays inside the bracket and
+        # at least halves the last step (superlinear where regula falsi keeps one far end:
+        # measured, 6 of 100 cantilever roots took 12-20 Illinois halvings)
+        p1, p0 = prev[idx], prev0[idx]
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            r = sprev0[idx] * sprev[idx] * np.exp(np.clip(lprev0[idx] - lprev[idx], -700, 700))
+            xs = p1 - (p1 - p0) / (1.0 - r)
+            sec = np.isfinite(xs) & (xs > A) & (xs < B) & (np.abs(xs - p1) < 0.5 * np.abs(p1 - p0))
+        x = np.where(sec, xs, x)
         sx, lx = F(x)
         hit = sx == 0
         root[idx[hit]] = x[hit]
@@ -82,6 +94,7 @@ def illinois(sysm, a, b):
             xs = x - (x - xp) / (1.0 - r)
         ok = np.isfinite(xs) & (xs >= a[idx]) & (xs <= b[idx]) & ~width
         final = np.where(ok, xs, x)
+        prev0[idx], sprev0[idx], lprev0[idx] = prev[idx], sprev[idx], lprev[idx]
         prev[idx], sprev[idx], lprev[idx] = x, sx, lx
         root[idx[width & ~hit]] = final[width & ~hit]
         # a small step alone is no proof (regula falsi can creep from one side): accept the

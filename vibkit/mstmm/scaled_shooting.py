@@ -146,6 +146,7 @@ class ScaledShooting:
         self.ref = self._station_members()
         self._envelope_points = self._envelope_groups()
         self._plan = None                    # member_transfer batching, on first use
+        self._ref_index = self._ref_unique = None          # scales: stations -> distinct refs
         self._groups = _isotropic_groups(self.kind)
         self._point_ref = _point_references(chain)
         # wavelength scaling floor: 1 / (total member length), i.e. the static wavelength
@@ -210,13 +211,13 @@ class ScaledShooting:
     def scales(self, w):
         """State scales sigma per station, shape ``w.shape + (n_st, s)`` (z_scaled = sigma z)."""
         w = np.asarray(w, float)
-        out = np.empty(w.shape + (self.n_st, self.s))
-        cache = {}                                  # equal members (a cut beam) share scales
-        for k, e in enumerate(self.ref):
-            if e not in cache:
-                cache[e] = self._point_scales(w) if e is None else self._member_scales(e, w)
-            out[..., k, :] = cache[e]
-        return out
+        if self._ref_index is None:                 # equal members (a cut beam) share scales
+            first = {}
+            self._ref_index = np.array([first.setdefault(e, len(first)) for e in self.ref], int)
+            self._ref_unique = list(first)
+        each = np.stack([self._point_scales(w) if e is None else self._member_scales(e, w)
+                         for e in self._ref_unique], axis=-2)
+        return each[..., self._ref_index, :]
 
     def _member_scales(self, e, w):
         sig = np.ones(w.shape + (self.s,))
@@ -329,18 +330,20 @@ class ScaledShooting:
         return [(c, kd.conjugate[c]) for c in self.chain.elements[j].fixed_components(self.kind)
                 if (j, c) not in self.passive]
 
-    def band(self, w, *, row_log: bool = False, points=None):
+    def band(self, w, *, row_log: bool = False, points=None, sig=None):
         """Band storage of the scaled multiple-shooting matrix at frequencies ``w`` (1-D).
 
         The rows are equilibrated (divided by their largest entry); with ``row_log=True``
         the sum of the logarithms of those factors is returned too, shape ``w.shape``.
-        ``points``: :meth:`point_matrices` at ``w``, when the caller has them.
+        ``points``, ``sig``: :meth:`point_matrices` and :meth:`scales` at ``w``, when the
+        caller has them.
         """
         w = np.asarray(w, float)
         s, h, N = self.s, self.h, self.N
         l, u = h + s - 1, s + h - 1
         kd = KIND[self.kind]
-        sig = self.scales(w)                            # (nw, n_st, s)
+        if sig is None:
+            sig = self.scales(w)                        # (nw, n_st, s)
         Ab = np.zeros(w.shape + (N, l + u + 1))
         for r, c in enumerate(kd.boundaries[self.chain.left]):
             Ab[:, r, l + c - r] = 1.0
@@ -381,12 +384,12 @@ class ScaledShooting:
         :func:`~vibkit.mstmm.characteristic` (the row factors multiplied back, the envelope
         :meth:`log_envelope` divided out)."""
         w = np.asarray(w, float)
-        points = self.point_matrices(w)
-        Ab, l, u, rows = self.band(w, row_log=True, points=points)
+        points, sig = self.point_matrices(w), self.scales(w)
+        Ab, l, u, rows = self.band(w, row_log=True, points=points, sig=sig)
         sg, ld = banded_slogdet(Ab, l, u)
-        return sg, ld + rows - self.log_envelope(w, points)
+        return sg, ld + rows - self.log_envelope(w, points, sig)
 
-    def log_envelope(self, w, points=None):
+    def log_envelope(self, w, points=None, sig=None):
         r"""``log G(omega)`` of :func:`~vibkit.mstmm.characteristic`, shape ``w.shape``:
         ``G = cosh(sum of the bending fields' lambda) / 2`` times
         ``prod sqrt(1 + ||P_j - I||_F^2)`` over the point elements' scaled matrices ``P_j``
@@ -398,7 +401,8 @@ class ScaledShooting:
             return g
         if points is None:
             points = self.point_matrices(w)
-        sig = self.scales(w)
+        if sig is None:
+            sig = self.scales(w)
         eye = np.eye(self.s)
         for k, j, times in self._envelope_points:
             P = sig[..., k, :, None] * points[j] / sig[..., k, None, :]
