@@ -265,7 +265,8 @@ def _range_error(log_s, what):
 
 def _find_top(model, n, log_s):
     """Smallest frequency of a geometric grid (ratio 8, around the chain's own scale) with at
-    least ``n`` roots below it, refined to within 1/32.  Raises ModelError outside OMEGA_RANGE."""
+    least ``n`` roots below it, refined to within 1/32, and the count there.  Raises
+    ModelError outside OMEGA_RANGE."""
     ln8 = log(8.0)
     lo_l, hi_l = log(OMEGA_RANGE[0]), log(OMEGA_RANGE[1])
     k_lo, k_hi = -8, 8
@@ -292,8 +293,9 @@ def _find_top(model, n, log_s):
         break
     hi = float(grid[np.flatnonzero(cnt >= n)[0]])
     fine = np.linspace(hi / 8, hi, 29)[1:]            # tighten to within 1/32 of the top
-    cf = np.maximum.accumulate(model.count(fine))
-    return float(fine[np.flatnonzero(cf >= n)[0]])
+    c = model.count(fine)
+    i = int(np.flatnonzero(np.maximum.accumulate(c) >= n)[0])
+    return float(fine[i]), int(c[i])
 
 
 def _finite_verification(model, omega, r, log_s):
@@ -412,17 +414,20 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
         if n is None and omega_max is None:
             n = total
     if omega_max is None:
-        omega_top = _find_top(coarse, n, log_s) if n > 0 else float(np.exp(np.clip(log_s, -300, 300)))
+        if n > 0:
+            omega_top, c_top = _find_top(coarse, n, log_s)
+        else:
+            omega_top = float(np.exp(np.clip(log_s, -300, 300)))
+            c_top = int(coarse.count(np.array(omega_top)))
     else:
         omega_top = omega_max
-        c_max = int(coarse.count(np.array(omega_top)))
+        c_max = c_top = int(coarse.count(np.array(omega_top)))
         if min(c_max, n if n is not None else c_max) > MAX_MODES:
             raise ParameterError(
                 f"omega_max={omega_max:g} rad/s lies above {c_max} natural frequencies, more than "
                 f"MAX_MODES={MAX_MODES} per call (the work grows as n^2); lower omega_max or "
                 "pass n")
     sysm = ScaledShooting(chain, omega_top, coarse.redundant_supports)
-    c_top = int(coarse.count(np.array(omega_top)))
     target = c_top if n is None else min(n, c_top)
     target = max(target, 0)
     roots, mult = _elastic_roots(coarse, sysm, omega_top, r, target)

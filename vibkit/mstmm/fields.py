@@ -113,10 +113,17 @@ def transfer(law, S, rho, x, w):
         s0, s1, s2, s3, _ = beam_functions(mu**0.25)
         with np.errstate(divide="ignore", invalid="ignore"):
             xi = np.where(x > 0, 1.0 / np.where(x > 0, x, 1.0), 0.0)
-        return _stack([[s0, x * s1, x**2 * s2 / S, x**3 * s3 / S],
-                       [mu * s3 * xi, s0, x * s1 / S, x**2 * s2 / S],
-                       [S * mu * s2 * xi**2, S * mu * s3 * xi, s0, x * s1],
-                       [S * mu * s1 * xi**3, S * mu * s2 * xi**2, mu * s3 * xi, s0]])
+        out = np.empty(np.broadcast(s0, x, S).shape + (4, 4))      # entries in place
+        out[..., 0, 0] = out[..., 1, 1] = out[..., 2, 2] = out[..., 3, 3] = s0
+        out[..., 0, 1] = out[..., 2, 3] = x * s1
+        out[..., 0, 2] = out[..., 1, 3] = x**2 * s2 / S
+        out[..., 0, 3] = x**3 * s3 / S
+        out[..., 1, 0] = out[..., 3, 2] = mu * s3 * xi
+        out[..., 1, 2] = x * s1 / S
+        out[..., 2, 0] = out[..., 3, 1] = S * mu * s2 * xi**2
+        out[..., 2, 1] = S * mu * s3 * xi
+        out[..., 3, 0] = S * mu * s1 * xi**3
+        return out
     kx = w * np.sqrt(rho / S) * x
     sinc = np.sinc(kx / np.pi)                                  # sin(kx)/(kx), 1 at kx = 0
     c = np.cos(kx)

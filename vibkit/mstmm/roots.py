@@ -38,8 +38,9 @@ def illinois(sysm, a, b):
     determinant, kinked by the row maxima and growing like ``cosh(beta L)``, took 16-17).
     """
     F = sysm.log_characteristic
-    sa, la = F(a)
-    sb, lb = F(b)
+    ends, where = np.unique(np.concatenate([a, b]), return_inverse=True)   # shared ends once
+    se, le = F(ends)
+    sa, la, sb, lb = se[where[:a.size]], le[where[:a.size]], se[where[a.size:]], le[where[a.size:]]
     a, b = a.copy(), b.copy()
     root = np.full(a.shape, np.nan)
     root[sa == 0] = a[sa == 0]
