@@ -62,6 +62,8 @@ def bordered_ldl(Kb, Bm, S, n_rigid: int, w):
     nw, N, width = Kb.shape
     b = width - 1
     rf = 0 if Bm is None else Bm.shape[-1]
+    if not rf:
+        return _band_ldl(Kb)
     S = np.zeros((nw, 0, 0)) if S is None else S.copy()
     Bw = np.zeros((nw, b + 1, rf))
     Bw[:, :min(b + 1, N)] = Bm[:, :b + 1] if rf else 0.0
@@ -145,3 +147,37 @@ def bordered_ldl(Kb, Bm, S, n_rigid: int, w):
             border_neg[f] = np.sum(np.linalg.eigvalsh(S[f][np.ix_(u, u)]) < 0)
         neg = neg + border_neg
     return neg, piv, diag
+
+
+def _band_ldl(Kb):
+    """:func:`bordered_ldl` without a border (no free rigid motion): the same pivots, by the
+    same arithmetic, without the deferral bookkeeping."""
+    nw, N, width = Kb.shape
+    b = width - 1
+    piv = np.zeros((nw, N))
+    diag = Kb[:, :, 0].copy()
+    W = np.zeros((nw, b + 1, b + 1))
+    for r in range(min(b + 1, N)):
+        for d in range(min(r, b) + 1):
+            W[:, r, r - d] = W[:, r - d, r] = Kb[:, r, d]
+    for r in range(N, b + 1):
+        W[:, r, r] = 1.0
+    last = np.eye(b + 1)[b][None, :].repeat(nw, 0)
+    eps, tiny = np.finfo(float).eps, np.finfo(float).tiny
+    for i in range(N):
+        p = W[:, 0, 0].copy()
+        piv[:, i] = p
+        z = p == 0
+        if z.any():
+            # an exact zero pivot is an eigenvalue at omega itself: count it as positive
+            # (the value just below omega), replaced by a tiny positive relative pivot
+            p[z] = eps * (np.abs(W[z, 0, :]).max(axis=1) + tiny)
+        col = W[:, 1:, 0]
+        Wn = np.empty_like(W)
+        Wn[:, :b, :b] = W[:, 1:, 1:] - col[:, :, None] * (col / p[:, None])[:, None, :]
+        r = i + b + 1
+        row = Kb[:, r, ::-1] if r < N else last
+        Wn[:, b, :] = row
+        Wn[:, :, b] = row
+        W = Wn
+    return np.sum(piv < 0, axis=1), piv, diag
