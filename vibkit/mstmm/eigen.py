@@ -12,16 +12,23 @@ r"""Guaranteed natural frequencies and augmented eigenvectors of an MSTMM chain.
    (:meth:`~vibkit.mstmm.dynamic_stiffness.DynamicStiffness.check_rest`).
 1. **Bracketing with the exact count.**  :func:`~vibkit.mstmm.count_below` (Wittrick-Williams)
    gives the exact number of natural frequencies below any trial ``omega``; elastic roots are
-   bracketed above zero.  Bisection on the count, vectorised (all open brackets are halved in
-   one call per round), isolates every root in a bracket ``[a, b)`` with ``J(b) - J(a) = 1``.
-   Because the count is "strictly below", a root that falls exactly on a sample point (a
-   lumped chain with ``omega = 2.0`` sampled at powers of two) still sits inside the bracket
-   that starts there.  The search range comes from the chain's own parameters (no absolute
-   frequency): the same chain in other units gives the same ``beta L``.
-2. **Polishing.**  Each isolated root is polished separately by the Illinois (modified regula
-   falsi) method on :func:`~vibkit.mstmm.characteristic` -- the wavelength-scaled
-   multiple-shooting determinant, LU with partial pivoting, free of poles -- to ~1e-15
-   relative (:mod:`vibkit.mstmm.roots`).
+   bracketed above zero.  The count is sampled once on a grid even in the summed frequency
+   parameter of the members (``sum beta L + kappa L``, in which their natural frequencies lie
+   nearly evenly: two points per expected root), and brackets that still hold two or more
+   roots are halved, all in one call per round, until every root sits in a bracket ``[a, b)``
+   with ``J(b) - J(a) = 1`` (a cantilever: no halving at all).  Because the count is
+   "strictly below", a root that falls exactly on a sample point (a lumped chain with
+   ``omega = 2.0``) still sits inside the bracket that starts there.  The search range comes
+   from the chain's own parameters (no absolute frequency): the same chain in other units
+   gives the same ``beta L``.
+2. **Polishing.**  Every isolated root is polished, all brackets at once, on
+   :func:`~vibkit.mstmm.characteristic` -- the wavelength-scaled multiple-shooting
+   determinant divided by its analytic envelope, LU with partial pivoting, smooth, O(1) and
+   free of poles -- by regula falsi with the Illinois correction and secant steps through the
+   last two iterates, from the brackets as the count left them, to ~1e-15 relative
+   (:mod:`vibkit.mstmm.roots`: about 9 evaluations per root).  The count must then jump within
+   ``AGREE_RTOL`` of every polished root (one count call), or a
+   :class:`~vibkit.errors.ModelError` says that the two disagree.
 3. **Multiplicity.**  Only a bracket whose count still jumps by ``m >= 2`` at a relative width
    of ``CLUSTER_RTOL`` (a few rounding units of the frequency) is an ``m``-fold root: it is
    returned ``m`` times, with an orthonormal (unit-modal-mass) basis of its null space, whose
@@ -372,10 +379,10 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
 
     Notes
     -----
-    Rigid-body modes from the structure; elastic roots bracketed by bisection on the
-    Wittrick-Williams count ``J(omega)`` (exact), polished one by one by Illinois on the
-    scaled multiple-shooting determinant; multiple roots are brackets whose count jumps by
-    ``m`` and that cannot be split below ``CLUSTER_RTOL``.  The augmented eigenvectors are
+    Rigid-body modes from the structure; elastic roots bracketed by the Wittrick-Williams
+    count ``J(omega)`` (exact) sampled evenly in the members' frequency parameter, polished
+    all together on the scaled multiple-shooting determinant; multiple roots are brackets
+    whose count jumps by ``m`` and that cannot be split below ``CLUSTER_RTOL``.  The augmented eigenvectors are
     null vectors of the scaled multiple-shooting matrix (banded inverse iteration) at each
     frequency, evaluated on demand.
 
