@@ -156,22 +156,32 @@ class ModeLayout:
                 ms.append(m)
                 ls.append(ell)
             where.append(u)
-        return ms, np.array(ls, float), np.array(where, int)
+        where = np.array(where, int)
+        return ms, np.array(ls, float), where, [np.flatnonzero(where == u) for u in range(len(ms))]
 
     def piece_transfer(self, w) -> np.ndarray:
         """Transfer matrices over every whole piece at ``w`` (any shape): ``w.shape + (P, s, s)``."""
-        ms, ls, where = self._distinct
+        ms, ls, where, _ = self._distinct
         return member_transfer(ms, ls, self.kind, np.asarray(w, float))[..., where, :, :]
 
-    def gauss_transfer(self, w) -> np.ndarray:
-        """Matrices from each piece's start to its Gauss points at ``w`` (any shape):
-        ``w.shape + (P, N_GAUSS, s, s)``."""
+    def gauss_states(self, w, starts) -> np.ndarray:
+        """States at every Gauss point from the states ``starts`` at the pieces' starts:
+        ``w`` of shape ``(nv,)`` (or a number), ``starts`` ``(nv, P, s)`` (or ``(P, s)``) ->
+        ``(nv, P, N_GAUSS, s)`` (or ``(P, N_GAUSS, s)``).  The matrices of equal pieces
+        are computed once (``(nv, distinct pieces, N_GAUSS, s, s)``) and applied to all of
+        their pieces in one product."""
         w = np.asarray(w, float)
         s = KIND[self.kind].s
-        ms, ls, where = self._distinct
+        ms, ls, _, members_of = self._distinct
         gx = (0.5 * (_GL[0][None, :] + 1.0)) * ls[:, None]        # as self.gx, per distinct piece
-        U = member_transfer([m for m in ms for _ in range(N_GAUSS)], gx.ravel(), self.kind, w)
-        return U.reshape(w.shape + (len(ms), N_GAUSS, s, s))[..., where, :, :, :]
+        wv = w.reshape(-1)
+        z = np.asarray(starts).reshape(wv.shape + (self.P, s))
+        U = member_transfer([m for m in ms for _ in range(N_GAUSS)], gx.ravel(), self.kind, wv)
+        T = np.swapaxes(U.reshape(wv.shape + (len(ms), N_GAUSS * s, s)), -1, -2)   # (nv, D, s, G s)
+        out = np.empty(wv.shape + (self.P, N_GAUSS, s))
+        for u, sel in enumerate(members_of):
+            out[:, sel] = (z[:, sel] @ T[:, u]).reshape(wv.shape + (sel.size, N_GAUSS, s))
+        return out.reshape(w.shape + (self.P, N_GAUSS, s))
 
     def _field_index(self, slot):
         """Flat indices into ``(P, N_GAUSS, s)`` of every field's ``slot`` at the Gauss points."""
@@ -319,9 +329,8 @@ class AugmentedEigenvector:
         lay = self.layout
         if not lay.P:
             return np.zeros((0, N_GAUSS, lay.system.s))
-        U = lay.gauss_transfer(float(self.omega))
         Z0 = np.stack([self._piece_starts[(p[0], p[1])] for p in lay.pieces])   # (P, s)
-        return np.einsum("pgij,pj->pgi", U, Z0)
+        return lay.gauss_states(float(self.omega), Z0)
 
     @cached_property
     def local_gauss_states(self) -> np.ndarray:

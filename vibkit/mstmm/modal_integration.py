@@ -34,8 +34,8 @@ import numpy as np
 from ..errors import ParameterError
 from .loads import amplitude_samples
 
-__all__ = ["PERIOD_FRACTION", "QUAD_RTOL", "MAX_EVALUATIONS", "foh_matrices", "impulse_response",
-           "duhamel_increments", "integrate"]
+__all__ = ["PERIOD_FRACTION", "QUAD_RTOL", "MAX_EVALUATIONS", "expm_stack", "foh_matrices", "impulse_response",
+           "duhamel_increments", "integrate", "compose_steps"]
 
 #: Longest initial quadrature segment, as a fraction of the shortest modal period.
 PERIOD_FRACTION = 1 / 8
@@ -65,20 +65,57 @@ _G7[[9, 11, 13]] = _WG[2::-1]
 _G7[7] = _WG[3]
 
 
-def foh_matrices(omega, cdamp, h):
-    """Phi, G0, G1 (shapes (..., 2, 2), (..., 2), (..., 2)) for x' = A x + [0, 1] u, u linear."""
-    from scipy.linalg import expm
+# Pade (13, 13) coefficients and the largest 1-norm at which it is accurate to rounding
+# (Higham 2005, "The scaling and squaring method for the matrix exponential revisited")
+_PADE13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
+           129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0,
+           40840800.0, 960960.0, 16380.0, 182.0, 1.0)
+_THETA13 = 5.371920351148152
 
+
+def expm_stack(A):
+    """``exp(A)`` of a stack of small matrices ``(..., m, m)``: scaling and squaring with the
+    (13, 13) Pade approximant, the scaling chosen per matrix from its 1-norm (Higham 2005;
+    backward error below the unit roundoff), all matrices at once (no BLAS call per matrix)."""
+    A = np.asarray(A, float)
+    m = A.shape[-1]
+    norm = np.abs(A).sum(axis=-2).max(axis=-1)
+    with np.errstate(divide="ignore"):
+        s = np.maximum(0, np.ceil(np.log2(norm / _THETA13))).astype(int)
+    A = A / (2.0 ** s)[..., None, None]
+    b = _PADE13
+    eye = np.eye(m)
+    A2 = A @ A
+    A4 = A2 @ A2
+    A6 = A4 @ A2
+    U = A @ (A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2) + b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * eye)
+    V = A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2) + b[6] * A6 + b[4] * A4 + b[2] * A2 + b[0] * eye
+    E = np.linalg.solve(V - U, V + U)
+    for k in range(int(s.max(initial=0))):
+        E = np.where((k < s)[..., None, None], E @ E, E)
+    return E
+
+
+def foh_matrices(omega, cdamp, h):
+    """Phi, G0, G1 (shapes (..., 2, 2), (..., 2), (..., 2)) for x' = A x + [0, 1] u, u linear.
+
+    The first-order-hold transition ``expm`` of the augmented matrix
+    ``[[0, 1, 0, 0], [-omega^2, -c, 1, 0], [0, 0, 0, 1], [0, 0, 0, 0]] h`` (states
+    ``q, q'``, the load and its slope), evaluated in the balanced coordinates
+    ``diag(d, 1, h, h^2)`` with ``d = max(omega, 1/h)``, where every entry is at most
+    ``max(omega h, c h, 1)`` (the unbalanced matrix holds ``omega^2 h``: more squarings).
+    """
     omega, cdamp, h = np.broadcast_arrays(np.asarray(omega, float), np.asarray(cdamp, float),
                                           np.asarray(h, float))
-    shp = omega.shape
-    A = np.zeros(shp + (4, 4))
-    A[..., 0, 1] = 1.0
-    A[..., 1, 0] = -omega**2
-    A[..., 1, 1] = -cdamp
+    d = np.maximum(omega, 1.0 / h)
+    T = np.stack([d, np.ones_like(h), h, h * h], -1)        # balanced x' = T x
+    A = np.zeros(omega.shape + (4, 4))
+    A[..., 0, 1] = d * h
+    A[..., 1, 0] = -omega**2 * h / d
+    A[..., 1, 1] = -cdamp * h
     A[..., 1, 2] = 1.0
     A[..., 2, 3] = 1.0
-    E = expm(A * h[..., None, None])
+    E = expm_stack(A) * T[..., None, :] / T[..., :, None]    # back: E = T^-1 E' T
     return E[..., :2, :2], E[..., :2, 2], E[..., :2, 3] / h[..., None]
 
 
@@ -229,7 +266,10 @@ def duhamel_increments(omega, cdamp, terms, t, breakpoints=()):
 def integrate(omega, cdamp, f, t, x0, v0, Cext=None, increments=None):
     """Modal coordinates over t: exact for f linear between samples (and no external C).
 
-    ``increments`` (nt - 1, n, 2): Duhamel increments of callable loads, added per interval.
+    ``f`` (n, nt): generalised forces at the output times; ``increments`` (nt - 1, n, 2):
+    Duhamel increments of callable loads, added per interval.  Without ``Cext`` the steps
+    ``x_{i+1} = Phi_i x_i + g_i`` are composed for all intervals at once
+    (:func:`compose_steps`); with it (forces from the previous step's velocities) one by one.
     """
     n, nt = f.shape
     q = np.zeros((n, nt))
@@ -243,11 +283,19 @@ def integrate(omega, cdamp, f, t, x0, v0, Cext=None, increments=None):
         Phi, G0, G1 = foh_matrices(omega, cdamp, h[0])
     else:
         Phi, G0, G1 = foh_matrices(omega[:, None], cdamp[:, None], h[None, :])
+    if Cext is None:
+        # x_{i+1} = Phi x_i + g0 u_i + g1 (u_{i+1} - u_i) (+ increments), every interval
+        g0 = G0 if not uniform else G0[:, None, :]
+        g1 = G1 if not uniform else G1[:, None, :]
+        g = g0 * f[:, :-1, None] + g1 * np.diff(f, axis=1)[..., None]
+        if increments is not None:
+            g = g + np.swapaxes(increments, 0, 1)
+        x = compose_steps(Phi, g, np.stack([q[:, 0], qd[:, 0]], -1))
+        q[:, 1:], qd[:, 1:] = x[..., 0], x[..., 1]
+        return q, qd
     for i in range(nt - 1):
-        u0, u1 = f[:, i], f[:, i + 1]
-        if Cext is not None:
-            fd = Cext @ qd[:, i]
-            u0, u1 = u0 - fd, u1 - fd
+        fd = Cext @ qd[:, i]
+        u0, u1 = f[:, i] - fd, f[:, i + 1] - fd
         if uniform:
             P, g0, g1 = Phi, G0, G1
         else:
@@ -259,3 +307,51 @@ def integrate(omega, cdamp, f, t, x0, v0, Cext=None, increments=None):
             nxt = nxt + increments[i]
         q[:, i + 1], qd[:, i + 1] = nxt[:, 0], nxt[:, 1]
     return q, qd
+
+
+def compose_steps(A, g, x0):
+    """States ``x_1 .. x_m`` of ``x_{i+1} = A_i x_i + g_i`` from ``x_0``, all at once.
+
+    ``A``: ``(n, 2, 2)`` (the same step matrix for every interval) or ``(n, m, 2, 2)``; ``g``
+    ``(n, m, 2)``, ``x0`` ``(n, 2)``; returns ``(n, m, 2)``.  The affine maps are composed by
+    a parallel prefix (Hillis-Steele): after round ``r`` entry ``i`` holds the composition of
+    the ``2^r`` steps ending at ``i``, so every state is a sum of ``log2 m`` products
+    instead of ``m`` steps, and each round is a few whole-array operations (2 x 2 products
+    written out, no per-interval Python).  With one step matrix the rounds compose with
+    its powers ``A^(2^r)`` only.
+    """
+    g = np.asarray(g, float)
+    x0 = np.asarray(x0, float)
+    n, m = g.shape[:2]
+    # the initial state enters as the forcing of a step before the first: y_0 = x_0
+    b0 = np.concatenate([x0[:, None, 0], g[..., 0]], 1)
+    b1 = np.concatenate([x0[:, None, 1], g[..., 1]], 1)
+    A = np.asarray(A, float)
+    d = 1
+    if A.ndim == 3:                                   # one step matrix: its powers
+        p00, p01, p10, p11 = (A[:, i, j, None].copy() for i in (0, 1) for j in (0, 1))
+        while d <= m:
+            c0, c1 = b0[:, :-d], b1[:, :-d]
+            n0 = b0[:, d:] + p00 * c0 + p01 * c1
+            n1 = b1[:, d:] + p10 * c0 + p11 * c1
+            b0[:, d:], b1[:, d:] = n0, n1
+            d *= 2
+            if d <= m:
+                p00, p01, p10, p11 = (p00 * p00 + p01 * p10, p00 * p01 + p01 * p11,
+                                      p10 * p00 + p11 * p10, p10 * p01 + p11 * p11)
+        return np.stack([b0[:, 1:], b1[:, 1:]], -1)
+    # a step matrix per interval; the step before the first has the identity (any matrix)
+    a00, a01, a10, a11 = (np.concatenate([np.full((n, 1), float(i == j)), A[..., i, j]], 1)
+                          for i in (0, 1) for j in (0, 1))
+    while d <= m:
+        e00, e01, e10, e11 = a00[:, :-d], a01[:, :-d], a10[:, :-d], a11[:, :-d]
+        f00, f01, f10, f11 = a00[:, d:], a01[:, d:], a10[:, d:], a11[:, d:]
+        c0, c1 = b0[:, :-d], b1[:, :-d]
+        n0 = b0[:, d:] + f00 * c0 + f01 * c1
+        n1 = b1[:, d:] + f10 * c0 + f11 * c1
+        m00, m01 = f00 * e00 + f01 * e10, f00 * e01 + f01 * e11
+        m10, m11 = f10 * e00 + f11 * e10, f10 * e01 + f11 * e11
+        b0[:, d:], b1[:, d:] = n0, n1
+        a00[:, d:], a01[:, d:], a10[:, d:], a11[:, d:] = m00, m01, m10, m11
+        d *= 2
+    return np.stack([b0[:, 1:], b1[:, 1:]], -1)

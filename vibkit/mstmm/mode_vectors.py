@@ -46,8 +46,8 @@ from .members import member_transfer, to_local
 
 __all__ = ["CHUNK_FLOATS", "null_states", "evaluate", "evaluated", "normalized", "chain_vectors"]
 
-#: Largest number of floats a batch of vectors holds in its Gauss-point transfer matrices
-#: (vectors x pieces x Gauss points x s x s); more vectors are evaluated in chunks.
+#: Largest number of floats a batch of vectors holds in its Gauss-point states (vectors x
+#: pieces x Gauss points x s); more vectors are evaluated in chunks.
 CHUNK_FLOATS = 4_000_000
 #: Inverse-iteration steps (as :meth:`ScaledShooting.null_states`).
 _STEPS = 3
@@ -138,10 +138,7 @@ def _states(lay, omegas, stations):
     if not lay.P:
         empty = np.zeros((nv, 0, N_GAUSS, s))
         return pt, empty, empty
-    Ug = lay.gauss_transfer(omegas)                             # (nv, P, N_GAUSS, s, s)
-    G = Ug[..., 0] * starts[:, :, None, None, 0]
-    for c in range(1, s):
-        G += Ug[..., c] * starts[:, :, None, None, c]
+    G = lay.gauss_states(omegas, starts)                        # (nv, P, N_GAUSS, s)
     L = np.swapaxes(to_local(lay.members, np.swapaxes(G, 1, 2), chain.kind), 1, 2)
     return pt, G, L
 
@@ -157,7 +154,7 @@ def _attach(v, points, gauss, local):
 def evaluate(lay, omegas, stations):
     """:func:`_states` in chunks of :data:`CHUNK_FLOATS`: ``(points, gauss, local)``."""
     nv = len(omegas)
-    per = max(1, int(CHUNK_FLOATS // max(1, lay.P * N_GAUSS * lay.system.s ** 2)))
+    per = max(1, int(CHUNK_FLOATS // max(1, lay.P * N_GAUSS * lay.system.s)))
     parts = [_states(lay, np.asarray(omegas[k0:k0 + per], float), np.asarray(stations[k0:k0 + per]))
              for k0 in range(0, nv, per)]
     return tuple(np.concatenate(x) for x in zip(*parts))
