@@ -12,15 +12,13 @@ from __future__ import annotations
 import numpy as np
 
 from ._checks import finite_array, option, positive_int, positive_vector, scalar, time_grid
+from ._dynamic_stiffness import RESONANCE_FLOOR, RESONANCE_RTOL, pencil, scale, solve
 from .damping import _modal_basis
 from .errors import ParameterError, ShapeError
 from .response import Response, _check_system, _response
 from .system import System
 
 __all__ = ["harmonic_response", "frf", "periodic_response", "RESONANCE_RTOL", "MAX_HARMONICS"]
-
-#: Relative singular-value level at which K - Omega² M + i Omega C counts as singular.
-RESONANCE_RTOL = 1e3 * np.finfo(float).eps
 #: The modal FRF sums complex modes up to this multiple of the block's largest |s|.
 _SUM_RANGE = 1e3
 #: Largest n_harmonics of :func:`periodic_response` (the work grows as its square).
@@ -41,15 +39,17 @@ def _omega_label(name: str):
     return lambda k, W: f"{name}[{k}]={W!r} rad/s"
 
 
-def _check_resonance(system: System, W: np.ndarray, label) -> None:
+def _check_resonance(system: System, W: np.ndarray, label, basis=None) -> None:
     """Refuse frequencies where Z(W) = K - W² M + i W C is singular (resonance).
 
     For real W and PSD C, Z u = 0 needs uᴴ Z u = 0, i.e. (K - W² M) u = 0 and W C u = 0: W is
     a natural frequency whose mode the damping does not reach (C X_r = 0, a zero column of
-    XᵀCX), or W = 0 with a rigid-body mode.  This modal test replaces an SVD per frequency.
-    ``label(k, W)`` names frequency k in the message.
+    XᵀCX), or W = 0 with a rigid-body mode.  This modal test replaces an SVD per frequency;
+    it needs every mode, so the solves run it only where a cheap screen finds a frequency
+    that it can refuse (see :mod:`vibkit._dynamic_stiffness`).  ``label(k, W)`` names
+    frequency k in the message; ``basis`` is the modal basis if the caller has it.
     """
-    b = _modal_basis(system)
+    b = _modal_basis(system) if basis is None else basis
     free = ~np.any(b.Cm != 0, axis=0) | b.rigid        # rigid: singular at W = 0 whatever C is
     w, rig = b.omega[free][:, None], b.rigid[free][:, None]
     wmax = float(b.omega.max())
@@ -61,10 +61,10 @@ def _check_resonance(system: System, W: np.ndarray, label) -> None:
     # ... against the relative resonance window plus the rounding floor of the computed
     # eigenvalues and of Z (a few eps times max(omega_max², W²)), so that stiff systems (fine
     # FEM meshes, lambda_max / lambda_1 ~ 1e12) keep sharp resonances
-    floor = 8 * np.finfo(float).eps * (np.maximum(wmax, Wr) / safe) ** 2
+    floor = RESONANCE_FLOOR * (np.maximum(wmax, Wr) / safe) ** 2
     hit = ~rig & (gap <= RESONANCE_RTOL + floor)
     # a rigid-body mode: W = 0, or W² below the rounding floor 8 eps omega_max² of K
-    small = np.sqrt(8 * np.finfo(float).eps) * wmax
+    small = np.sqrt(RESONANCE_FLOOR) * wmax
     hit |= rig & (Wr <= small)
     if not np.any(hit):
         return
@@ -83,46 +83,14 @@ def _check_resonance(system: System, W: np.ndarray, label) -> None:
                          f"singular at {label(k, float(W[k]))}: {why}")
 
 
-def _scale(W: np.ndarray) -> np.ndarray:
-    """sig = 1 for W <= 1, else the power of two just above W (exact scaling, see _solve)."""
-    _, e = np.frexp(W)
-    return np.where(W > 1, np.ldexp(1.0, e), 1.0)
-
-
-def _solve(system: System, W: np.ndarray, rhs, label) -> np.ndarray:
-    """sig² Z(W_k)⁻¹ rhs(k) for every W_k, shape (nW, n, m); resonance already refused.
-
-    Solved as Zs = Z / sig² = K / sig² - (W / sig)² M + i (W / sig) C / sig, which never
-    overflows (any finite W) and, sig being a power of two, equals Z / sig² exactly wherever
-    Z itself is representable.  Frequencies are taken in chunks (bounded memory).
-    """
-    n = system.n
-    sig = _scale(W)
-    out = []
-    chunk = max(1, 2**20 // (n * n))
-    for lo in range(0, W.size, chunk):
-        s1 = sig[lo:lo + chunk, None, None]
-        ws = W[lo:lo + chunk, None, None] / s1
-        with np.errstate(under="ignore"):
-            Zs = system.K[None] / s1 / s1 - ws**2 * system.M[None] + 1j * ws * (system.C[None] / s1)
-        B = rhs(slice(lo, lo + chunk))
-        try:
-            X = np.linalg.solve(Zs, B)
-        except np.linalg.LinAlgError:
-            X = None
-        if X is None or not np.all(np.isfinite(X)):
-            k = lo if X is None else lo + int(np.flatnonzero(~np.isfinite(X).reshape(len(ws), -1).all(axis=1))[0])
-            raise ParameterError(f"no steady state: the dynamic stiffness K - Omega^2 M + i Omega C is "
-                                 f"singular to working precision at {label(k, float(W[k]))}")
-        out.append(X)
-    return np.concatenate(out)
-
-
-def _harmonic(system: System, F: np.ndarray, W: np.ndarray, label) -> np.ndarray:
-    """X (n, nW) with Z(W_k) X[:, k] = F[:, k]; F (n, nW) complex."""
-    _check_resonance(system, W, label)
-    sig = _scale(W)
-    X = _solve(system, W, lambda sl: F.T[sl, :, None], label)[..., 0].T
+def _harmonic(system: System, F: np.ndarray, W: np.ndarray, label, basis=None) -> np.ndarray:
+    """X (n, nW) with Z(W_k) X[:, k] = F[:, k]; F (n, nW) complex.  With ``basis`` the modal
+    resonance test runs first; without, only where the screen of the solve finds a suspect."""
+    if basis is not None:
+        _check_resonance(system, W, label, basis)
+    check = None if basis is not None else (lambda: _check_resonance(system, W, label))
+    sig = scale(W)
+    X = solve(pencil(system), W, F, check, label)[..., 0].T
     with np.errstate(over="ignore", under="ignore"):
         X = X / sig / sig
     if not np.all(np.isfinite(X)):
@@ -237,14 +205,15 @@ def frf(system: System, omega, *, kind: str = "receptance", method: str = "direc
     option("kind", kind, _KINDS)
     option("method", method, ("direct", "modal"))
     W, is_scalar = _omega_grid("omega", omega)
-    n = system.n
     label = _omega_label("omega")
-    _check_resonance(system, W, label)   # also for the modal sum
-    sig = _scale(W)
+    sig = scale(W)
     if method == "direct":
-        Hs = _solve(system, W, lambda sl: np.eye(n)[None], label).transpose(1, 2, 0)
+        Hs = solve(pencil(system), W, None, lambda: _check_resonance(system, W, label),
+                   label).transpose(1, 2, 0)
     else:
-        Hs = _modal_frf(system, W, sig)
+        b = _modal_basis(system)
+        _check_resonance(system, W, label, b)
+        Hs = _modal_frf(b, W, sig)
     # H = Hs / sig², formed per kind so that nothing overflows for huge omega
     ws = W / sig
     with np.errstate(under="ignore"):
@@ -252,11 +221,10 @@ def frf(system: System, omega, *, kind: str = "receptance", method: str = "direc
     return H[:, :, 0] if is_scalar else H
 
 
-def _modal_frf(system: System, W: np.ndarray, sig: np.ndarray) -> np.ndarray:
-    """sig² H(W) by modal superposition (see :func:`frf`), shape (n, n, nW)."""
+def _modal_frf(b, W: np.ndarray, sig: np.ndarray) -> np.ndarray:
+    """sig² H(W) by modal superposition (see :func:`frf`), shape (n, n, nW); b the modal basis."""
     from .damping import _block_eig
 
-    b = _modal_basis(system)
     X, c, w = b.X, np.diag(b.Cm), b.omega
     ws = W / sig
     dec, cpl = np.flatnonzero(~b.coupled), np.flatnonzero(b.coupled)
@@ -447,9 +415,9 @@ def periodic_response(system: System, t, force, *, period: float, n_harmonics: i
     Fk = _fourier(force, n, T, nh, breakpoints)
     w0 = 2 * np.pi / T
     h = np.arange(1, nh + 1)
-    Xk = _harmonic(system, Fk[:, 1:], w0 * h,
-                   lambda k, W: f"harmonic {k + 1} (frequency {k + 1} x 2 pi / period = {W!r} rad/s)")
     b = _modal_basis(system)
+    Xk = _harmonic(system, Fk[:, 1:], w0 * h,
+                   lambda k, W: f"harmonic {k + 1} (frequency {k + 1} x 2 pi / period = {W!r} rad/s)", b)
     q0 = b.X.T @ Fk[:, 0].real
     scale = max(float(np.max(np.abs(Fk))), np.finfo(float).tiny) * float(np.max(np.abs(b.X)))
     if np.any(b.rigid & (np.abs(q0) > 1e-10 * scale)):
