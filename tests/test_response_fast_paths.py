@@ -323,3 +323,58 @@ def test_undamped_frequency_at_zero_and_tiny():
     X = harmonic_response(s, F, 0.0)
     ref = np.cumsum((30 - np.arange(30)) / np.arange(1.0, 31.0))
     np.testing.assert_allclose(X.real, ref, rtol=30 * EPS * 1e3)
+
+
+# -- frf(method="modal") as matrix products ----------------------------------------------------
+def _old_modal_frf(b, W, sig):
+    """The three-operand einsum form of steady_state._modal_frf (the code before the matrix
+    products), the reference for their rounding."""
+    from vibkit.damping import _block_eig
+
+    X, c, w = b.X, np.diag(b.Cm), b.omega
+    ws = W / sig
+    dec, cpl = np.flatnonzero(~b.coupled), np.flatnonzero(b.coupled)
+    den = (w[dec, None] / sig) ** 2 - ws[None] ** 2 + 1j * ws[None] * (c[dec, None] / sig)
+    H = np.einsum("ir,jr,rk->ijk", X[:, dec], X[:, dec], 1.0 / den)
+    bound = np.einsum("ir,jr,rk->ijk", np.abs(X[:, dec]), np.abs(X[:, dec]), np.abs(1.0 / den))
+    if cpl.size:
+        Cb = b.Cm[np.ix_(cpl, cpl)]
+        s, P = _block_eig(np.diag(w[cpl] ** 2), Cb)
+        a = np.einsum("ij,ij->j", P, 2 * s * P + Cb @ P)
+        psi = X[:, cpl] @ P
+        g = (sig[None] / (1j * W[None] - s[:, None])) * (sig[None] / a[:, None])
+        H += np.einsum("ij,lj,jk->ilk", psi, psi, g)
+        bound += np.einsum("ij,lj,jk->ilk", np.abs(psi), np.abs(psi), np.abs(g))
+    return H, bound
+
+
+@pytest.mark.parametrize("name", SYSTEMS)
+def test_modal_frf_products_equal_the_einsum_sum(name):
+    # reference: the einsum form (the code before); both add the same r = 2n products per
+    # entry in another order, so they differ by at most 2 gamma_r sum_r |terms|, gamma_r ~ r eps
+    # (the rounding bound of a sum); measured <= 0.07 of it, both BLAS thread settings
+    from vibkit.damping import _modal_basis
+    from vibkit.steady_state import _modal_frf
+
+    s = SYSTEMS[name]()
+    W = _frequencies(s)
+    sig = ds.scale(W)
+    b = _modal_basis(s)
+    new = _modal_frf(b, W, sig)
+    old, bound = _old_modal_frf(b, W, sig)
+    assert np.all(np.abs(new - old) <= 2 * (2 * s.n) * EPS * bound)
+
+
+@pytest.mark.parametrize("name", [k for k in SYSTEMS if "non-proportional" not in k
+                                  and "between masses" not in k and "stacked" not in k])
+def test_modal_frf_equals_direct_for_real_modes(name):
+    # reference: frf(method="direct") (the dense-reference-tested solve); for real modes the
+    # modal sum's error is that of the mass-normalised eigenvectors, within n eps kappa_2(Z)
+    # of ||H|| (measured <= 0.075 of it, both BLAS thread settings)
+    s = SYSTEMS[name]()
+    W = _frequencies(s)
+    Hd, Hm = frf(s, W), frf(s, W, method="modal", kind="mobility")
+    for k, w in enumerate(W):
+        Z = s.K - w**2 * s.M + 1j * w * s.C
+        assert np.linalg.norm(Hm[:, :, k] - 1j * w * Hd[:, :, k]) <= (
+            s.n * EPS * np.linalg.cond(Z) * np.linalg.norm(w * Hd[:, :, k]))

@@ -222,14 +222,25 @@ def frf(system: System, omega, *, kind: str = "receptance", method: str = "direc
 
 
 def _modal_frf(b, W: np.ndarray, sig: np.ndarray) -> np.ndarray:
-    """sig² H(W) by modal superposition (see :func:`frf`), shape (n, n, nW); b the modal basis."""
+    """sig² H(W) by modal superposition (see :func:`frf`), shape (n, n, nW); b the modal basis.
+
+    Each frequency is a matrix product X diag(g) Xᵀ (a real GEMM for each of Re g and Im g),
+    frequencies in chunks: the work of a hand-written modal sum, n² per mode and frequency.
+    """
     from .damping import _block_eig
 
     X, c, w = b.X, np.diag(b.Cm), b.omega
+    n = X.shape[0]
     ws = W / sig
     dec, cpl = np.flatnonzero(~b.coupled), np.flatnonzero(b.coupled)
-    den = (w[dec, None] / sig) ** 2 - ws[None] ** 2 + 1j * ws[None] * (c[dec, None] / sig)
-    H = np.einsum("ir,jr,rk->ijk", X[:, dec], X[:, dec], 1.0 / den)
+    g = 1.0 / ((w[dec, None] / sig) ** 2 - ws[None] ** 2 + 1j * ws[None] * (c[dec, None] / sig))
+    H = np.empty((W.size, n, n), complex)
+    Xd = X[:, dec]
+    chunk = max(1, 2**22 // max(n * dec.size, 1))
+    for lo in range(0, W.size, chunk):
+        G = g[:, lo:lo + chunk].T[:, None, :]
+        H.real[lo:lo + chunk] = (Xd[None] * G.real) @ Xd.T
+        H.imag[lo:lo + chunk] = (Xd[None] * G.imag) @ Xd.T
     if cpl.size:
         Cb = b.Cm[np.ix_(cpl, cpl)]
         s, P = _block_eig(np.diag(w[cpl] ** 2), Cb)
@@ -241,16 +252,16 @@ def _modal_frf(b, W: np.ndarray, sig: np.ndarray) -> np.ndarray:
             a = np.einsum("ij,ij->j", P, 2 * s * P + Cb @ P)
             psi = X[:, cpl] @ P
             Ws, sg = W[summed], sig[summed]
-            g = (sg[None] / (1j * Ws[None] - s[:, None])) * (sg[None] / a[:, None])
-            H[:, :, summed] += np.einsum("ij,lj,jk->ilk", psi, psi, g)
+            gc = (sg[None] / (1j * Ws[None] - s[:, None])) * (sg[None] / a[:, None])
+            H[summed] += (psi[None] * gc.T[:, None, :]) @ psi.T
         if not summed.all():
             Wi, sgi = ws[~summed], sig[~summed]
             Zb = ((((w[cpl][None] / sgi[:, None]) ** 2 - (Wi**2)[:, None])[:, :, None]
                    * np.eye(cpl.size))
                   + 1j * Wi[:, None, None] * (Cb[None] / sgi[:, None, None]))
-            Hb = np.linalg.inv(Zb)
-            H[:, :, ~summed] += np.einsum("ia,kab,jb->ijk", X[:, cpl], Hb, X[:, cpl])
-    return H
+            Xc = X[:, cpl]
+            H[~summed] += (Xc[None] @ np.linalg.inv(Zb)) @ Xc.T
+    return H.transpose(1, 2, 0)
 
 
 # -- periodic steady state ---------------------------------------------------------------------
