@@ -35,24 +35,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import _eigensolve
+from ._banded import DensePencil, pencil
 from ._checks import finite_array, option, readonly
-from ._structure import EPS, rigid_basis, unit_diagonal
-from .errors import NormalizationError, ParameterError, ShapeError, SingularStiffnessError
+from ._eigensolve import CLUSTER_EPS, _scale
+from .errors import ParameterError, ShapeError
 from .system import System
 
 __all__ = ["Modes", "Orthogonality", "modes", "orthogonality", "expand", "dynamical_matrix",
            "flexibility_matrix", "Expansion", "truncated_expansion", "NORMALIZATIONS", "CLUSTER_EPS"]
 
 NORMALIZATIONS = ("mass", "first", "max")
-#: Eigenvalues closer than CLUSTER_EPS * eps * (largest eigenvalue) are one repeated eigenvalue:
-#: the rounding of the symmetric eigensolver.  Measured gaps of exactly repeated eigenvalues
-#: (random congruences with three repeats, n <= 200; two identical chains in rotated
-#: coordinates; both BLAS thread settings): at most 15 eps; 256 leaves a factor 17.
-CLUSTER_EPS = 256
-#: Eigenvalues below this fraction of the largest are refined by Rayleigh-Ritz (where the
-#: eigensolver's absolute error eps * largest eigenvalue exceeds ~1e-8 of the eigenvalue).
-_RITZ_BELOW = 1e-8
-_FIRST_RTOL = 1e-8
 
 
 def _check_system(system) -> System:
@@ -61,52 +54,12 @@ def _check_system(system) -> System:
     return system
 
 
-def _clusters(lam: np.ndarray, tol) -> list[np.ndarray]:
-    """Index groups of sorted eigenvalues whose neighbours differ by at most ``tol`` (a number,
-    or one value per gap: ``tol[i]`` for the gap between ``lam[i]`` and ``lam[i + 1]``)."""
-    tol = np.broadcast_to(np.asarray(tol, float), (max(lam.size - 1, 0),))
-    groups, start = [], 0
-    for i in range(1, lam.size + 1):
-        if i == lam.size or lam[i] - lam[i - 1] > tol[i - 1]:
-            groups.append(np.arange(start, i))
-            start = i
-    return groups
-
-
-def _m_orthonormalize(X: np.ndarray, M: np.ndarray) -> np.ndarray:
-    """Re-orthonormalise the columns of X in the M inner product (Cholesky of XᵀMX)."""
-    G = X.T @ M @ X
-    L = np.linalg.cholesky(0.5 * (G + G.T))
-    return np.linalg.solve(L, X.T).T
-
-
-def _sign_fix(X: np.ndarray) -> np.ndarray:
-    """Make the largest-magnitude component of each column positive (first one on ties)."""
-    X = X.copy()
-    for r in range(X.shape[1]):
-        col = np.abs(X[:, r])
-        i = int(np.flatnonzero(col >= col.max() * (1 - 1e-9))[0])
-        if X[i, r] < 0:
-            X[:, r] *= -1
-    return X
-
-
-def _scale(X: np.ndarray, M: np.ndarray, how: str) -> np.ndarray:
-    X = _sign_fix(X)
-    if how == "mass":
-        return X / np.sqrt(np.sum(X * (M @ X), axis=0))
-    if how == "max":
-        idx = np.argmax(np.abs(X) >= np.abs(X).max(axis=0) * (1 - 1e-9), axis=0)
-        return X / X[idx, np.arange(X.shape[1])]
-    first = X[0, :]
-    tiny = np.abs(first) <= _FIRST_RTOL * np.abs(X).max(axis=0)
-    if np.any(tiny):
-        r = int(np.flatnonzero(tiny)[0])
-        raise NormalizationError(
-            f"normalize='first' needs a non-zero first component, but mode {r} has "
-            f"X[0, {r}]={first[r]:.3g} (a node at the first DOF); use 'mass' or 'max'"
-        )
-    return X / first
+def _known_rigid(system: System):
+    """The rigid-body motions a model knows from its structure (``system.rigid_motions``, an
+    ``(n, k)`` array, e.g. a finite-element model of a chain: boundary conditions and supports
+    in exact arithmetic), or None: then the scale-free test on K decides."""
+    N = getattr(system, "rigid_motions", None)
+    return None if N is None else np.asarray(N, float).reshape(system.n, -1)
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -117,8 +70,10 @@ class Modes:
     ----------
     omega : ndarray, shape (n,)
         Natural frequencies [rad/s], ascending; rigid-body modes are exactly 0.0.
-    shapes : ndarray, shape (n, n)
-        Mode shapes as columns, ``shapes[:, r]`` belongs to ``omega[r]``.
+    shapes : ndarray, shape (n_dofs, n)
+        Mode shapes as columns, ``shapes[:, r]`` belongs to ``omega[r]``.  Not computed by
+        ``vk.modes(system, shapes=False)`` (frequencies only): reading it then raises
+        :class:`~vibkit.errors.ParameterError`; see :attr:`has_shapes`.
     rigid : ndarray of bool, shape (n,)
         True for rigid-body (zero-frequency) modes.
     system : System
@@ -128,12 +83,26 @@ class Modes:
     """
 
     omega: np.ndarray
-    shapes: np.ndarray
+    _shapes: np.ndarray | None
     rigid: np.ndarray
     system: System
     normalization: str = "mass"
     method: str = "eigh"
     clusters: tuple = field(default=())
+
+    @property
+    def shapes(self) -> np.ndarray:
+        """Mode shapes as columns (see the class docstring)."""
+        if self._shapes is None:
+            raise ParameterError(
+                "these modes have no shapes: vk.modes(system, shapes=False) computes the "
+                "natural frequencies only; call vk.modes(system) for mode shapes")
+        return self._shapes
+
+    @property
+    def has_shapes(self) -> bool:
+        """False for frequencies only (``vk.modes(system, shapes=False)``)."""
+        return self._shapes is not None
 
     @property
     def n(self) -> int:
@@ -182,7 +151,7 @@ class Modes:
     def normalize(self, how: str = "mass") -> "Modes":
         """A new :class:`Modes` scaled ``"mass"`` (XᵀMX = I), ``"first"`` or ``"max"``."""
         option("normalize", how, NORMALIZATIONS)
-        X = _scale(self.shapes, self.system.M, how)
+        X = _scale(self.shapes, self.system.M, how, unit_mass=how == self.normalization == "mass")
         return Modes(self.omega, readonly(X), self.rigid, self.system, how, self.method, self.clusters)
 
     def mode(self, r: int) -> np.ndarray:
@@ -202,11 +171,12 @@ class Modes:
     def __repr__(self) -> str:
         lines = [f"Modes of a {self.system.n}-DOF system (normalization={self.normalization!r}, "
                  f"method={self.method!r})",
-                 "  r   omega [rad/s]     f [Hz]  rigid  shape"]
+                 "  r   omega [rad/s]     f [Hz]  rigid" + ("  shape" if self.has_shapes else "")]
         with np.printoptions(precision=4, suppress=True, linewidth=120):
             for r in range(self.n):
+                shape = f"  {np.round(self._shapes[:, r], 12) + 0.0}" if self.has_shapes else ""
                 lines.append(f"{r:3d} {self.omega[r]:15.6g} {self.f_hz[r]:10.5g}  "
-                             f"{'yes' if self.rigid[r] else 'no ':>5}  {np.round(self.shapes[:, r], 12) + 0.0}")
+                             f"{'yes' if self.rigid[r] else 'no ':>5}{shape}")
         return "\n".join(lines)
 
 
@@ -224,125 +194,42 @@ def dynamical_matrix(system: System) -> np.ndarray:
     return flexibility_matrix(_check_system(system)) @ system.M
 
 
-def _singular(K: np.ndarray, rank: int) -> SingularStiffnessError:
-    return SingularStiffnessError(
-        f"K is singular (rank {rank} of {K.shape[0]}): the system is "
-        "unrestrained and has a rigid-body mode, so K has no inverse and the dynamical matrix "
-        "D = K^-1 M does not exist; solve the generalised problem K X = omega^2 M X with "
-        "vk.modes(system) instead"
-    )
-
-
-def _inverse(K: np.ndarray) -> np.ndarray:
-    """K^-1 of a restrained K, through the Cholesky factor of its unit-diagonal form.
-
-    The rigid-body test (structural, scale-free) decides singularity; a K that passes it but
-    whose unit-diagonal form has no Cholesky factor is singular to working precision.
-    """
-    N = rigid_basis(K)
-    if N.shape[1]:
-        raise _singular(K, K.shape[0] - N.shape[1])
-    B, e = unit_diagonal(K)
-    try:
-        L = np.linalg.cholesky(B)
-    except np.linalg.LinAlgError:
-        raise SingularStiffnessError(
-            "K is singular to working precision: no rigid-body mode, but its unit-diagonal form "
-            "D^-1/2 K D^-1/2 has no Cholesky factor (a restraint near the rounding of the "
-            "stiffness it is added to); K^-1 and D = K^-1 M cannot be computed, use "
-            "vk.modes(system)") from None
-    Linv = np.linalg.inv(L)
-    return np.ldexp(Linv.T @ Linv, e[:, None] + e[None, :])
-
-
 def flexibility_matrix(system: System) -> np.ndarray:
     """The flexibility (influence-coefficient) matrix a = K⁻¹.
 
     Raises :class:`~vibkit.errors.SingularStiffnessError` for an unrestrained system (decided
     by the same structural rigid-body test as :func:`modes`).
     """
-    return _inverse(_check_system(system).K)
+    system = _check_system(system)
+    N = _known_rigid(system)
+    return _eigensolve.inverse(system.K, None if N is None else N.shape[1])
 
 
-def _scaled_pencil(M: np.ndarray, K: np.ndarray):
-    """Power-of-two scalings ``Ms = S M S`` (unit-size diagonal) and ``Ks = 2**-g S K S``
-    (largest entry below 1, g even).  Exact, overflow-free, and the eigenvectors of the
-    original pencil are ``S Y``, its eigenvalues ``2**g`` times those of (Ks, Ms)."""
-    Ms, e = unit_diagonal(M)
-    E = e[:, None] + e[None, :]
-    nz = K != 0
-    g = int(np.max(np.frexp(K[nz])[1] + E[nz])) if np.any(nz) else 0
-    g += g % 2
-    return Ms, np.ldexp(K, E - g), e, g
-
-
-def _m_orthonormal_columns(V: np.ndarray, M: np.ndarray, k: int) -> np.ndarray:
-    """The k columns of V with the largest M-norm, in their order, M-orthonormalised by
-    Cholesky (Gram-Schmidt order: column 1 keeps its direction).  Keeping the order matters:
-    a rotated basis would mix a low mode with stiffer ones, and the rounding of the projected
-    stiffness would then be that of the stiffer modes."""
-    norms = np.sqrt(np.einsum("ir,ir->r", V, M @ V))
-    keep = np.sort(np.argsort(-norms, kind="stable")[:k])
-    return _m_orthonormalize(V[:, keep] / norms[keep], M)
-
-
-def _unresolvable(r: int, lam_r: float, lam_max: float, est: float) -> ParameterError:
-    return ParameterError(
-        f"mode {r} is restrained (K is not zero on it) but its eigenvalue is below the "
-        f"resolution of double precision (computed {lam_r:.3g} rad^2/s^2, estimated relative "
-        f"error {est:.2g}, largest eigenvalue {lam_max:.3g}): a spring or joint many orders of "
-        "magnitude softer or stiffer than the rest; model it as absent or as rigid instead")
-
-
-def _low_block(lam: np.ndarray, k0: int) -> int:
-    """Size of the block of lowest eigenvalues refined by Rayleigh-Ritz: those below
-    _RITZ_BELOW of the largest, and at least the k0 rigid ones.
-
-    The block's eigenvectors mix with each mode j outside it by at most eps lam_max / lam_j
-    <= eps / _RITZ_BELOW (2e-8), so the Ritz value of a low mode is off by at most
-    (eps lam_max)^2 / lam_j <= 5e-24 lam_max from that mixing; its own rounding is that of
-    the quadratic forms (relative to the energies of the motion).
-    """
-    return max(k0, int(np.count_nonzero(lam <= _RITZ_BELOW * lam[-1])))
-
-
-def _inverse_iteration(K: np.ndarray, M: np.ndarray, V: np.ndarray, sigma: float) -> np.ndarray:
-    """One step V <- (K + sigma M)^-1 M V, solved by Cholesky on the unit-diagonal form.
-
-    The eigensolver's low vectors are accurate only to eps lam_max / lam in norm; a static
-    solve restores the equilibrium of every row (e.g. across a stiff joint, where that noise
-    would cost spurious strain energy).  sigma is the first eigenvalue above the block, so
-    K + sigma M is positive definite and span(V) is kept.  Measured on two beams joined by a
-    rotational spring k (clamped-free): the error of omega_1^2 drops from 1.3e-3 to 4e-6
-    (k = 1e11) and from 5e-2 to 2e-4 (k = 1e12).
-    """
-    if not sigma > 0:
-        return V
-    B, e = unit_diagonal(K + sigma * M)
-    try:
-        L = np.linalg.cholesky(B)
-    except np.linalg.LinAlgError:
-        return V
-    from scipy.linalg import solve_triangular
-
-    R = np.ldexp(M @ V, e[:, None])
-    W = solve_triangular(L, solve_triangular(L, R, lower=True), lower=True, trans="T")
-    return _m_orthonormal_columns(np.ldexp(W, e[:, None]), M, V.shape[1])
-
-
-def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> Modes:
+def modes(system: System, *, n: int | None = None, normalize: str = "mass", method: str = "eigh",
+          shapes: bool = True) -> Modes:
     """Solve the undamped eigenvalue problem of ``system`` (damping, if any, is ignored).
 
     Parameters
     ----------
     system : System
+    n : int, optional
+        Compute only the ``n`` lowest modes (1 <= n <= number of DOFs); default all.  A
+        repeated eigenvalue is never cut: if the ``n``-th frequency is repeated (the rigid-body
+        modes are one repeated eigenvalue 0), all its modes are returned, so ``len(result)``
+        can exceed ``n``.  The frequencies, shapes and flags are those of the full solution.
     normalize : {"mass", "first", "max"}
         ``"mass"``: unit modal mass XᵀMX = I (default).  ``"first"``: first component 1, as
         in hand calculations.  ``"max"``: largest-magnitude component 1.
     method : {"eigh", "dynamical"}
-        ``"eigh"``: generalised symmetric problem with :func:`scipy.linalg.eigh`.
-        ``"dynamical"``: standard problem D X = lambda X with D = K⁻¹M (teaching route;
-        refuses unrestrained systems with :class:`~vibkit.errors.SingularStiffnessError`).
+        ``"eigh"``: generalised symmetric problem (:func:`scipy.linalg.eigh`, or its banded
+        and tridiagonal counterparts, see Notes).  ``"dynamical"``: standard problem
+        D X = lambda X with D = K⁻¹M (teaching route; refuses unrestrained systems with
+        :class:`~vibkit.errors.SingularStiffnessError`).
+    shapes : bool
+        ``False``: natural frequencies only (no eigenvectors are computed, except those of the
+        refined low modes, see Notes); the result's ``omega``, ``rigid`` and ``clusters`` are
+        those of ``shapes=True``, reading ``.shapes`` raises ParameterError.  ``normalize``
+        must then stay ``"mass"`` (there is nothing to scale).
 
     Returns
     -------
@@ -353,20 +240,30 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
     SingularStiffnessError
         ``method="dynamical"`` on an unrestrained system.
     ParameterError
-        A natural frequency whose square is beyond the float range (omega > 1.3e154 rad/s),
-        or a restrained mode whose eigenvalue is below the resolution of double precision
-        (not positive after refinement, or estimated error m eps / E above 0.5: its strain
-        energy within twice its rounding, the rigid test's own limit).
+        ``n`` not an integer in [1, number of DOFs]; a natural frequency whose square is beyond
+        the float range (omega > 1.3e154 rad/s), or a restrained mode whose eigenvalue is
+        below the resolution of double precision (not positive after refinement, or
+        estimated error m eps / E above 0.5: its strain energy within twice its rounding,
+        the rigid test's own limit).
 
     Notes
     -----
     Sign convention: the largest-magnitude component of every mode is positive.  Rigid-body
-    modes are the null space of K (a structural test, see the module docstring), with
-    omega = 0.0 exactly; modes below 1e-8 of the largest eigenvalue are refined (inverse
-    iteration and Rayleigh-Ritz, error of order m eps / E, see the module docstring).  Repeated eigenvalues (equal within ``CLUSTER_EPS`` eps of the
-    largest, the eigensolver's rounding) get an M-orthonormal basis.  The problem is solved
-    after exact power-of-two scalings, so entries near the ends of the float range (1e-308,
-    1e308) neither overflow nor underflow.
+    modes are the null space of K (a structural test, see the module docstring; a model that
+    knows them from its structure, such as :func:`vibkit.fem.from_chain`, gives them as
+    ``system.rigid_motions``), with omega = 0.0 exactly; modes below 1e-8 of the largest
+    eigenvalue are refined (inverse iteration and Rayleigh-Ritz, error of order m eps / E,
+    see the module docstring).  Repeated eigenvalues (equal within ``CLUSTER_EPS`` eps of
+    the largest, the eigensolver's rounding) get an M-orthonormal basis.  The problem is
+    solved after exact power-of-two scalings, so entries near the ends of the float range
+    (1e-308, 1e308) neither overflow nor underflow.
+
+    The solver follows the structure of M and K (exact zeros, see :mod:`vibkit._banded`):
+    diagonal M with tridiagonal K (a lumped chain) is solved as the tridiagonal matrix
+    M^-1/2 K M^-1/2 (LAPACK ``stevd``, or bisection and inverse iteration for ``n`` much
+    smaller than the DOFs); banded K and M (finite elements) through the banded Cholesky
+    factor of M; anything else with dense ``eigh``.  Every path runs the same rigid-mode,
+    refinement and cluster rules.
 
     Examples
     --------
@@ -376,81 +273,60 @@ def modes(system: System, *, normalize: str = "mass", method: str = "eigh") -> M
     [0.19806 1.55496 3.24698]
     >>> print(m.shapes[:, 0].round(4))
     [1.     1.8019 2.247 ]
+    >>> low = vk.modes(vk.chain([1.0] * 100, [1.0] * 100), n=2, shapes=False)
+    >>> print(low.omega.round(5), low.has_shapes)      # 2 sin((2r - 1) pi / 402)
+    [0.01563 0.04689] False
     """
+    return _modes(system, n=n, normalize=normalize, method=method, shapes=shapes)
+
+
+def _count(n, system: System) -> int | None:
+    if n is None:
+        return None
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)):
+        raise ParameterError(f"n must be a positive integer number of modes (or None for all "
+                             f"{system.n}); got {n!r}")
+    if not 1 <= int(n) <= system.n:
+        raise ParameterError(f"n must be between 1 and {system.n} (the number of modes of this "
+                             f"{system.n}-DOF system); got {int(n)}")
+    return int(n)
+
+
+def _modes(system, *, n=None, normalize="mass", method="eigh", shapes=True, banded=True) -> Modes:
+    """:func:`modes`; ``banded=False`` forces the dense solver (the reference of the tests)."""
     system = _check_system(system)
     option("normalize", normalize, NORMALIZATIONS)
     option("method", method, ("eigh", "dynamical"))
-    n = system.n
-    M, K, e, g = _scaled_pencil(system.M, system.K)
+    count = _count(n, system)
+    if not isinstance(shapes, (bool, np.bool_)):
+        raise ParameterError(f"shapes must be True or False; got {shapes!r}")
+    if not shapes and normalize != "mass":
+        raise ParameterError(f"normalize={normalize!r} scales mode shapes, but shapes=False "
+                             "computes none (frequencies only); leave normalize at 'mass'")
+    known = _known_rigid(system)
     if method == "eigh":
-        from scipy.linalg import eigh
-
-        lam, X = eigh(K, M)
-        N = rigid_basis(K)
-        k0 = N.shape[1]
-        m = _low_block(lam, k0) if lam[-1] > 0 else n
-        tols = [CLUSTER_EPS * EPS * lam[-1]] * 2
-        if m:
-            # rigid part: the null space of K; elastic part of the low block: one static
-            # inverse-iteration step, then Rayleigh-Ritz on its M-orthogonal complement to N
-            Nm = _m_orthonormal_columns(N, M, k0) if k0 else N
-            V = _inverse_iteration(K, M, X[:, :m], lam[m] if m < n else 0.0)
-            if k0:
-                V = V - Nm @ (Nm.T @ (M @ V))
-            lam_b, X_b = np.zeros(0), np.zeros((n, 0))
-            if m > k0:
-                Vb = _m_orthonormal_columns(V, M, m - k0)
-                A, G = Vb.T @ K @ Vb, Vb.T @ M @ Vb
-                lam_b, Z = eigh(0.5 * (A + A.T), 0.5 * (G + G.T))
-                X_b = Vb @ Z
-                # rounding of each Rayleigh quotient: eps |x|^T |K| |x| (x M-normalised)
-                d = np.einsum("ir,ir->r", np.abs(X_b), np.abs(K) @ np.abs(X_b))
-                tols[0] = CLUSTER_EPS * EPS * np.maximum(d[:-1], d[1:])
-                # error estimate m eps / E of each refined eigenvalue (E = lam / d): a strain
-                # energy within twice its rounding (the rigid test's limit) resolves nothing
-                m_nz = int(np.max(np.count_nonzero(K, axis=1)))
-                with np.errstate(divide="ignore"):
-                    est = np.where(lam_b > 0, m_nz * EPS * d / np.where(lam_b > 0, lam_b, 1.0), np.inf)
-                if np.any(est > 0.5):
-                    r = int(np.flatnonzero(est > 0.5)[0])
-                    raise _unresolvable(r + k0, np.ldexp(lam_b[r], g), np.ldexp(lam[-1], g), est[r])
-            # the other modes: M-orthogonal to the refined block (a change of the size of the
-            # block's correction, <= eps / _RITZ_BELOW), unit modal mass again
-            Q = np.concatenate([Nm, X_b], axis=1)
-            rest = X[:, m:] - Q @ (Q.T @ (M @ X[:, m:]))
-            rest = rest / np.sqrt(np.einsum("ir,ir->r", rest, M @ rest))
-            lam = np.concatenate([np.zeros(k0), lam_b, lam[m:]])
-            X = np.concatenate([Q, rest], axis=1)
-        blocks = [(k0, m, tols[0]), (m, n, tols[1])]
+        pc = pencil(system.M, system.K, banded=banded)
+        pc.known_rigid = known
+        lam, X, k0, repeated, lam_max = _eigensolve.solve(pc, count, bool(shapes))
     else:
-        mu, X = np.linalg.eig(_inverse(K) @ M)
-        mu, X = mu.real, X.real   # D is similar to a symmetric matrix: real spectrum
-        order = np.argsort(-mu)
-        mu, X = mu[order], X[:, order]
-        lam, k0 = 1.0 / mu, 0
-        blocks = [(0, n, CLUSTER_EPS * EPS * lam[-1])]
-    rigid = np.arange(n) < k0
-    if np.any(lam[k0:] <= 0):
-        r = int(np.flatnonzero(lam[k0:] <= 0)[0]) + k0
-        raise _unresolvable(r, np.ldexp(lam[r], g), np.ldexp(lam[-1], g), np.inf)
-    groups = [np.arange(k0)] if k0 else []
-    for lo, hi, tol in blocks:
-        groups += [g_ + lo for g_ in _clusters(lam[lo:hi], tol)]
-    repeated = tuple(g_ for g_ in groups if len(g_) > 1)
-    for g_ in repeated:
-        X[:, g_] = _m_orthonormalize(X[:, g_], M)
-    if method == "dynamical":
-        X = _m_orthonormalize(X, M) if not repeated else X
-    w = np.sqrt(lam)
-    if w[-1] * 2.0 ** (g // 2) > np.sqrt(np.finfo(float).max):
+        pc = DensePencil(system.M, system.K)
+        lam, X, k0, repeated, lam_max = _eigensolve.solve_dynamical(
+            pc, None if known is None else known.shape[1])
+        end = lam.size if count is None else count
+        lam, X = lam[:end], (X[:, :end] if shapes else None)
+        repeated = tuple(g_ for g_ in repeated if g_[-1] < end)
+    w_max = np.sqrt(lam_max) * 2.0 ** (pc.g // 2)
+    if w_max > np.sqrt(np.finfo(float).max):
         raise ParameterError(
-            f"the largest natural frequency {w[-1] * 2.0 ** (g // 2):.3g} rad/s has omega^2 beyond "
+            f"the largest natural frequency {w_max:.3g} rad/s has omega^2 beyond "
             "the float range (1.8e308): choose units with smaller stiffness-to-mass ratios")
-    omega = np.ldexp(w, g // 2)
-    X = _scale(np.ldexp(X, e[:, None]), system.M, normalize)
-    return Modes(readonly(omega), readonly(X), readonly(rigid), system, normalize, method, repeated)
-
-
+    omega = np.ldexp(np.sqrt(lam), pc.g // 2)
+    rigid = np.arange(lam.size) < k0
+    if shapes:
+        # 2**e is exact: X * 2**e is exactly ldexp(X, e)
+        X = readonly(_scale(X * np.ldexp(1.0, pc.e)[:, None], system.M, normalize,
+                            unit_mass=method == "eigh"))
+    return Modes(readonly(omega), X, readonly(rigid), system, normalize, method, repeated)
 @dataclass(frozen=True, repr=False, eq=False)
 class Orthogonality:
     """Generalised mass and stiffness matrices of a set of mode shapes.
@@ -585,3 +461,4 @@ def truncated_expansion(modes, x, n_modes: int) -> Expansion:
     nx = float(np.sqrt(x @ M @ x))
     err = float(np.sqrt(max(float(r @ M @ r), 0.0))) / nx if nx > 0 else 0.0
     return Expansion(c, xk, err, k)
+
