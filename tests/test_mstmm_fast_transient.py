@@ -33,6 +33,7 @@ import numpy as np
 import pytest
 
 from vibkit import mstmm as tm
+from vibkit.errors import ModelError
 from vibkit.mstmm.modal_integration import compose_steps, expm_stack, foh_matrices, integrate
 
 EPS = np.finfo(float).eps
@@ -188,3 +189,9 @@ def test_transient_cantilever_equals_the_exact_modal_superposition(damping):
     # frequencies polished to 1e-13: phase error omega_k t 1e-13 on each mode's amplitude
     bound = float(np.sum(4 / w**2 * w * t[-1] * 1e-13)) + 1e-13 * np.abs(ref).max()
     assert np.abs(r.Y[-1] - ref).max() <= bound
+
+
+def test_a_chain_without_mass_has_no_modes_to_superpose():
+    """Springs only: no mode at all, a ModelError that says so (was an IndexError)."""
+    with pytest.raises(ModelError, match="no natural modes"):
+        tm.transient_response(tm.Chain([tm.Spring(k=1.0), tm.Spring(k=2.0)]), np.linspace(0.0, 1.0, 5))

@@ -232,15 +232,19 @@ def member_loads(chain, loads) -> dict:
 
 
 def _unique(items):
-    """``(representatives, where)``: equal items (frozen elements compare by value) once."""
-    index, reps, where = {}, [], []
+    """``(representatives, where)``: equal items (frozen elements compare by value) once;
+    the same object repeated (``[beam] * 100``) is looked up by identity."""
+    index, by_id, reps, where = {}, {}, [], []
     for it in items:
-        try:
-            u = index.setdefault(it, len(reps))
-        except TypeError:                          # pragma: no cover - unhashable field values
-            u = len(reps)
-        if u == len(reps):
-            reps.append(it)
+        u = by_id.get(id(it))
+        if u is None:
+            try:
+                u = index.setdefault(it, len(reps))
+            except TypeError:                      # pragma: no cover - unhashable field values
+                u = len(reps)
+            by_id[id(it)] = u
+            if u == len(reps):
+                reps.append(it)
         where.append(u)
     return reps, np.array(where, int)
 

@@ -396,7 +396,8 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
     Raises
     ------
     ModelError
-        ``chain`` not a Chain, or a field from another chain.
+        ``chain`` not a Chain, a chain without mass (no modes), or a field from another
+        chain.
     TimeGridError
         ``t`` not 1-D strictly increasing.
     OptionError, ParameterError
@@ -446,17 +447,21 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
         raise ParameterError(f"damping['zeta'] must have 1 entry (for all modes) or {len(am)} "
                              f"(one ratio per superposed mode, n_modes={n_modes}); got "
                              f"{par['zeta'].size}")
+    if not len(am):
+        raise ModelError("transient_response needs modes to superpose, but the chain has no "
+                         "degree of freedom with mass (no LumpedMass, Disk, RigidBody or member): "
+                         "it has no natural modes; add the masses of the bodies")
     vecs = list(am.vectors)
     lay = am.layout
     omega = np.asarray(am.omega, float)
-    W = lay.mass_rows(vecs[0].local_gauss_states, vecs[0].points)[0]
-    Xm = np.stack([lay.mass_rows(v.local_gauss_states, v.points)[1] for v in vecs], 1)
+    points = np.stack([v.points for v in vecs])                  # (n, n_points, s)
+    W, Xm = lay.mass_rows(np.stack([v.local_gauss_states for v in vecs]), points)   # all modes
 
     def project(field, name):
         """``<M u, V^k>`` of a displacement (or velocity) field, all modes: ``(n,)``."""
         if field is None:
             return np.zeros(len(vecs))
-        return Xm.T @ (W * lay.mass_rows(*_field_local(chain, lay, field, name))[1])
+        return Xm @ (W * lay.mass_rows(*_field_local(chain, lay, field, name))[1])
 
     x0, v0 = project(initial, "initial"), project(initial_velocity, "initial_velocity")
     const, terms = _load_terms(chain, loads, vecs, lay)
@@ -473,7 +478,6 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
         Cext = _modal_damping_matrix(vecs)
     inc = duhamel_increments(omega, cdamp, terms, t, bps) if terms else None
     q, qd = integrate(omega, cdamp, f, t, x0, v0, Cext, inc)
-    Pk = np.stack([v.points for v in vecs], -1)                  # (n_points, s, n)
-    states = Pk @ q
+    states = np.moveaxis(points, 0, -1) @ q                      # (n_points, s, nt)
     return TransientResponse(chain, readonly(t), am, readonly(q), readonly(qd), kind,
                              readonly(states))
