@@ -103,9 +103,14 @@ def _coefficients(term) -> np.ndarray:
 
 
 def _horner(coef: np.ndarray, mu: np.ndarray) -> np.ndarray:
-    out = np.full(mu.shape, coef[-1])
-    for c in coef[-2::-1]:
-        out = out * mu + c
+    """Series with coefficients ``coef`` (``(n,)``, or ``(m, n)`` for m series at once:
+    shape ``(m,) + mu.shape``) at ``mu``, by Horner."""
+    coef = np.asarray(coef)
+    c = coef.reshape(coef.shape[:-1] + (1,) * mu.ndim + coef.shape[-1:])
+    out = np.broadcast_to(c[..., -1], coef.shape[:-1] + mu.shape).copy()
+    for k in range(coef.shape[-1] - 2, -1, -1):
+        out *= mu
+        out += c[..., k]
     return out
 
 
@@ -127,6 +132,10 @@ _RIGID = {
 }
 
 
+_ENTRY_SERIES = np.stack([_ALT[1], _ALT[2], _ALT[3], _ALT[4], _POS[1], _POS[2], _POS[3]])
+_RIGID_SERIES = np.stack([_RIGID[k][1:] for k in ("t0", "t1", "r0", "r1", "r2", "r3")])
+
+
 def beam_stiffness_entries(lam):
     """Dimensionless dynamic-stiffness functions of a beam member, stable for every lambda.
 
@@ -137,10 +146,8 @@ def beam_stiffness_entries(lam):
     lam = np.asarray(lam, dtype=float)
     small = lam <= SERIES_MAX
     mu = np.where(small, lam, 0.0) ** 4
-    c4 = _horner(_ALT[4], mu)
-    out_s = (_horner(_ALT[1], mu) / (2 * c4), _horner(_ALT[2], mu) / (2 * c4),
-             -_horner(_POS[1], mu) / (2 * c4), _horner(_POS[2], mu) / (2 * c4),
-             _horner(_ALT[3], mu) / c4, _horner(_POS[3], mu) / (2 * c4), c4)
+    a1, a2, a3, c4, p1, p2, p3 = _horner(_ENTRY_SERIES, mu)
+    out_s = (a1 / (2 * c4), a2 / (2 * c4), -p1 / (2 * c4), p2 / (2 * c4), a3 / c4, p3 / (2 * c4), c4)
     if np.all(small):
         return out_s
     L = np.where(small, 3.0, lam)
@@ -165,7 +172,7 @@ def beam_rigid_forces(lam):
     small = lam <= SERIES_MAX
     mu = np.where(small, lam, 0.0) ** 4
     two_c4 = 2 * _horner(_ALT[4], mu)
-    out_s = tuple(mu * _horner(_RIGID[k][1:], mu) / two_c4 for k in ("t0", "t1", "r0", "r1", "r2", "r3"))
+    out_s = tuple(mu * r / two_c4 for r in _horner(_RIGID_SERIES, mu))
     if np.all(small):
         return out_s
     k11, k12, k13, k14, k22, k24, _ = beam_stiffness_entries(np.where(small, 3.0, lam))
