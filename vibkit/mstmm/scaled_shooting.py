@@ -144,9 +144,11 @@ class ScaledShooting:
         self._held_rows = [(k, dict((f, c) for c, f in self._held(k)))
                            for k in range(len(self.steps)) if self._held(k)]
         self.ref = self._station_members()
+        first = {}                           # equal members (a cut beam) share their scales
+        self._ref_index = np.array([first.setdefault(e, len(first)) for e in self.ref], int)
+        self._ref_unique = list(first)
         self._envelope_points = self._envelope_groups()
         self._plan = None                    # member_transfer batching, on first use
-        self._ref_index = self._ref_unique = None          # scales: stations -> distinct refs
         self._groups = _isotropic_groups(self.kind)
         self._point_ref = _point_references(chain)
         # wavelength scaling floor: 1 / (total member length), i.e. the static wavelength
@@ -211,10 +213,6 @@ class ScaledShooting:
     def scales(self, w):
         """State scales sigma per station, shape ``w.shape + (n_st, s)`` (z_scaled = sigma z)."""
         w = np.asarray(w, float)
-        if self._ref_index is None:                 # equal members (a cut beam) share scales
-            first = {}
-            self._ref_index = np.array([first.setdefault(e, len(first)) for e in self.ref], int)
-            self._ref_unique = list(first)
         each = np.stack([self._point_scales(w) if e is None else self._member_scales(e, w)
                          for e in self._ref_unique], axis=-2)
         return each[..., self._ref_index, :]
@@ -418,7 +416,7 @@ class ScaledShooting:
             e = self.undamped[j]
             if ell or e is None or e.fixed_components(self.kind):
                 continue
-            key = (self._point_reps[j], id(self.ref[k]))
+            key = (self._point_reps[j], int(self._ref_index[k]))
             k0, j0, n = groups.get(key, (k, j, 0))
             groups[key] = (k0, j0, n + 1)
         return list(groups.values())
