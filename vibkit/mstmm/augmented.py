@@ -47,7 +47,7 @@ import numpy as np
 
 from ..errors import ModelError, ParameterError
 from .kinds import KIND
-from .members import member_transfer, to_local
+from .members import _rotations, member_transfer, to_local
 
 __all__ = ["N_GAUSS", "ENERGY_SLOT", "ModeLayout", "AugmentedEigenvector", "AugmentedOrthogonality",
            "orthogonality"]
@@ -145,6 +145,12 @@ class ModeLayout:
             d = points[..., j, comp] if ground else points[..., j + 1, comp] - points[..., j, comp]
             vals.append(np.asarray(d)[..., None])
         return _rows(w, vals, lead)
+
+    @cached_property
+    def rotated(self):
+        """The pieces' rotations to member axes ``(P, s, s)``, or None when every member lies
+        along x (member axes are global axes)."""
+        return _rotations(self.members, self.kind) if self.P else None
 
     @cached_property
     def _distinct(self):

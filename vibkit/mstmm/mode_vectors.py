@@ -79,13 +79,15 @@ def _null_chunk(sysm, w, rng_seed):
 
     Ab, l, u = sysm.band(w)                           # (nb, N, l + u + 1), rows equilibrated
     nb, N, _ = Ab.shape
-    # LAPACK band storage of the stack, l extra rows for the fill: ab[l + u + r - c, c] = A[r, c]
-    ab = np.zeros((2 * l + u + 1, nb * N))
-    base = (np.arange(nb) * N)[:, None]
+    # LAPACK band storage of the stack, l extra rows for the fill: ab[l + u + r - c, c] = A[r, c];
+    # band column k of row r is column c = r - l + k (outside a block's own columns Ab holds
+    # zeros, which is what the stacked matrix has there: the blocks do not couple)
+    NT = nb * N
+    ab = np.zeros((2 * l + u + 1, NT))
+    flat = Ab.reshape(NT, l + u + 1)
     for k in range(l + u + 1):
-        off = k - l                                   # column c = r + off
-        r = np.arange(max(0, -off), min(N, N - off))
-        ab[l + u - off, (base + r + off).ravel()] = Ab[:, r, k].ravel()
+        r0, r1 = max(0, l - k), min(NT, NT + l - k)    # rows whose column r - l + k exists
+        ab[2 * l + u - k, r0 - l + k:r1 - l + k] = flat[r0:r1, k]
     gbtrf, gbtrs = get_lapack_funcs(("gbtrf", "gbtrs"), (ab,))
     lu, piv, info = gbtrf(ab, l, u, overwrite_ab=True)
     bad = np.zeros(nb, bool)
@@ -139,8 +141,9 @@ def _states(lay, omegas, stations):
         empty = np.zeros((nv, 0, N_GAUSS, s))
         return pt, empty, empty
     G = lay.gauss_states(omegas, starts)                        # (nv, P, N_GAUSS, s)
-    L = np.swapaxes(to_local(lay.members, np.swapaxes(G, 1, 2), chain.kind), 1, 2)
-    return pt, G, L
+    if lay.rotated is None:                                     # member axes are global axes
+        return pt, G, G
+    return pt, G, np.swapaxes(to_local(lay.members, np.swapaxes(G, 1, 2), chain.kind), 1, 2)
 
 
 def _attach(v, points, gauss, local):
@@ -157,7 +160,10 @@ def evaluate(lay, omegas, stations):
     per = max(1, int(CHUNK_FLOATS // max(1, lay.P * N_GAUSS * lay.system.s)))
     parts = [_states(lay, np.asarray(omegas[k0:k0 + per], float), np.asarray(stations[k0:k0 + per]))
              for k0 in range(0, nv, per)]
-    return tuple(np.concatenate(x) for x in zip(*parts))
+    if len(parts) == 1:
+        return parts[0]
+    pt, G, L = (np.concatenate(x) for x in zip(*parts))
+    return pt, G, (G if lay.rotated is None else L)
 
 
 def evaluated(lay, omegas, stations):
@@ -193,8 +199,9 @@ def normalized(lay, omegas, stations, how):
         c = sign / np.sqrt(np.sum(W * X * X, axis=-1))
     else:
         c = sign / np.abs(big)
-    c3 = c[:, None, None]
-    Zc, ptc, Gc, Lc = stations * c3, pt * c3, G * c[:, None, None, None], L * c[:, None, None, None]
+    c3, c4 = c[:, None, None], c[:, None, None, None]
+    Zc, ptc, Gc = stations * c3, pt * c3, G * c4
+    Lc = Gc if L is G else L * c4
     return [_attach(AugmentedEigenvector(chain, float(w), Z, lay), *x)
             for w, Z, *x in zip(omegas, Zc, ptc, Gc, Lc)]
 
