@@ -544,7 +544,7 @@ def _elastic_roots(model, sysm, omega_top, r, target):
     mult = diff.copy()
     if simple.any():
         sa, sb = a[simple], b[simple]
-        rt, bad = illinois(sysm, sa, sb)
+        rt, bad = illinois(sysm, sa, sb, scale)
         if bad.any():
             # no sign change of the characteristic function in the bracket: a bracket end
             # sat within the count's rounding window of the root (the count's rounding is

@@ -27,8 +27,9 @@ NOISE_RTOL = 1e-6
 MAX_ROUNDS = 200
 
 
-def illinois(sysm, a, b):
-    """Polish roots bracketed in [a, b) (one sign change each), vectorised.
+def illinois(sysm, a, b, scale=None):
+    """Polish roots bracketed in [a, b) (one sign change each), vectorised; ``scale``: a
+    monotone map ``forward`` / ``inverse`` of omega in which wide brackets are interpolated.
 
     The values interpolated are those of the characteristic function ``f = det A / G``
     (:meth:`~vibkit.mstmm.scaled_shooting.ScaledShooting.log_characteristic`): smooth and
@@ -60,6 +61,14 @@ def illinois(sysm, a, b):
         A, B = a[idx], b[idx]
         t = 1.0 / (1.0 + np.exp(np.clip(lb[idx] - la[idx], -700, 700)))
         x = A + (B - A) * t
+        if scale is not None:
+            # wide brackets: interpolate in the summed frequency parameter u (eigen's phase
+            # scale), in which f is nearly sinusoidal (measured: 100 cantilever roots in 11
+            # rounds instead of 17)
+            wide = (B - A) > 1e-3 * B
+            if wide.any():
+                uA, uB = scale.forward(A[wide]), scale.forward(B[wide])
+                x[wide] = scale.inverse(uA + (uB - uA) * t[wide])
         mid = 0.5 * (A + B)
         x = np.where((x <= A) | (x >= B) | ~np.isfinite(x), mid, x)
         # a secant step through the last two iterates where it stays inside the bracket and
