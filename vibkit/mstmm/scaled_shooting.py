@@ -292,12 +292,12 @@ class ScaledShooting:
             out[..., single[0], :, :] = Ue[..., single[1], :, :]
         for k, j in at_points:
             out[..., k, :, :] = points[j]
-        for k, parts in multi:                          # steps of several pieces
-            U = None
+        for ks, parts in multi:                         # steps of several pieces, each
+            U = None                                    # distinct sequence once
             for i, j in parts:
                 Uj = Ue[..., i, :, :] if i is not None else points[j]
                 U = Uj if U is None else Uj @ U
-            out[..., k, :, :] = U
+            out[..., ks, :, :] = U[..., None, :, :]
         return out
 
     def _step_plan(self):
@@ -308,16 +308,21 @@ class ScaledShooting:
         cont = self.member_pieces()
         index = {(c[0], c[1]): i for i, c in enumerate(cont)}
         plan = transfer_plan([els[c[2]] for c in cont], [c[4] for c in cont], self.kind) if cont else None
-        single_k, single_i, multi, at_points = [], [], [], []
+        single_k, single_i, multi, at_points = [], [], {}, []
+        where = plan[0] if plan else None
         for k, st in enumerate(self.steps):
             parts = [(index.get((k, q)), j) for q, (j, _, _, _) in enumerate(st)]
             if len(parts) > 1:
-                multi.append((k, parts))
+                # steps whose pieces are equal one by one have one product
+                key = tuple(("m", int(where[i])) if i is not None else ("p", self._point_reps[j])
+                            for i, j in parts)
+                multi.setdefault(key, ([], parts))[0].append(k)
             elif parts[0][0] is not None:
                 single_k.append(k)
                 single_i.append(parts[0][0])
             else:
                 at_points.append((k, parts[0][1]))
+        multi = [(np.array(ks, int), parts) for ks, parts in multi.values()]
         return plan, (np.array(single_k, int), np.array(single_i, int)), multi, at_points
 
     # -- the matrix ---------------------------------------------------------------------
