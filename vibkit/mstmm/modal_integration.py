@@ -332,9 +332,12 @@ def compose_steps(A, g, x0):
         p00, p01, p10, p11 = (A[:, i, j, None].copy() for i in (0, 1) for j in (0, 1))
         while d <= m:
             c0, c1 = b0[:, :-d], b1[:, :-d]
-            n0 = b0[:, d:] + p00 * c0 + p01 * c1
-            n1 = b1[:, d:] + p10 * c0 + p11 * c1
-            b0[:, d:], b1[:, d:] = n0, n1
+            t0 = p00 * c0
+            t0 += p01 * c1
+            t1 = p10 * c0
+            t1 += p11 * c1                            # both from the earlier values
+            b0[:, d:] += t0
+            b1[:, d:] += t1
             d *= 2
             if d <= m:
                 p00, p01, p10, p11 = (p00 * p00 + p01 * p10, p00 * p01 + p01 * p11,
