@@ -123,7 +123,7 @@ class ModeLayout:
         if self.P:
             p, slot, rho, _, _ = self.fields
             w.append((self.gw[p] * rho[:, None]).ravel())
-            vals.append(_field_values(local, self._field_index(slot), lead))
+            vals.append(self._field_values(local, slot, lead))
         for (j, Mb), (W, C) in zip(self.bodies, self.body_factors):
             w.append(W)
             vals.append(points[..., j, :Mb.shape[0]] @ C.T)
@@ -139,7 +139,7 @@ class ModeLayout:
         if self.P:
             p, _, _, S, energy = self.fields
             w.append((self.gw[p] / S[:, None]).ravel())
-            vals.append(_field_values(local, self._field_index(energy), lead))
+            vals.append(self._field_values(local, energy, lead))
         for j, comp, k, ground in self.springs:
             w.append(np.array([k]))
             d = points[..., j, comp] if ground else points[..., j + 1, comp] - points[..., j, comp]
@@ -148,13 +148,13 @@ class ModeLayout:
 
     @cached_property
     def rotated(self):
-        """The pieces' rotations to member axes ``(P, s, s)``, or None when every member lies
-        along x (member axes are global axes)."""
+        """The pieces' rotations ``(P, s, s)``; None when member axes are global axes."""
         return _rotations(self.members, self.kind) if self.P else None
 
     @cached_property
     def _distinct(self):
-        """Equal pieces (the same member, the same length) once: ``(members, lengths, where)``."""
+        """Equal pieces (same member, same length) once: ``(members, lengths, where, pieces
+        of each)``."""
         index, ms, ls, where = {}, [], [], []
         for m, (_, _, _, _, ell) in zip(self.members, self.pieces):
             u = index.setdefault((m, ell), len(ms))
@@ -171,11 +171,9 @@ class ModeLayout:
         return member_transfer(ms, ls, self.kind, np.asarray(w, float))[..., where, :, :]
 
     def gauss_states(self, w, starts) -> np.ndarray:
-        """States at every Gauss point from the states ``starts`` at the pieces' starts:
-        ``w`` of shape ``(nv,)`` (or a number), ``starts`` ``(nv, P, s)`` (or ``(P, s)``) ->
-        ``(nv, P, N_GAUSS, s)`` (or ``(P, N_GAUSS, s)``).  The matrices of equal pieces
-        are computed once (``(nv, distinct pieces, N_GAUSS, s, s)``) and applied to all of
-        their pieces in one product."""
+        """States at the Gauss points from the states ``starts`` at the pieces' starts: ``w``
+        ``(nv,)``, ``starts`` ``(nv, P, s)`` -> ``(nv, P, N_GAUSS, s)`` (``w`` a number: no
+        ``nv`` axis).  Equal pieces' matrices computed once, applied in one product."""
         w = np.asarray(w, float)
         s = KIND[self.kind].s
         ms, ls, _, members_of = self._distinct
@@ -189,16 +187,12 @@ class ModeLayout:
             out[:, sel] = (z[:, sel] @ T[:, u]).reshape(wv.shape + (sel.size, N_GAUSS, s))
         return out.reshape(w.shape + (self.P, N_GAUSS, s))
 
-    def _field_index(self, slot):
-        """Flat indices into ``(P, N_GAUSS, s)`` of every field's ``slot`` at the Gauss points."""
-        p = self.fields[0]
+    def _field_values(self, local, slot, lead):
+        """Every field's state ``slot`` at the Gauss points of ``local`` ``lead + (P, N_GAUSS,
+        s)``, flattened: ``lead + (fields x N_GAUSS,)``."""
         s = KIND[self.kind].s
-        return ((p[:, None] * N_GAUSS + np.arange(N_GAUSS)) * s + slot[:, None]).ravel()
-
-
-def _field_values(local, index, lead):
-    """``local`` ``lead + (P, N_GAUSS, s)`` at the flat indices ``index``: ``lead + (F G,)``."""
-    return np.asarray(local).reshape(lead + (-1,))[..., index]
+        index = ((self.fields[0][:, None] * N_GAUSS + np.arange(N_GAUSS)) * s + slot[:, None]).ravel()
+        return np.asarray(local).reshape(lead + (-1,))[..., index]
 
 
 def _rows(w, vals, lead=()):
