@@ -166,10 +166,12 @@ class ScaledShooting:
 
     def _pieces(self, wd):
         """(element, x0, length, lambda at design) of every piece, members cut at GROUP_CAP."""
-        pieces = []
+        pieces, lams = [], {}
         for j, e in enumerate(self.chain.elements):
             if e.is_member:
-                lam = float(e.phase(wd, self.kind))
+                if e not in lams:                  # equal members: one phase
+                    lams[e] = float(e.phase(wd, self.kind))
+                lam = lams[e]
                 n = max(1, int(np.ceil(lam / GROUP_CAP)))
                 pieces += [(j, p * e.length / n, e.length / n, lam / n) for p in range(n)]
             else:
