@@ -7,8 +7,8 @@ Three parts, each with its own reference:
   backward-stable LU; each result ``x`` (scaled, unit) is within ``sin angle <= |A x| /
   sigma_{N-1}(A)`` of the true null vector (``sigma_{N-1}``: the second smallest singular
   value, dense SVD), so the two agree within the sum of their a-posteriori bounds (10 times
-  it asserted).  An exactly singular block (a lumped chain at its exact root, a zero pivot)
-  is recomputed by ``null_states`` itself: equal.
+  it asserted), also where a block is singular to the last bit (a lumped chain at its
+  exact root: an exact zero pivot, replaced by ``eps |A|``).
 * the states at the connection points and Gauss points, all vectors at once, against each
   piece propagated alone with its member's ``transfer_at`` and each point element's
   ``transfer``: every factor has entries at most ``cosh 5`` (a step holds ``lambda <= 5``),
@@ -135,18 +135,27 @@ def test_stacked_null_vectors_equal_each_roots_own(name):
         assert _sin_angle(Z * sig, Zr * sig) <= 10 * bound + 16 * EPS, (name, k)
 
 
-def test_an_exactly_singular_block_is_computed_on_its_own():
-    """Spring k = 4, mass m = 1: at omega = 2 exactly the matrix has an exact zero pivot; the
-    other frequencies of the stack are unaffected (equal to their own null_states) and the
-    singular one equals null_states, which shifts the diagonal."""
+def test_an_exactly_singular_block_leaves_the_others_alone():
+    """Spring k = 4, mass m = 1: at omega = 2 exactly the scaled matrix is singular to the
+    last bit (an exact zero pivot: checked), here twice in a stack with two regular
+    frequencies.  The pivot becomes eps |A|; every block's null vector agrees with its own
+    null_states (which shifts the diagonal instead) within the a-posteriori bound, and at the
+    root its residual is at rounding level (16 N eps)."""
+    from scipy.linalg import get_lapack_funcs
+
     sysm = tm.modes(tm.Chain([tm.Spring(k=4.0), tm.LumpedMass(m=1.0)])).layout.system
     ws = np.array([1.3, 2.0, 2.7, 2.0])
+    Ab, l, u = sysm.band(ws)
+    gbtrf = get_lapack_funcs(("gbtrf",), (Ab,))[0]
+    assert [gbtrf(mode_vectors.lapack_band(Ab[k:k + 1], l, u), l, u)[2] != 0 for k in range(4)] == \
+        [False, True, False, True]                 # the case this test is about
     Zb = mode_vectors.null_states(sysm, ws)
     for Z, w in zip(Zb, ws):
         Zr = sysm.null_states(float(w), 1)[0]
         bound, sig = _angle_bound(sysm, float(w), Z, Zr)
         assert _sin_angle(Z * sig, Zr * sig) <= 10 * bound + 16 * EPS
-    assert np.array_equal(Zb[1], sysm.null_states(2.0, 1)[0])
+        if w == 2.0:
+            assert sysm.residuals(2.0, Z[None])[0] <= 16 * sysm.N * EPS
 
 
 def _piecewise_states(v):

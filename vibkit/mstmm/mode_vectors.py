@@ -11,9 +11,11 @@ mode to mode is done once for all of them:
   <vibkit.mstmm.scaled_shooting.ScaledShooting.null_states>`) solves for every root in each
   ``gbtrs`` call (``A^T`` from the same factors).  The blocks stay independent: partial
   pivoting picks, in every column, the largest entry of the column's own block (the next
-  block's entries there are zero), so the factors are exactly those of each block alone.  A
-  block with an exactly zero pivot (or any non-finite value) is computed again on its own
-  by ``null_states``, with its diagonal shifts.
+  block's entries there are zero), so the factors are exactly those of each block alone.  An
+  exactly zero pivot (the matrix is singular at its root to the last bit) is replaced by
+  ``eps |A|``, as inverse iteration does (Wilkinson): the factors are then those of
+  ``A + E``, ``|E| <= eps |A|``, whose null vector is ``A``'s to rounding; a block whose
+  iterate is still not finite is computed again on its own by ``null_states``.
 * **States everywhere, for all vectors together.**  Station states are propagated to the
   connection points and to the Gauss points of every member piece with the transfer
   matrices of all the vectors' frequencies at once
@@ -44,7 +46,7 @@ from ..errors import ModelError
 from .augmented import N_GAUSS, AugmentedEigenvector, m_orthonormal, refined
 from .members import member_transfer, to_local
 
-__all__ = ["CHUNK_FLOATS", "null_states", "evaluate", "evaluated", "normalized", "chain_vectors"]
+__all__ = ["CHUNK_FLOATS", "lapack_band", "null_states", "evaluate", "evaluated", "normalized", "chain_vectors"]
 
 #: Largest number of floats a batch of vectors holds in its Gauss-point states (vectors x
 #: pieces x Gauss points x s); more vectors are evaluated in chunks.
@@ -59,8 +61,8 @@ def null_states(sysm, omegas, *, rng_seed: int = 0) -> np.ndarray:
 
     The same inverse iteration as :meth:`~vibkit.mstmm.scaled_shooting.ScaledShooting.null_states`
     (same start vector, three steps on ``A^T A``) on the block-diagonal stack of the
-    matrices (module docstring); a block whose factor has an exactly zero pivot, or whose
-    iterate is not finite, is computed on its own by ``null_states``.
+    matrices (module docstring); an exactly zero pivot becomes ``eps |A|``, and a block whose
+    iterate is not finite is computed on its own by ``null_states``.
     """
     w = np.asarray(omegas, float).reshape(-1)
     out = np.empty((w.size, sysm.n_st, sysm.s))
@@ -74,27 +76,34 @@ def null_states(sysm, omegas, *, rng_seed: int = 0) -> np.ndarray:
     return out
 
 
+def lapack_band(Ab, l, u):
+    """LAPACK ``gbtrf`` storage of the block-diagonal stack of the band matrices ``Ab``
+    ``(nb, N, l + u + 1)`` (``Ab[b, r, k] = A_b[r, r - l + k]``): ``(2 l + u + 1, nb N)``,
+    ``l`` extra rows for the fill, ``ab[l + u + r - c, c] = A[r, c]``."""
+    nb, N, width = Ab.shape
+    NT = nb * N
+    ab = np.zeros((2 * l + u + 1, NT))
+    flat = Ab.reshape(NT, width)
+    # band column k of row r is column c = r - l + k; outside a block's own columns Ab holds
+    # zeros, which is what the stacked matrix has there (the blocks do not couple)
+    for k in range(width):
+        r0, r1 = max(0, l - k), min(NT, NT + l - k)    # rows whose column r - l + k exists
+        ab[2 * l + u - k, r0 - l + k:r1 - l + k] = flat[r0:r1, k]
+    return ab
+
+
 def _null_chunk(sysm, w, rng_seed):
     from scipy.linalg import get_lapack_funcs
 
     Ab, l, u = sysm.band(w)                           # (nb, N, l + u + 1), rows equilibrated
     nb, N, _ = Ab.shape
-    # LAPACK band storage of the stack, l extra rows for the fill: ab[l + u + r - c, c] = A[r, c];
-    # band column k of row r is column c = r - l + k (outside a block's own columns Ab holds
-    # zeros, which is what the stacked matrix has there: the blocks do not couple)
-    NT = nb * N
-    ab = np.zeros((2 * l + u + 1, NT))
-    flat = Ab.reshape(NT, l + u + 1)
-    for k in range(l + u + 1):
-        r0, r1 = max(0, l - k), min(NT, NT + l - k)    # rows whose column r - l + k exists
-        ab[2 * l + u - k, r0 - l + k:r1 - l + k] = flat[r0:r1, k]
+    ab = lapack_band(Ab, l, u)
     gbtrf, gbtrs = get_lapack_funcs(("gbtrf", "gbtrs"), (ab,))
     lu, piv, info = gbtrf(ab, l, u, overwrite_ab=True)
     bad = np.zeros(nb, bool)
-    if info != 0:                      # exactly zero pivots (the matrix is singular at a root):
-        zero = np.flatnonzero(lu[l + u] == 0.0)     # those blocks alone, by null_states with its
-        bad[zero // N] = True                       # shifts; a unit pivot keeps the others finite
-        lu[l + u, zero] = 1.0
+    if info != 0:         # an exactly zero pivot (the matrix is singular at the root): replaced
+        zero = np.flatnonzero(lu[l + u] == 0.0)     # by eps |A| (rows are equilibrated: |A| = 1),
+        lu[l + u, zero] = np.finfo(float).eps       # the factors of A + E, |E| <= eps |A|
     X = np.tile(np.random.default_rng(rng_seed).standard_normal(N), nb)
     for _ in range(_STEPS):
         y = gbtrs(lu, l, u, X[:, None], piv, trans=1)[0]              # A^T y = x
