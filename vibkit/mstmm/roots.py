@@ -54,10 +54,13 @@ def illinois(sysm, a, b, scale=None):
     prev0 = np.full(a.shape, np.nan)           # the one before
     sprev0 = np.zeros(a.shape)
     lprev0 = np.zeros(a.shape)
+    pend, pend_x = np.zeros(0, int), np.zeros(0)   # candidates whose sign check is due
     for _ in range(MAX_ROUNDS):
-        if not active.any():
+        iterate = active.copy()
+        iterate[pend] = False
+        idx = np.flatnonzero(iterate)
+        if not idx.size and not pend.size:
             break
-        idx = np.flatnonzero(active)
         A, B = a[idx], b[idx]
         t = 1.0 / (1.0 + np.exp(np.clip(lb[idx] - la[idx], -700, 700)))
         x = A + (B - A) * t
@@ -80,7 +83,26 @@ def illinois(sysm, a, b, scale=None):
             xs = p1 - (p1 - p0) / (1.0 - r)
             sec = np.isfinite(xs) & (xs > A) & (xs < B) & (np.abs(xs - p1) < 0.5 * np.abs(p1 - p0))
         x = np.where(sec, xs, x)
-        sx, lx = F(x)
+        # one evaluation call per round: the iterates, and the sign checks of the previous
+        # round's candidates (a small step alone is no proof -- regula falsi can creep from
+        # one side: a candidate is accepted only if F changes sign across
+        # x (1 -+ VERIFY_RTOL); those two values also tighten its bracket when it does not)
+        lo_, hi_ = pend_x * (1 - VERIFY_RTOL), pend_x * (1 + VERIFY_RTOL)
+        sv, lv = F(np.concatenate([x, lo_, hi_]))
+        n, k = idx.size, pend.size
+        sx, lx = sv[:n], lv[:n]
+        if k:
+            ic, xc = pend, pend_x
+            s_lo, s_hi, l_lo, l_hi = sv[n:n + k], sv[n + k:], lv[n:n + k], lv[n + k:]
+            good = (s_lo != 0) & (s_hi != 0) & (s_lo != s_hi)
+            good |= (s_lo == 0) | (s_hi == 0)
+            root[ic[good]] = np.where(s_lo[good] == 0, lo_[good], np.where(s_hi[good] == 0, hi_[good], xc[good]))
+            for pts, sg, lg in ((lo_, s_lo, l_lo), (hi_, s_hi, l_hi)):
+                inside = ~good & (pts > a[ic]) & (pts < b[ic]) & (sg != 0)
+                to_a = inside & (sg == sa[ic])
+                to_b = inside & (sg != sa[ic])
+                a[ic[to_a]], la[ic[to_a]] = pts[to_a], lg[to_a]
+                b[ic[to_b]], lb[ic[to_b]] = pts[to_b], lg[to_b]
         hit = sx == 0
         root[idx[hit]] = x[hit]
         left = (sx == sa[idx]) & ~hit           # root in [x, b)
@@ -107,25 +129,7 @@ def illinois(sysm, a, b, scale=None):
         prev0[idx], sprev0[idx], lprev0[idx] = prev[idx], sprev[idx], lprev[idx]
         prev[idx], sprev[idx], lprev[idx] = x, sx, lx
         root[idx[width & ~hit]] = final[width & ~hit]
-        # a small step alone is no proof (regula falsi can creep from one side): accept the
-        # candidate only if F changes sign across final * (1 -+ VERIFY_RTOL); those two
-        # evaluations also tighten the bracket when the check fails
         cand = done & ~hit & ~width
-        if cand.any():
-            ic = idx[cand]
-            xc = final[cand]
-            lo_, hi_ = xc * (1 - VERIFY_RTOL), xc * (1 + VERIFY_RTOL)
-            sv, lv = F(np.concatenate([lo_, hi_]))
-            k = ic.size
-            s_lo, s_hi, l_lo, l_hi = sv[:k], sv[k:], lv[:k], lv[k:]
-            good = (s_lo != 0) & (s_hi != 0) & (s_lo != s_hi)
-            good |= (s_lo == 0) | (s_hi == 0)
-            root[ic[good]] = np.where(s_lo[good] == 0, lo_[good], np.where(s_hi[good] == 0, hi_[good], xc[good]))
-            for pts, sg, lg in ((lo_, s_lo, l_lo), (hi_, s_hi, l_hi)):
-                inside = ~good & (pts > a[ic]) & (pts < b[ic]) & (sg != 0)
-                to_a = inside & (sg == sa[ic])
-                to_b = inside & (sg != sa[ic])
-                a[ic[to_a]], la[ic[to_a]] = pts[to_a], lg[to_a]
-                b[ic[to_b]], lb[ic[to_b]] = pts[to_b], lg[to_b]
+        pend, pend_x = idx[cand], final[cand]
         active = np.isnan(root) & ~bad
     return root, bad
