@@ -13,7 +13,7 @@ from mpmath import cos, cosh, findroot, mp, pi
 
 from vibkit import mstmm as tm
 from vibkit.mstmm.dofs import redundant_supports
-from vibkit.mstmm.eigen import _PhaseScale
+from vibkit.mstmm.roots import PhaseScale
 from vibkit.mstmm.scaled_shooting import ScaledShooting
 
 
@@ -36,7 +36,7 @@ def test_phase_scale_inverse_is_exact_to_rounding(chain):
     """u(omega) = A sqrt(omega) + B omega and its inverse: omega -> u -> omega within 4 eps
     (a quadratic in sqrt(omega) solved without cancellation), monotone midpoints strictly
     inside their brackets."""
-    sc = _PhaseScale(chain)
+    sc = PhaseScale(chain)
     w = np.geomspace(1e-6, 1e6, 61)
     assert np.max(np.abs(sc.inverse(sc.forward(w)) / w - 1)) < 4 * np.finfo(float).eps
     a, b = w[:-1], w[1:]

@@ -80,7 +80,7 @@ from .dynamic_stiffness import DynamicStiffness
 from .augmented import ModeLayout
 from .kinds import KIND
 from .scaled_shooting import ScaledShooting
-from .roots import MAX_ROUNDS, NOISE_RTOL, POLISH_RTOL, illinois
+from .roots import MAX_ROUNDS, NOISE_RTOL, POLISH_RTOL, PhaseScale, illinois
 
 __all__ = ["CLUSTER_RTOL", "MAX_MODES", "POLISH_RTOL", "ChainModes", "modes"]
 
@@ -459,60 +459,15 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
                       _free_states(chain, sysm, coarse.motions), r)
 
 
-class _PhaseScale:
-    """The summed frequency parameter of the chain's member fields, ``u(omega) = A sqrt(omega)
-    + B omega`` (bending fields: ``beta L``; wave fields: ``kappa L``), and its inverse.
-
-    Natural frequencies of members lie nearly evenly in ``u`` (about one per ``pi``: the
-    count's asymptotic density), so a grid even in ``u`` isolates them with few points; a
-    chain without members has ``A = B = 0`` and the grid is even in ``omega``.  Only where
-    the count is sampled depends on it, never a result.
-    """
-
-    def __init__(self, chain):
-        kind = chain.kind
-        fs = [(f.law, f.S, f.rho, e.length) for e in chain.elements if e.is_member
-              for f in e.fields(kind)]
-        self.A = sum(L * (rho / S) ** 0.25 for law, S, rho, L in fs if law == "bending")
-        self.B = sum(L * (rho / S) ** 0.5 for law, S, rho, L in fs if law != "bending")
-
-    def forward(self, w):
-        if not (self.A or self.B):
-            return np.asarray(w, float)
-        return self.A * np.sqrt(w) + self.B * np.asarray(w, float)
-
-    def inverse(self, u):
-        u = np.asarray(u, float)
-        if not (self.A or self.B):
-            return u
-        if not self.B:
-            return (u / self.A) ** 2
-        if not self.A:
-            return u / self.B
-        q = 2 * u / (self.A + np.sqrt(self.A**2 + 4 * self.B * u))     # sqrt(omega), no cancellation
-        return q * q
-
-    def midpoints(self, a, b):
-        """Midpoints in ``u`` of wide brackets, in ``omega`` of narrow ones (relative width
-        below 1e-3, where ``u`` would add rounding), always strictly inside ``(a, b)``."""
-        mid = 0.5 * (a + b)
-        wide = (b - a) > 1e-3 * b
-        if wide.any():
-            mu = self.inverse(0.5 * (self.forward(a[wide]) + self.forward(b[wide])))
-            ok = (mu > a[wide]) & (mu < b[wide])
-            mid[wide] = np.where(ok, mu, mid[wide])
-        return mid
-
-
 def _elastic_roots(model, sysm, omega_top, r, target):
     """Elastic roots below ``omega_top`` (bracketed above 0 by the count) and multiplicities.
 
-    The count is sampled on a grid even in the summed frequency parameter (:class:`_PhaseScale`,
+    The count is sampled on a grid even in the summed frequency parameter (:class:`~vibkit.mstmm.roots.PhaseScale`,
     two points per expected root), brackets holding two or more roots are halved until each
     holds one (or is a cluster), and every isolated root is polished by :func:`illinois` from
     its bracket as the count left it.
     """
-    scale = _PhaseScale(model.chain)
+    scale = PhaseScale(model.chain)
     npts = max(8, 2 * target)
     grid = scale.inverse(np.linspace(0.0, float(scale.forward(omega_top)), npts + 1)[1:])
     grid[-1] = omega_top

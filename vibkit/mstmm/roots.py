@@ -1,5 +1,7 @@
-"""Polishing isolated natural frequencies of an MSTMM chain (internal to :func:`~vibkit.mstmm.modes`).
+"""Searching and polishing the natural frequencies of an MSTMM chain (internal to :func:`~vibkit.mstmm.modes`).
 
+* :class:`PhaseScale` -- the members' summed frequency parameter, in which the count is
+  sampled and wide brackets are interpolated;
 * :func:`illinois` -- the Illinois (modified regula falsi) method on the scaled
   multiple-shooting determinant (:class:`~vibkit.mstmm.scaled_shooting.ScaledShooting`),
   vectorised over brackets, each accepted only where the determinant changes sign across
@@ -12,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["POLISH_RTOL", "STEP_RTOL", "VERIFY_RTOL", "NOISE_RTOL", "MAX_ROUNDS", "illinois"]
+__all__ = ["POLISH_RTOL", "STEP_RTOL", "VERIFY_RTOL", "NOISE_RTOL", "MAX_ROUNDS", "PhaseScale", "illinois"]
 
 #: Relative bracket width at which polishing stops.
 POLISH_RTOL = 4 * np.finfo(float).eps
@@ -25,6 +27,51 @@ NOISE_RTOL = 1e-6
 #: Most rounds of count bisection and of polishing (200 halvings of a bracket go far beyond
 #: the 53 bits of a double).
 MAX_ROUNDS = 200
+
+
+class PhaseScale:
+    """The summed frequency parameter of the chain's member fields, ``u(omega) = A sqrt(omega)
+    + B omega`` (bending fields: ``beta L``; wave fields: ``kappa L``), and its inverse.
+
+    Natural frequencies of members lie nearly evenly in ``u`` (about one per ``pi``: the
+    count's asymptotic density), so a grid even in ``u`` isolates them with few points; a
+    chain without members has ``A = B = 0`` and the grid is even in ``omega``.  Only where
+    the count is sampled depends on it, never a result.
+    """
+
+    def __init__(self, chain):
+        kind = chain.kind
+        fs = [(f.law, f.S, f.rho, e.length) for e in chain.elements if e.is_member
+              for f in e.fields(kind)]
+        self.A = sum(L * (rho / S) ** 0.25 for law, S, rho, L in fs if law == "bending")
+        self.B = sum(L * (rho / S) ** 0.5 for law, S, rho, L in fs if law != "bending")
+
+    def forward(self, w):
+        if not (self.A or self.B):
+            return np.asarray(w, float)
+        return self.A * np.sqrt(w) + self.B * np.asarray(w, float)
+
+    def inverse(self, u):
+        u = np.asarray(u, float)
+        if not (self.A or self.B):
+            return u
+        if not self.B:
+            return (u / self.A) ** 2
+        if not self.A:
+            return u / self.B
+        q = 2 * u / (self.A + np.sqrt(self.A**2 + 4 * self.B * u))     # sqrt(omega), no cancellation
+        return q * q
+
+    def midpoints(self, a, b):
+        """Midpoints in ``u`` of wide brackets, in ``omega`` of narrow ones (relative width
+        below 1e-3, where ``u`` would add rounding), always strictly inside ``(a, b)``."""
+        mid = 0.5 * (a + b)
+        wide = (b - a) > 1e-3 * b
+        if wide.any():
+            mu = self.inverse(0.5 * (self.forward(a[wide]) + self.forward(b[wide])))
+            ok = (mu > a[wide]) & (mu < b[wide])
+            mid[wide] = np.where(ok, mu, mid[wide])
+        return mid
 
 
 def illinois(sysm, a, b, scale=None):
