@@ -342,6 +342,8 @@ class DynamicStiffness:
         cat = (lambda v, t: np.concatenate(v) if v else np.zeros(0, t))
         self._S_pieces = sparse.csr_matrix((cat(vals, float), (cat(rows, int), cat(cols, int))),
                                            shape=(max(1, len(self._piece_locs)) * mm, size))
+        self._S_T = self._S_pieces.T.tocsr()            # band = S_T @ piece entries
+        self._m_max = float(np.abs(self._Mc).max(initial=0.0))
 
     def _rigid_values(self, node) -> list:
         """Exact displacement components at ``node`` of every free motion: ``[comp][motion]``."""
@@ -418,7 +420,7 @@ class DynamicStiffness:
         out = np.broadcast_to(self._Kc, w.shape + self._Kc.shape) - (w**2)[..., None] * self._Mc
         if self.members:
             flat = piece_stiffness(self.members, self.ell, w, self.kind).reshape(-1, self._S_pieces.shape[0])
-            out = out + (self._S_pieces.T @ flat.T).T.reshape(out.shape)
+            out = out + (self._S_T @ flat.T).T.reshape(out.shape)
         return out.reshape(w.shape + (self.N, self.b + 1))
 
     def rigid_forces(self, w):
@@ -474,7 +476,7 @@ class DynamicStiffness:
         """
         w = np.asarray(w, float)
         with np.errstate(over="ignore", invalid="ignore"):
-            m_max = float(np.abs(self._Mc).max(initial=0.0))
+            m_max = self._m_max
             bad = ~np.isfinite(w**2 * m_max if m_max > 0 else w**2)
             if self.members:
                 lam = piece_phase(self.members, self.ell, w, self.kind)

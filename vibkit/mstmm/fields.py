@@ -162,7 +162,16 @@ def stiffness(law, S, ell, lam):
         k11, k12, k13, k14, k22, k24, _ = beam_stiffness_entries(lam)
         a3, a2, a1 = S / ell**3, S / ell**2, S / ell
         A, B, C, D, E, F = k11 * a3, k12 * a2, k13 * a3, k14 * a2, k22 * a1, k24 * a1
-        return _stack([[A, B, C, D], [B, E, -D, F], [C, -D, A, -B], [D, F, -B, E]])
+        out = np.empty(np.broadcast(A, B).shape + (4, 4))           # entries in place
+        out[..., 0, 0] = out[..., 2, 2] = A
+        out[..., 0, 1] = out[..., 1, 0] = B
+        out[..., 2, 3] = out[..., 3, 2] = -B
+        out[..., 0, 2] = out[..., 2, 0] = C
+        out[..., 0, 3] = out[..., 3, 0] = D
+        out[..., 1, 2] = out[..., 2, 1] = -D
+        out[..., 1, 1] = out[..., 3, 3] = E
+        out[..., 1, 3] = out[..., 3, 1] = F
+        return out
     f = S / (ell * np.sinc(lam / np.pi))
     c = np.cos(lam)
     return _stack([[f * c, -f], [-f, f * c]])
