@@ -334,6 +334,8 @@ def _free_states(chain, sysm, motions):
 
     from .rigid import positions
 
+    if not motions.free:                          # a held chain: nothing to evaluate
+        return ()
     X = positions(chain)
     els = chain.elements
 
