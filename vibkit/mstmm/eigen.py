@@ -25,7 +25,7 @@ r"""Guaranteed natural frequencies and augmented eigenvectors of an MSTMM chain.
    :func:`~vibkit.mstmm.characteristic` -- the wavelength-scaled multiple-shooting
    determinant divided by its analytic envelope, LU with partial pivoting, smooth, O(1) and
    free of poles -- by regula falsi with the Illinois correction and secant steps through the
-   last two iterates, from the brackets as the count left them, to ~1e-15 relative
+   last two iterates, from the brackets as the count left them, to a few 1e-15 relative
    (:mod:`vibkit.mstmm.roots`: about 9 evaluations per root).  The count must then jump within
    ``AGREE_RTOL`` of every polished root (one count call), or a
    :class:`~vibkit.errors.ModelError` says that the two disagree.

@@ -16,10 +16,13 @@ import numpy as np
 
 __all__ = ["POLISH_RTOL", "STEP_RTOL", "VERIFY_RTOL", "NOISE_RTOL", "MAX_ROUNDS", "PhaseScale", "illinois"]
 
-#: Relative bracket width at which polishing stops.
-POLISH_RTOL = 4 * np.finfo(float).eps
-#: Relative secant step below which a polished root is accepted (superlinear convergence).
-STEP_RTOL = 1e-11
+#: Relative bracket width at which polishing stops: twice the sign check's half-width (a
+#: bracket this narrow whose ends have opposite signs is the same proof as the check).
+POLISH_RTOL = 8e-15
+#: Relative step between the last two iterates below which the secant step through them is
+#: checked (superlinear convergence: its error is then of the order of the two steps'
+#: product; a failed check costs two evaluations, no extra round).
+STEP_RTOL = 1e-7
 #: Half-width of the sign check that accepts a polished root.
 VERIFY_RTOL = 4e-15
 #: Relative widening of a bracket whose ends show no sign change (count rounding window).
@@ -82,8 +85,9 @@ def illinois(sysm, a, b, scale=None):
     (:meth:`~vibkit.mstmm.scaled_shooting.ScaledShooting.log_characteristic`): smooth and
     O(1), ``~cos(beta L)`` for a cantilever, so regula falsi converges from brackets as wide
     as the count leaves them (measured on cantilevers of 1 and 100 elements, 20 and 100
-    modes: 9.5 evaluations per root from brackets of half the root spacing; the row-equilibrated
-    determinant, kinked by the row maxima and growing like ``cosh(beta L)``, took 16-17).
+    modes: 8-9 evaluations per root from brackets of half the root spacing, in 8 rounds; the
+    row-equilibrated determinant, kinked by the row maxima and growing like ``cosh(beta L)``,
+    took 16-17 evaluations).
     """
     F = sysm.log_characteristic
     ends, where = np.unique(np.concatenate([a, b]), return_inverse=True)   # shared ends once
