@@ -22,6 +22,7 @@ import pytest
 
 import vibkit as vk
 from vibkit import _dynamic_stiffness as ds
+from vibkit._banded import half_bandwidth
 from vibkit import fem, steady_state
 from vibkit.errors import ParameterError
 from vibkit.steady_state import _check_resonance, _omega_label, frf, harmonic_response
@@ -98,7 +99,7 @@ def test_storage_kind_is_read_from_the_structure(name):
         assert ds.Pencil(s).kind == KINDS[name]
     p = ds.Pencil(s)
     if p.kind == "banded":
-        assert p.b == max(ds.bandwidth(A) for A in (s.K, s.M, s.C))
+        assert p.b == max(half_bandwidth(A, s.n) for A in (s.K, s.M, s.C))
 
 
 @pytest.mark.parametrize("name", SYSTEMS)

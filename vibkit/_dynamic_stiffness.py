@@ -6,7 +6,7 @@ sig the power of two just above W (exact scaling: nothing overflows for any fini
 
 Storage
 -------
-The half-bandwidth b is read from the exact zeros of K, M and C (:func:`bandwidth`).  Small
+The half-bandwidth b is read from the exact zeros of K, M and C (``_banded.half_bandwidth``).  Small
 systems (n <= ``BATCH_N``) are solved as one stacked numpy solve per chunk of frequencies.
 Larger ones are solved frequency by frequency with LAPACK: banded when b <= n / ``BAND_RATIO``
 (``gttrf/gttrs`` for b = 1, a lumped chain; ``gbtrf/gbtrs`` otherwise, e.g. a FEM model),
@@ -61,6 +61,7 @@ import weakref
 
 import numpy as np
 
+from ._banded import half_bandwidth
 from ._structure import EPS, pow2_exponents
 
 #: Relative level of |omega_r² - W²| / max(omega_r², W²) at which an undamped mode resonates.
@@ -80,26 +81,10 @@ _SEED = 20240610
 _STURM_WIDEN = 16         # the chains' eigenvalue window: 16 times the modal test's
 
 
-def bandwidth(A: np.ndarray, limit: int | None = None, nnz: int | None = None) -> int:
-    """Half-bandwidth of a symmetric matrix: the largest |i - j| with A_ij != 0 (0 if diagonal).
-
-    Stops once the band passes ``limit`` (and returns ``limit + 1``); ``nnz`` is the number of
-    non-zero entries of A if known.
-    """
-    n = A.shape[0]
-    limit = n - 1 if limit is None else min(limit, n - 1)
-    total = np.count_nonzero(A) if nnz is None else nnz
-    seen = np.count_nonzero(np.diagonal(A))
-    b = 0
-    while seen < total and b <= limit:
-        b += 1
-        seen += 2 * np.count_nonzero(np.diagonal(A, b))
-    return b
-
-
 def to_band(A: np.ndarray, b: int) -> np.ndarray:
-    """Rows u = b + i - j of A (shape (2b + 1, n)): row b the diagonal, row b - k the k-th
-    superdiagonal A[j - k, j] at column j, row b + k the k-th subdiagonal A[j + k, j]."""
+    """General band storage for the LU (shape (2b + 1, n)): rows u = b + i - j of A, row b the
+    diagonal, row b - k the k-th superdiagonal A[j - k, j] at column j (rows 0..b: LAPACK's
+    upper band storage, as ``_banded.upper_band``), row b + k the k-th subdiagonal A[j + k, j]."""
     n = A.shape[0]
     out = np.zeros((2 * b + 1, n), A.dtype)
     for k in range(-b, b + 1):
@@ -145,34 +130,35 @@ class Pencil:
         lim = n // BAND_RATIO
         if n <= BATCH_N:
             self.kind, self.b = "batched", None
+        elif max(nnz) > n * (2 * lim + 1):          # more entries than the widest band holds
+            self.kind, self.b = "dense", None
         else:
-            b = max(bandwidth(A, lim, z) for A, z in zip((K, M, C), nnz))
-            self.kind, self.b = ("banded", b) if b <= lim else ("dense", None)
+            bs = [half_bandwidth(A, lim) for A in (K, M, C)[:3 if self.damped else 2]]
+            b = None if None in bs else max(bs)
+            self.kind, self.b = ("banded", b) if b is not None else ("dense", None)
         if self.kind == "banded":
-            self.K, self.M, self.C = (to_band(A, self.b) for A in (K, M, C))
+            self.K, self.M = to_band(K, self.b), to_band(M, self.b)
+            self.C = to_band(C, self.b) if self.damped else np.zeros_like(self.K)
         else:
             self.K, self.M, self.C = K, M, C
         self._solvers, self._sturm = {}, None
         with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+            # Gershgorin: lambda_max(A, M) <= max_i sum_j |A_ij| d_i d_j / floor, with d = M_ii^-1/2
+            # (lumped: floor 1, the rows of M^-1/2 A M^-1/2) or d = 2**e, the exact scaling to
+            # a unit-size diagonal, and floor <= lambda_min(S M S); an overflow only gives an
+            # infinite bound, i.e. every frequency suspect
             if self.lumped:
-                # Gershgorin rows of M^-1/2 A M^-1/2 (no scaling needed: an overflow only gives
-                # an infinite bound, i.e. every frequency suspect)
-                w = 1 / np.sqrt(np.diagonal(M))
-                Ms, bound = self.M, lambda A: float(np.max(_row_sums(A, self.b, w)))
+                d, floor = 1 / np.sqrt(np.diagonal(M)), 1.0
             else:
-                e = pow2_exponents(np.diagonal(M))
-                Ms = self._scaled(self.M, e)
-                floor = self._mass_floor(Ms)
-                one = np.ones(n)
+                d = np.ldexp(1.0, pow2_exponents(np.diagonal(M)))
+                floor = self._mass_floor(self.M, d)
 
-                def bound(A):
-                    top = float(np.max(_row_sums(self._scaled(A, e), self.b, one)))
-                    return top / floor if floor > 0 else np.inf
-            self.lam = bound(self.K) * (1 + 1e-10)
-            self.reach = False
-            if self.damped and n <= _REACH_MAX_N:
-                Cs = self.C if self.lumped else self._scaled(self.C, e)
-                self.reach = self._reaches_every_mode(Cs, Ms, bound(self.C) * (1 + 1e-10))
+            def bound(A):
+                top = float(np.max(_row_sums(A, self.b, d)))
+                return top / floor * (1 + 1e-10) if floor > 0 else np.inf
+
+            self.lam = bound(self.K)
+            self.reach = self.damped and n <= _REACH_MAX_N and self._reaches_every_mode(bound(self.C))
         if not np.isfinite(self.lam):
             self.lam = np.inf
         self.screen = not self.reach      # undamped, or damping that may miss a mode
@@ -181,41 +167,43 @@ class Pencil:
     def _diag(self, A: np.ndarray) -> np.ndarray:
         return np.diagonal(A) if self.b is None else A[self.b]
 
-    def _scaled(self, A: np.ndarray, e: np.ndarray) -> np.ndarray:
-        """S A S with S = diag(2**e), exact, in this pencil's storage."""
-        if self.b is None:
-            return np.ldexp(A, e[:, None] + e[None, :])
-        b, n = self.b, A.shape[1]
-        out = np.zeros(A.shape)
-        for u in range(2 * b + 1):
-            s = u - b                            # row i = j + s
-            lo, hi = max(0, -s), min(n, n - s)
-            out[u, lo:hi] = np.ldexp(A[u, lo:hi], e[lo + s:hi + s] + e[lo:hi])
-        return out
+    def _mass_floor(self, M: np.ndarray, d: np.ndarray) -> float:
+        """A lower bound of lambda_min(Ms), Ms = D M D (D = diag(d), powers of two, unit-size
+        diagonal; Ms SPD).
 
-    def _mass_floor(self, Ms: np.ndarray) -> float:
-        """A lower bound of lambda_min(Ms) (Ms: M scaled to a unit-size diagonal, SPD)."""
-        one = np.ones(self.n)
-        gersh = float(np.min(2 * self._diag(Ms) - _row_sums(Ms, self.b, one)))
+        Gershgorin where Ms is diagonally dominant; otherwise 1 / ||L^-1||_F² <= 1 /
+        ||L^-1||_2² with the Cholesky factor Ms = L Lᵀ (dense: potrf and trtri, n³ / 3 each,
+        no eigensolver) or the smallest eigenvalue of the band (eig_banded, O(n b²))."""
+        rows = _row_sums(M, self.b, d)
+        diag = self._diag(M) * d * d
+        gersh = float(np.min(2 * diag - rows))
         if gersh > 0:
             return gersh * (1 - 1e-12)
-        from scipy.linalg import eig_banded, eigh
-
         if self.b is None:
-            low = float(eigh(Ms, eigvals_only=True, subset_by_index=[0, 0])[0])
-        else:
-            low = float(eig_banded(Ms[:self.b + 1], eigvals_only=True, select="i",
-                                   select_range=(0, 0))[0])
-        # the computed eigenvalue is within a few n eps ||Ms|| of the exact one
-        return low - 8 * self.n * EPS * float(np.max(_row_sums(Ms, self.b, one)))
+            from scipy.linalg.lapack import dpotrf, dtrtri
 
-    def _reaches_every_mode(self, Cs: np.ndarray, Ms: np.ndarray, c_bar: float) -> bool:
-        """True if C - tau M is positive definite, tau = 8 _CM_RTOL c_bar (c_bar >= lambda_max(C, M))."""
+            L, info = dpotrf(M * d[:, None] * d[None, :], lower=1, clean=1)
+            Li, info2 = dtrtri(L, lower=1) if info == 0 else (None, 1)
+            # the computed inverse factor is accurate to ~kappa eps: a 1e-6 margin
+            return 0.0 if info2 else (1 - 1e-6) / float(np.einsum("ij,ij->", Li, Li))
+        from scipy.linalg import eig_banded
+
+        Ms = np.zeros((self.b + 1, self.n))
+        for u in range(self.b + 1):                  # upper rows u = b - k: M[j - k, j]
+            k = self.b - u
+            Ms[u, k:] = M[u, k:] * d[:self.n - k] * d[k:]
+        low = float(eig_banded(Ms, eigvals_only=True, select="i", select_range=(0, 0))[0])
+        # the computed eigenvalue is within a few n eps ||Ms|| of the exact one
+        return low - 8 * self.n * EPS * float(np.max(rows))
+
+    def _reaches_every_mode(self, c_bar: float) -> bool:
+        """True if C - tau M is positive definite, tau = 8 _CM_RTOL c_bar (c_bar >= lambda_max(C, M));
+        Cholesky, whose verdict a power-of-two diagonal scaling does not change."""
         from .damping import _CM_RTOL
 
         if not (np.isfinite(c_bar) and c_bar > 0):
             return False
-        B = Cs - (8 * _CM_RTOL * c_bar) * Ms
+        B = self.C - (8 * _CM_RTOL * c_bar) * self.M
         if self.b is None:
             try:
                 np.linalg.cholesky(B)
