@@ -56,19 +56,42 @@ class _ModalBasis:
         return np.diag(self.Cm).copy()
 
 
+def _times(A: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """A @ X for a symmetric A, through its diagonals when its band (exact zeros) is narrow:
+    (2b + 1) n m operations instead of n² m."""
+    from ._banded import half_bandwidth
+    from ._dynamic_stiffness import BAND_RATIO
+
+    n = A.shape[0]
+    b = half_bandwidth(A, n // BAND_RATIO) if n >= 4 * BAND_RATIO else None
+    if b is None:
+        return A @ X
+    out = np.diagonal(A)[:, None] * X
+    for k in range(1, b + 1):
+        d = np.diagonal(A, k)[:, None]          # A[i, i + k] = A[i + k, i]
+        out[:-k] += d * X[k:]
+        out[k:] += d * X[:-k]
+    return out
+
+
 def _modal_basis(system: System) -> _ModalBasis:
     m = modes(system, normalize="mass")
     X = np.array(m.shapes)
-    Cm = X.T @ system.C @ X
+    n = X.shape[1]
+    if not system.is_damped:
+        Cm = np.zeros((n, n))
+        return _ModalBasis(np.array(m.omega), X, np.array(m.rigid), Cm, np.zeros(n, bool), m)
+    Cm = X.T @ _times(system.C, X)
     # repeated frequencies: any basis of the eigenspace is a set of modes; pick the one that
-    # diagonalises the damping inside the cluster (possible whenever C is proportional)
+    # diagonalises the damping inside the cluster (possible whenever C is proportional):
+    # X[:, g] -> X[:, g] Q, and C_m -> Q~ᵀ C_m Q~ on its rows and columns g
     for g in m.clusters:
         block = Cm[np.ix_(g, g)]
         if np.any(block != np.diag(np.diag(block))):
             _, Q = np.linalg.eigh(0.5 * (block + block.T))
             X[:, g] = X[:, g] @ Q
-    if m.clusters:
-        Cm = X.T @ system.C @ X
+            Cm[:, g] = Cm[:, g] @ Q
+            Cm[g, :] = Q.T @ Cm[g, :]
     Cm = 0.5 * (Cm + Cm.T)
     scale = float(np.max(np.abs(Cm))) if Cm.size else 0.0
     Cm = np.where(np.abs(Cm) <= _CM_RTOL * scale, 0.0, Cm)
