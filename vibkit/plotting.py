@@ -84,8 +84,9 @@ def update_cell_texts(im) -> None:
     a = np.asarray(im.get_array(), float)
     colors = contrast_color(im.cmap(im.norm(a)))
     for t, v, c in zip(im.texts, a.ravel(), np.ravel(colors)):
-        t.set_text(f"{np.round(v, 2) + 0.0:.2f}")
-        t.set_color(c)
+        t.set_text(f"{np.round(v, 2) + 0.0:.2f}")    # marks the text stale only if it changed
+        if t.get_color() != c:
+            t.set_color(c)
 
 
 def cell_texts(im, *, fontsize=None) -> list:

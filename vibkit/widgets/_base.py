@@ -5,21 +5,23 @@ figure.  The figure is made once and updated in place (``line.set_data``, ``im.s
 :meth:`Explorer.redraw` then pushes it to the view:
 
 * under ``%matplotlib widget`` (ipympl) the figure canvas *is* a widget and is placed in the
-  box directly; ``redraw`` asks it to draw (``draw_idle``);
+  box directly; ``redraw`` draws into it and sends the frame (ipympl sends the pixels that
+  changed);
 * under any other backend (inline, Agg in pytest) the figure is a plain Agg figure outside
   pyplot, and the view is an :class:`ipywidgets.Image` that receives a PNG after each update.
 
 The choice is made from the backend and the canvas type, not from guessing whether a
-notebook is running.  Updates that change only artists' data take a fast path: those artists
-are "animated" (left out of full draws and blitted over the saved background), which costs
-about half of a bare one-line draw; limits follow the data with hysteresis
-(:meth:`Explorer.fit_limits`) so that dragging a slider rarely needs a full draw.
+notebook is running.  Updates that change only artists' data draw again only what changed
+(:mod:`._frames`): those artists are "animated" (left out of complete draws and drawn over
+the saved background of their axes), and the groups of axes where nothing changed keep their
+pixels; limits follow the data with hysteresis (:meth:`Explorer.fit_limits`) so that
+dragging a slider rarely needs a complete draw.
 
 Every figure is laid out by matplotlib's constrained layout, so that labels, titles, twin
 axes and colour bars fit its fixed size.  That layout costs as much as a draw, so it is not
-left to run on every draw: :meth:`Explorer.layout` runs it before a full draw only when the
-texts that set the margins (tick labels, titles, axis labels) changed, and reuses the axes
-positions it found for the same texts before.
+left to run on every draw: :meth:`Explorer.layout` runs it before a complete draw only when
+the texts that set the margins (tick labels, titles, axis labels) changed, and reuses the
+axes positions it found for the same texts before.
 """
 
 from __future__ import annotations
@@ -28,6 +30,8 @@ import io
 
 import ipywidgets as widgets
 import numpy as np
+
+from ._frames import Frames
 
 __all__ = ["Explorer", "new_figure", "stems"]
 
@@ -46,7 +50,7 @@ def new_figure(figsize=(8.0, 4.0), dpi: int = 80):
     ``plt.ioff()`` so it is not displayed twice); otherwise the figure lives outside pyplot
     on an Agg canvas and the view is an :class:`ipywidgets.Image`.  Either way the figure
     has the constrained layout engine, so that axis labels, titles, colour bars and twin
-    axes stay inside its fixed size (it runs on full draws only, not on blits).
+    axes stay inside its fixed size (it runs before complete draws only).
     """
     if _ipympl_backend():
         import matplotlib.pyplot as plt
@@ -92,16 +96,16 @@ class Explorer(widgets.VBox):
     Subclasses build their artists on ``self.figure`` once, update them in ``update()`` and
     call :meth:`redraw`.  ``self.updates`` counts completed updates (useful in tests).
 
-    Fast updates (blitting): artists registered with :meth:`animate` are left out of the
-    full draw; after every full draw the background is saved and they are drawn on top (a
-    ``draw_event`` hook, so ipympl's own redraws include them).  ``redraw(full=False)``
-    then restores the background and draws only them, which is several times cheaper than
-    a full draw; use it when nothing but those artists' data changed (no limits, ticks or
-    texts of other artists).
+    Fast updates: artists registered with :meth:`animate` are left out of complete draws and
+    drawn over the saved background of their axes (clipped to them); ``redraw(full=False)``
+    composes the next frame from the last one when nothing else changed, drawing again only
+    the animated artists that changed (:class:`._frames.Frames`: matplotlib's stale flags say
+    what changed), which is several times cheaper than a complete draw; otherwise it draws
+    the whole figure.
 
     Layout: ``layout_engine`` is the figure's constrained layout engine, detached from the
-    figure (which then keeps its axes where they are) and run by :meth:`layout` before full
-    draws; ``layouts_computed`` counts its runs.
+    figure (which then keeps its axes where they are) and run by :meth:`layout` before
+    complete draws; ``layouts_computed`` counts its runs.
     """
 
     #: Axes positions kept for at most this many distinct sets of margin texts.
@@ -116,9 +120,7 @@ class Explorer(widgets.VBox):
         self.readout = widgets.HTML(layout=widgets.Layout(min_height="2.5em"))
         self.controls = list(controls)
         self.updates = 0
-        self._animated = []
-        self._background = None
-        self._full = True
+        self.frames = Frames(self.figure)
         self.figure.canvas.mpl_connect("draw_event", self._on_draw)
         rows = [widgets.HBox(self.controls[i:i + 3]) for i in range(0, len(self.controls), 3)]
         super().__init__(rows + [self.readout, self.view])
@@ -130,47 +132,43 @@ class Explorer(widgets.VBox):
         return self.view is self.figure.canvas
 
     def animate(self, *artists) -> None:
-        """Register artists that change often (drawn on top of the saved background)."""
-        for a in artists:
-            a.set_animated(True)
-            self._animated.append(a)
+        """Register artists that change often (drawn over the background of their axes,
+        clipped to them)."""
+        self.frames.add(artists)
 
-    def _draw_animated(self) -> None:
-        for a in self._animated:
-            self.figure.draw_artist(a)
+    def unanimate(self, *artists) -> None:
+        """Forget animated artists (removed from the figure, or no longer changing)."""
+        self.frames.remove(artists)
 
     def _on_draw(self, event) -> None:
-        # a full draw (ours or ipympl's) has just rendered everything but the animated
+        # a complete draw (ours or ipympl's) has just rendered everything but the animated
         # artists: keep that as the background, then complete the frame
-        self._background = self.figure.canvas.copy_from_bbox(self.figure.bbox)
-        self._draw_animated()
+        self.frames.after_complete_draw()
 
     def redraw(self, full: bool = True) -> None:
         """Push the updated figure to the view.
 
-        ``full=True``: a complete draw (ipympl: ``draw_idle``; otherwise Agg ``draw`` and a
-        fresh PNG).  ``full=False``: blit the animated artists over the saved background
-        (falls back to a full draw when no background exists yet).
+        ``full=True``: a complete draw.  ``full=False``: the next frame composed from the last
+        one when only animated artists changed (their groups drawn again, see
+        :class:`._frames.Frames`), else a complete draw.  Under ipympl the canvas then sends
+        the pixels that changed (at once: no round trip to the browser for a draw request);
+        otherwise the view gets a fresh PNG.
         """
         self.updates += 1
         canvas = self.figure.canvas
-        fast = not full and self._background is not None
-        if fast:
-            canvas.restore_region(self._background)
-            self._draw_animated()
-        if self.uses_ipympl:
-            if fast:
-                canvas.blit(self.figure.bbox)
-            else:
-                self._background = None      # stale until the front end's draw comes back
-                self.layout()
-                canvas.draw_idle()
+        if full or not self.frames.update():
+            self.layout()
+            if self.uses_ipympl and getattr(canvas, "syncing_data_url", False):
+                canvas.draw_idle()        # no front end yet: it asks for the frame when shown
+                return
+            canvas.draw()                 # ipympl: also sends the frame
+            if self.uses_ipympl:
+                return
+        elif self.uses_ipympl:
+            canvas.blit(self.figure.bbox)
             return
         from PIL import Image
 
-        if not fast:
-            self.layout()
-            canvas.draw()
         buf = io.BytesIO()
         Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1).save(
             buf, "png", compress_level=1)
@@ -190,27 +188,41 @@ class Explorer(widgets.VBox):
                 key += [sizes[0], sizes[-1]] if outer else [max(sizes)]
         return tuple(key)
 
-    def layout(self) -> None:
+    def layout(self) -> bool:
         """Place the axes by constrained layout (:attr:`layout_engine`), or where it placed
-        them before for the same margin texts."""
+        them before for the same margin texts; True if any axes moved."""
         fig = self.figure
+        before = [ax.get_position(original=True).frozen() for ax in fig.axes]
         key = self._margin_texts()
         if key in self._layouts:
-            for ax, pos in zip(fig.axes, self._layouts[key]):
-                ax._set_position(pos)
-            return
+            moved = False
+            for ax, old, pos in zip(fig.axes, before, self._layouts[key]):
+                if old.bounds != pos.bounds:
+                    ax._set_position(pos)
+                    moved = True
+            return moved
+        stale = [ax.stale for ax in fig.axes]
         self.layout_engine.execute(fig)
         self.layouts_computed += 1
         if len(self._layouts) >= self.LAYOUT_CACHE:
             self._layouts.clear()
-        self._layouts[key] = [ax.get_position(original=True).frozen() for ax in fig.axes]
+        after = [ax.get_position(original=True).frozen() for ax in fig.axes]
+        # the margin texts depend on the positions (the number of ticks on the axes' length):
+        # keyed also by the texts at the new positions, the next call in this state finds them
+        self._layouts[key] = self._layouts[self._margin_texts()] = after
+        moved = any(a.bounds != b.bounds for a, b in zip(before, after))
+        if not moved:             # the layout touched every axes but moved none
+            for ax, was in zip(fig.axes, stale):
+                if not was:
+                    ax.stale = False
+        return moved
 
     def fit_limits(self, ax, axis: str, lo: float, hi: float, *, shrink: float = 0.5,
                    log: bool = False) -> None:
         """Set the x or y limits of ``ax`` to (lo, hi) only if the data left the current ones or
-        fill less than ``shrink`` of them (in log10 for ``log``); mark a full redraw if so.
+        fill less than ``shrink`` of them (in log10 for ``log``).
 
-        Keeping limits (hysteresis) lets most slider moves take the fast path.
+        Keeping limits (hysteresis) lets most slider moves redraw no axes.
         """
         get, put = (ax.get_xlim, ax.set_xlim) if axis == "x" else (ax.get_ylim, ax.set_ylim)
         c0, c1 = get()
@@ -219,7 +231,6 @@ class Explorer(widgets.VBox):
         if inside and (f(hi) - f(lo)) >= shrink * (f(c1) - f(c0)):
             return
         put(lo, hi)
-        self._full = True
 
     def _observe(self, callback, *controls) -> None:
         for c in controls:

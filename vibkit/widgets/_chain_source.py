@@ -276,13 +276,13 @@ class ShapeAxes:
         """Limits (and the undeformed structure) for a new chain; ``samples`` is a deflection
         line of it (:func:`vibkit.mstmm.sampling.deflection_line`), giving the positions;
         ``reach`` [m] the largest displacement that will be drawn (planar chains).  True if
-        the limits changed (the figure then needs a full draw).
+        the limits changed (the figure then takes a complete draw).
 
         The limits follow the structure with hysteresis, so that a slider moving or resizing
-        it a little keeps them and the update stays a blit: planar, they are kept while the
-        structure with its margin (``reach`` plus 5 % of its size) lies inside them and fills
-        at least 60 % of them, else refitted with a tenth of that to spare; 1-D, by
-        :meth:`Explorer.fit_limits`."""
+        it a little keeps them and the update draws only the animated artists: planar, they
+        are kept while the structure with its margin (``reach`` plus 5 % of its size) lies
+        inside them and fills at least 60 % of them, else refitted with a tenth of that to
+        spare; 1-D, by :meth:`Explorer.fit_limits`."""
         if self.planar:
             xy = samples.xy
             self.structure_line.set_data(xy[:, 0], xy[:, 1])

@@ -122,7 +122,7 @@ class ExpansionExplorer(Explorer):
         self.vector_line.set_ydata(self.x)
         lim = 1.15 * float(np.max(np.abs(self.x))) or 1.0
         self.vector_ax.set_ylim(-lim, lim)
-        self._full = True
+        self._new_vector = True
         self._on_k()
 
     def _on_k(self, change=None):
@@ -133,13 +133,13 @@ class ExpansionExplorer(Explorer):
         r = np.arange(1, self.system.n + 1)
         self.coef_kept.set_data(*stems(r[:k], share[:k]))
         self.coef_dropped.set_data(*stems(r[k:], share[k:]))
-        if self._full:   # the coefficients depend on x only: limits change with the vector
+        if self._new_vector:   # the coefficients depend on x only: limits change with the vector
             self.coef_ax.set_ylim(0.0, 1.1 * max(float(share.max()), 1e-300))
+            self._new_vector = False
         self.readout.value = (f"x: {_LABELS[self.vector.value]} &nbsp;|&nbsp; <b>k = {k} of "
                               f"{self.system.n} modes</b>: relative error ‖x − x_k‖_M / ‖x‖_M = "
                               f"{e.error:.3e}")
-        self.redraw(full=self._full)
-        self._full = False
+        self.redraw(full=False)
 
 
 def expansion_explorer(system: System | None = None, x=None, *, n_modes: int = 1) -> ExpansionExplorer:

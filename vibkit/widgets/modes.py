@@ -184,7 +184,6 @@ class ModesExplorer(Explorer):
         if layout == self._layout:       # same axes: only the animated artists change
             return
         self._layout = layout
-        self._full = True
         self.freq_ax.set_ylim(0.4, n + 0.6)
         self.freq_ax.set_yticks(np.arange(1, n + 1))
         dof = np.arange(1, n + 1)
@@ -231,8 +230,7 @@ class ModesExplorer(Explorer):
         sx = np.concatenate([ends, pos, ends_r])
         self.springs.set_data(sx, np.zeros(sx.size))
         self.masses.set_data(pos, np.zeros(n))
-        self.redraw(full=self._full)   # a new mode or phase only moves the animated artists
-        self._full = False
+        self.redraw(full=False)   # a new mode or phase only moves the animated artists
 
 
 def modes_explorer(kind: str = "chain", n: int = 3, mass: float = 1.0, stiffness: float = 1.0, *,

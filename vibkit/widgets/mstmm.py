@@ -326,7 +326,7 @@ class MstmmExplorer(Explorer):
         self.count_line.set_data(v.omega, v.counts)
         self.orth_image.set_data(normalized_matrix(o.mass))
         # scale, ticks and limits change only when needed (hysteresis: linthresh within a
-        # decade, the peak within 3 decades), so most moves are fast blits
+        # decade, the peak within 3 decades), so most moves redraw only the animated artists
         if self.function_note is None:
             lt = symlog_linthresh(v.values)
             big = 1.5 * (float(np.max(np.abs(v.values))) or 1.0)
@@ -335,7 +335,6 @@ class MstmmExplorer(Explorer):
                 self._linthresh, self._top = lt, big
                 set_symlog(self.char_ax, lt, big)
                 self.char_ax.set_ylim(-big, big)
-                self._full = True
         # the grid's end rounded up to 6 digits: a chain with the same frequencies to rounding
         # (a rotated planar chain) asks for the same limits and keeps them
         top = float(v.omega[-1])
@@ -349,7 +348,6 @@ class MstmmExplorer(Explorer):
             title = "naive determinant det U_all[B, A]"
         if title != self.char_ax.get_title():
             self.char_ax.set_title(title, fontsize="small")
-            self._full = True
         if n != self._n_drawn:
             self._n_drawn = n
             self.count_ax.set_ylim(-0.5, n + 0.5)
@@ -359,9 +357,8 @@ class MstmmExplorer(Explorer):
             old = self.orth_image.texts
             for t in old:
                 t.remove()
-            self._animated = [a for a in self._animated if all(a is not t for t in old)]
+            self.unanimate(*old)
             self.animate(*cell_texts(self.orth_image))
-            self._full = True
         update_cell_texts(self.orth_image)
         self.mode.max = n
         self._on_mode()
@@ -382,8 +379,7 @@ class MstmmExplorer(Explorer):
         m = self.characteristic.modes
         d = self.deflection = deflection_line(m[k])
         if self._new_chain:
-            if self.shape.set_chain(d, self._reach(m, d)):
-                self._full = True
+            self.shape.set_chain(d, self._reach(m, d))
             self._new_chain = False
         if self.shape.planar:
             scale = self.shape_scale = planar_scale(d)
@@ -402,8 +398,7 @@ class MstmmExplorer(Explorer):
             f"√(A<sub>kk</sub> A<sub>pp</sub>) (as in the map): &lt;M V, V&gt; "
             f"{max_off_diagonal(self.orthogonality.mass):.1e}, &lt;K V, V&gt; "
             f"{max_off_diagonal(self.orthogonality.stiffness):.1e}{note}")
-        self.redraw(full=self._full)     # another mode only changes the shape artists
-        self._full = False
+        self.redraw(full=False)     # another mode only changes the shape artists
 
 
 def mstmm_explorer(mass_ratio: float | None = None, spring: float | None = None, *, chain=None,

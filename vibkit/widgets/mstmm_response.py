@@ -249,8 +249,7 @@ class MstmmResponseExplorer(Explorer):
                                            float(np.max(np.hypot(d.X, d.Y))))
         else:
             self.shape_scale, reach = 1.0, 0.0
-        if self.shape.set_chain(exact, reach):
-            self._full = True
+        self.shape.set_chain(exact, reach)
         return True
 
     def _sync_points(self) -> None:
@@ -300,7 +299,6 @@ class MstmmResponseExplorer(Explorer):
         label = f"{what} [{unit}]"
         if label != self.tip_ax.get_ylabel():
             self.tip_ax.set_ylabel(label)
-            self._full = True
         err = (f"error {abs(y0 - ys) / abs(ys):.1e}" if ys != 0
                else f"difference {abs(y0 - ys):.1e} {unit}")
         self._text = (f"static {what} (exact) {ys:.6f} {unit}; rebuilt from {len(r.modes)} "
@@ -319,8 +317,7 @@ class MstmmResponseExplorer(Explorer):
             self.point_marker.set_data(d.x_points[j:j + 1], d.y_points[j:j + 1, k])
         err = "" if self.error is None else "<br>" + error_html("response", self.error)
         self.readout.value = f"{self._text}<br>t = {self.t[k]:.3f} s{err}"
-        self.redraw(full=self._full)     # a new snapshot only moves the animated artists
-        self._full = False
+        self.redraw(full=False)     # a new snapshot only moves the animated artists
 
 
 def mstmm_response_explorer(mass_ratio: float | None = None, spring: float | None = None, *,

@@ -158,7 +158,7 @@ class OrthogonalityExplorer(Explorer):
 
     def _images(self, n: int) -> None:
         self.figure.clear()
-        self._animated, self._background = [], None
+        self.frames.reset()
         ax_m, ax_k = self.figure.subplots(1, 2)
         identity = SimpleNamespace(mass=np.eye(n), stiffness=np.eye(n))  # replaced in _on_change
         self.mass_image = plot_orthogonality(identity, ax_m, which="mass", colorbar=False)
@@ -166,7 +166,6 @@ class OrthogonalityExplorer(Explorer):
         self.animate(self.mass_image, self.stiffness_image, *self.mass_image.texts,
                      *self.stiffness_image.texts)
         self._n = n
-        self._full = True
 
     def _on_case(self, change=None):
         self.system = _case_system(self.case.value)
@@ -174,7 +173,6 @@ class OrthogonalityExplorer(Explorer):
         self.angle.disabled = not self.modes.clusters
         if self.system.n != self._n:
             self._images(self.system.n)
-        self._full = True
         self._on_change()
 
     def _on_change(self, change=None):
@@ -194,8 +192,7 @@ class OrthogonalityExplorer(Explorer):
             f"ω² = [{w2}] rad²/s² &nbsp; | &nbsp; <b>{verdict}</b><br>"
             f"largest off-diagonal {NORMALIZED_HTML} (as in the maps): XᵀMX {self.mass_error:.2e}, "
             f"XᵀKX {self.stiffness_error:.2e}; mode residual ‖Kx − λMx‖/‖Kx‖ = {res:.2e}")
-        self.redraw(full=self._full)   # sliders only change the images and their texts
-        self._full = False
+        self.redraw(full=False)   # sliders only change the images and their texts
 
 
 def orthogonality_explorer(case: str = "star", *, perturbation: float = 0.0,

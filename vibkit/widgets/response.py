@@ -206,8 +206,7 @@ class ResponseExplorer(Explorer):
                      f"max |x| = {self.difference:.2e} (the modal route takes the force as sampled "
                      f"on the time grid, expect about (Ω Δt)²/8 = {(W * dt) ** 2 / 8:.1e})")
         self.readout.value = text
-        self.redraw(full=self._full)
-        self._full = False
+        self.redraw(full=False)
 
 
 def response_explorer(system: System | None = None, *, t_end: float = 30.0,

@@ -1,0 +1,151 @@
+"""Incremental frames (vibkit/widgets/_frames.py): what a control move composes from the last
+frame must be what a complete draw paints, and it must draw less.
+
+Reference: after every move, the explorer's canvas is compared pixel for pixel with the frame
+a complete Agg draw of the same figure paints (``ex.redraw(full=True)``).  Both are rasters
+of the same artists by the same renderer; the incremental path only copies pixels (saved
+backgrounds of axes groups, unchanged heat-map cells), so the tolerance is zero.  The
+explorers are tested through every kind of control (sliders that move animated artists,
+sliders and menus that change limits, ticks, titles or the number of axes, heat maps whose
+cells partly change), one move at a time and in sequences without a complete draw between.
+"""
+
+import numpy as np
+import pytest
+
+import matplotlib.text
+from vibkit import mstmm as tm
+from vibkit.widgets import (expansion_explorer, modes_explorer, mstmm_explorer, mstmm_response_explorer,
+                            orthogonality_explorer, response_explorer)
+
+
+def _frame(ex):
+    return np.array(ex.figure.canvas.buffer_rgba(), copy=True)
+
+
+def _l_frame():
+    beam = dict(EI=2.0, rhoA=1.5, EA=400.0)
+    return tm.Chain([tm.Beam(L=1.0, angle=np.pi / 2, **beam), tm.Beam(L=0.8, **beam)], kind="planar")
+
+
+def _tilted(angle=0.3):
+    b = dict(EI=1.0, rhoA=1.0, L=0.5, EA=100.0, angle=angle)
+    return tm.Chain([tm.Beam(**b), tm.Beam(**b)], left="clamped", right="free", kind="planar")
+
+
+def _control(ex, name):
+    return ex.parameters[name] if name in getattr(ex, "parameters", {}) else getattr(ex, name)
+
+
+# (explorer, [(control, value), ...]): every move of the list in turn
+MOVES = [
+    (lambda: modes_explorer("chain", n=4),
+     [("phase", 5), ("phase", 9), ("mode", 3), ("mass", 1.05), ("mass", 1.6), ("stiffness", 2.0),
+      ("n", 5), ("mode", 5), ("right", "fixed"), ("kind", "freight")]),
+    (lambda: orthogonality_explorer("star"),
+     [("angle", 40.0), ("angle", 45.0), ("angle", 135.0), ("perturbation", 0.05),
+      ("perturbation", 0.1), ("angle", 90.0), ("perturbation", 0.0), ("case", "chain"),
+      ("perturbation", 0.2), ("case", "star")]),
+    (lambda: expansion_explorer(), [("n_modes", 2), ("n_modes", 4), ("vector", "tip load"), ("n_modes", 1)]),
+    (lambda: response_explorer(nt=201),
+     [("Omega", 1.0), ("Omega", 1.05), ("F0", 0.5), ("Omega", 0.3), ("zeta", 0.1), ("x0", -0.5),
+      ("compare", True), ("v0", 0.5)]),
+    (lambda: mstmm_explorer(n_modes=3),
+     [("mode", 2), ("mass_ratio", 0.5), ("mass_ratio", 0.55), ("spring", 10.0), ("n_modes", 4),
+      ("mode", 4), ("function", "naive"), ("mass_ratio", 0.6), ("function", "scaled"), ("n_modes", 2)]),
+    (lambda: mstmm_response_explorer(nt=21),
+     [("time", 5), ("time", 7), ("mass_ratio", 0.4), ("zeta", 0.05), ("n_modes", 2), ("time", 20)]),
+    (lambda: mstmm_explorer(chain=_l_frame(), n_modes=3),
+     [("mode", 2), ("mode", 3), ("function", "naive"), ("n_modes", 4), ("mode", 1)]),
+    (lambda: mstmm_explorer(chain=_tilted, params={"angle": (0.2, 0.6)}, n_modes=2),
+     [("angle", 0.31), ("angle", 0.33), ("mode", 2), ("angle", 0.55)]),
+    (lambda: mstmm_response_explorer(chain=_l_frame(), nt=21), [("time", 3), ("time", 11), ("n_modes", 2)]),
+]
+
+
+@pytest.mark.parametrize("make, moves", MOVES)
+def test_every_move_composes_the_frame_a_complete_draw_paints(make, moves):
+    ex = make()
+    for name, value in moves:
+        _control(ex, name).value = value
+        composed = _frame(ex)
+        ex.redraw(full=True)
+        np.testing.assert_array_equal(composed, _frame(ex), err_msg=f"after {name} = {value!r}")
+
+
+@pytest.mark.parametrize("make, moves", MOVES)
+def test_a_sequence_of_moves_composes_the_frame_a_complete_draw_paints(make, moves):
+    # no complete draw in between but those the moves themselves need: what each move keeps
+    # of the last frame must still be right after the next ones
+    ex = make()
+    for name, value in moves:
+        _control(ex, name).value = value
+    composed = _frame(ex)
+    ex.redraw(full=True)
+    np.testing.assert_array_equal(composed, _frame(ex))
+
+
+@pytest.fixture
+def text_draws(monkeypatch):
+    """Counts the Text.draw calls (each renders the text's glyphs) during a move."""
+    calls = []
+    draw = matplotlib.text.Text.draw
+
+    def counted(self, renderer):
+        calls.append(self.get_text())
+        return draw(self, renderer)
+
+    monkeypatch.setattr(matplotlib.text.Text, "draw", counted)
+    return calls
+
+
+def test_heat_map_cells_are_drawn_again_only_where_they_changed(text_draws):
+    # star system at 90 -> 40 degrees: only the cells of the repeated pair change (2 x 2 off
+    # the diagonal of each map, and nothing else), of the 2 x 16 cell texts
+    ex = orthogonality_explorer("star")
+    before = [t.get_text() for im in (ex.mass_image, ex.stiffness_image) for t in im.texts]
+    text_draws.clear()
+    ex.angle.value = 40.0
+    after = [t.get_text() for im in (ex.mass_image, ex.stiffness_image) for t in im.texts]
+    changed = sum(a != b for a, b in zip(before, after))
+    assert 0 < changed < 32 and len(text_draws) <= changed + 4
+    assert ex.frames.complete_draws == 1
+
+
+def test_groups_where_nothing_changed_keep_their_pixels(text_draws):
+    # another mode of the MSTMM explorer changes the shape axes only: no text of the
+    # orthogonality map or of any axes is drawn
+    ex = mstmm_explorer(n_modes=4)
+    text_draws.clear()
+    ex.mode.value = 3
+    assert text_draws == [] and ex.frames.complete_draws == 1
+
+
+def test_limits_ticks_and_titles_take_a_complete_draw():
+    ex = mstmm_explorer(n_modes=3)
+    drawn = ex.frames.complete_draws
+    ex.function.value = "naive"            # a new title
+    assert ex.frames.complete_draws == drawn + 1
+    ex.n_modes.value = 4                   # new ticks, a new map size
+    assert ex.frames.complete_draws == drawn + 2
+    ex.mode.value = 2
+    assert ex.frames.complete_draws == drawn + 2
+
+
+def test_a_figure_with_artists_of_its_own_is_one_group():
+    # a text of the figure itself may lie anywhere: the whole figure is then one group (its
+    # background restored whole), and a change of that text takes a complete draw
+    ex = modes_explorer("chain", n=4)
+    note = ex.figure.text(0.01, 0.99, "note", va="top")
+    ex.redraw(full=True)
+    assert len(ex.frames.groups) == 1
+    drawn = ex.frames.complete_draws
+    for name, value in [("phase", 5), ("mode", 2)]:
+        _control(ex, name).value = value
+        composed = _frame(ex)
+        ex.redraw(full=True)
+        np.testing.assert_array_equal(composed, _frame(ex))
+    assert ex.frames.complete_draws == drawn + 2        # the two reference draws only
+    note.set_text("changed")
+    ex.mode.value = 3
+    assert ex.frames.complete_draws == drawn + 3

@@ -1,0 +1,257 @@
+"""Incremental frames of an explorer's figure (internal): draw again only what changed.
+
+An explorer's artists that change often are *animated* (:meth:`Explorer.animate`): left out
+of complete draws, drawn clipped to their axes over the saved background.  matplotlib marks
+an artist *stale* when its properties change and a draw clears the flag; :class:`Frames`
+uses these flags to compose the next frame from the last one:
+
+* the figure's axes form *groups*: axes whose boxes (the axes area, padded by :data:`PAD`
+  pixels) overlap, such as an axes and its twins; each group keeps the background of its
+  box from the last complete draw;
+* a group with a stale animated artist gets its background back and its animated artists
+  drawn again; every other group keeps its pixels;
+* the texts of a heat map (an ``AxesImage`` whose ``texts`` label its cells row by row, see
+  :func:`vibkit.plotting.cell_texts`) are drawn again only where the text or the colour of
+  its cell changed; elsewhere the cell's pixels are copied from the last frame (the interior
+  of a nearest-neighbour sampled cell is its colour alone, and the text lies inside it).
+
+Anything else that changed (stale axes: limits, ticks, titles, non-animated artists; the
+figure's own artists; new axes) takes a complete draw.  The frame composed is the one a
+complete draw paints, pixel for pixel (tests/test_widgets_frames.py, every explorer).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["Frames", "PAD"]
+
+#: Pixels added around each axes area (antialiased edges at the clip boundary).
+PAD = 2
+
+
+def _intersects(a, b) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def _union(a, b):
+    return (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3]))
+
+
+def _bbox(box):
+    from matplotlib.transforms import Bbox
+
+    return Bbox([[box[0], box[1]], [box[2], box[3]]])
+
+
+class _Group:
+    __slots__ = ("axes", "animated", "box", "background", "dirty")
+
+    def __init__(self, axes, box):
+        self.axes, self.box = list(axes), box
+        self.animated, self.background, self.dirty = [], None, False
+
+
+def _merge(groups):
+    """Merge groups whose boxes intersect until all boxes are disjoint."""
+    done = False
+    while not done:
+        done = True
+        for i, a in enumerate(groups):
+            b = next((b for b in groups[i + 1:] if _intersects(a.box, b.box)), None)
+            if b is not None:
+                groups.remove(b)
+                a.axes += b.axes
+                a.animated += b.animated
+                a.box = _union(a.box, b.box)
+                a.dirty = a.dirty or b.dirty
+                done = False
+                break
+    return groups
+
+
+class Frames:
+    """The layers of one figure: its animated artists, the static background, the groups."""
+
+    def __init__(self, figure):
+        self.figure = figure
+        self.animated = []          # in the order they are drawn
+        self.groups = None          # None until a complete draw formed them (or if it could not)
+        self._axes = ()
+        self.complete_draws = 0     # complete draws so far (each forms the groups again)
+        self._cells = {}            # id(text) -> (text, string, position, pixel box or None, colour)
+        self._maps = {}             # id(text) -> (heat map, row, column)
+        self._colours = {}          # id(heat map) -> uint8 colours of its cells when drawn
+
+    # -- registration -----------------------------------------------------------------------
+    def add(self, artists) -> None:
+        for a in artists:
+            a.set_animated(True)
+            if a.axes is not None:
+                a.set_clip_on(True)      # inside its axes, so inside its group's box
+            self.animated.append(a)
+            g = self._group_of(a)
+            if g is None:
+                self.groups = None       # regrouped at the next complete draw
+            else:
+                g.animated.append(a)
+        self._maps = {}                  # heat maps may get their texts after themselves
+        for im in self.animated:
+            texts = getattr(im, "texts", None)
+            if texts:
+                cols = np.shape(im.get_array())[-1]
+                self._maps.update((id(t), (im, *divmod(k, cols))) for k, t in enumerate(texts))
+
+    def remove(self, artists) -> None:
+        gone = {id(a) for a in artists}
+        self.animated = [a for a in self.animated if id(a) not in gone]
+        for g in self.groups or []:
+            if any(id(a) in gone for a in g.animated):
+                g.animated = [a for a in g.animated if id(a) not in gone]
+                g.dirty = True           # their pixels must go
+        for i in gone:
+            self._cells.pop(i, None)
+            self._maps.pop(i, None)
+
+    def reset(self) -> None:
+        self.animated, self.groups = [], None
+        self._cells, self._maps, self._colours = {}, {}, {}
+
+    def _group_of(self, artist):
+        if self.groups is None or artist.axes is None:
+            return None
+        return next((g for g in self.groups if any(ax is artist.axes for ax in g.axes)), None)
+
+    # -- complete draws ---------------------------------------------------------------------
+    def after_complete_draw(self) -> None:
+        """The figure has just been drawn without its animated artists: form the groups, keep
+        their backgrounds, then draw the animated artists."""
+        canvas = self.figure.canvas
+        self.complete_draws += 1
+        self.groups = self._form_groups()
+        for g in self.groups or []:
+            g.background = canvas.copy_from_bbox(_bbox(g.box))
+        self._colours = {}
+        self._draw(self.animated)
+
+    def _renderer(self):
+        return self.figure.canvas.get_renderer()
+
+    def _pixel_box(self, bbox):
+        """Integer pixel box (x0, y0, x1, y1) around a display ``bbox``, padded, in the figure."""
+        r = self._renderer()
+        return (max(0, int(np.floor(bbox.x0)) - PAD), max(0, int(np.floor(bbox.y0)) - PAD),
+                min(int(r.width), int(np.ceil(bbox.x1)) + PAD), min(int(r.height), int(np.ceil(bbox.y1)) + PAD))
+
+    def _figure_artists(self):
+        """The figure's own artists besides its patch and axes (texts, legends, ...)."""
+        fig = self.figure
+        return [a for a in fig.get_children() if a is not fig.patch and all(a is not ax for ax in fig.axes)]
+
+    def _form_groups(self):
+        """Groups of the axes by their boxes; one group of everything (the whole figure's
+        background) if the figure has artists of its own or an animated artist outside
+        every axes."""
+        fig = self.figure
+        self._axes = tuple(fig.axes)
+        groups = _merge([_Group([ax], self._pixel_box(ax.bbox)) for ax in fig.axes if ax.get_visible()])
+        where = [next((g for g in groups if any(ax is a.axes for ax in g.axes)), None) for a in self.animated]
+        if self._figure_artists() or any(g is None for g in where):
+            r = self._renderer()
+            whole = _Group(fig.axes, (0, 0, int(r.width), int(r.height)))
+            whole.animated = list(self.animated)
+            return [whole]
+        for a, g in zip(self.animated, where):
+            g.animated.append(a)
+        return groups
+
+    # -- incremental frames -----------------------------------------------------------------
+    def update(self) -> bool:
+        """Compose the next frame from the last one; False (nothing drawn) if that takes a
+        complete draw instead."""
+        fig = self.figure
+        if self.groups is None or tuple(fig.axes) != self._axes:
+            return False
+        if any(ax.stale for ax in fig.axes) or any(a.stale for a in self._figure_artists()):
+            return False
+        canvas = fig.canvas
+        for g in self.groups:
+            if not (g.dirty or any(a.stale for a in g.animated)):
+                continue
+            saved = {} if g.dirty else self._reusable_cells(g)
+            canvas.restore_region(g.background)
+            self._draw(g.animated, saved)
+            g.dirty = False
+        return True
+
+    def _draw(self, artists, saved=None) -> None:
+        fig, canvas = self.figure, self.figure.canvas
+        for a in artists:
+            region = saved.get(id(a)) if saved else None
+            if region is not None:
+                canvas.restore_region(region)
+                continue
+            fig.draw_artist(a)
+            if getattr(a, "texts", None):
+                self._colours[id(a)] = self._cell_colours(a)
+            elif id(a) in self._maps:
+                self._note_cell(a)
+
+    # -- heat-map cells -----------------------------------------------------------------------
+    @staticmethod
+    def _cell_colours(im):
+        return np.asarray(im.to_rgba(np.asarray(im.get_array(), float), bytes=True))
+
+    def _cell_box(self, im, text):
+        """Interior pixel box of the cell under ``text`` (at its centre), or None unless the
+        cells are nearest-neighbour samples and the text lies inside the box."""
+        shape = np.shape(im.get_array())
+        left, right, bottom, top = im.get_extent()
+        dx, dy = abs(right - left) / shape[1], abs(top - bottom) / shape[0]
+        x, y = text.get_position()
+        corners = im.axes.transData.transform([[x - dx / 2, y - dy / 2], [x + dx / 2, y + dy / 2]])
+        (px0, py0), (px1, py1) = np.sort(corners, axis=0)
+        box = (int(np.ceil(px0)) + 1, int(np.ceil(py0)) + 1, int(np.floor(px1)) - 1, int(np.floor(py1)) - 1)
+        interp = im.get_interpolation()
+        # "auto"/"antialiased" sample nearest when upsampling at least 3x
+        if not (interp in ("nearest", "none") or (interp in ("auto", "antialiased")
+                                                  and min(box[2] - box[0], box[3] - box[1]) >= 6)):
+            return None
+        ext = text.get_window_extent(self._renderer())
+        inside = (box[0] <= ext.x0 - 1 and ext.x1 + 1 <= box[2] and box[1] <= ext.y0 - 1
+                  and ext.y1 + 1 <= box[3])
+        return box if inside else None
+
+    def _note_cell(self, text) -> None:
+        """After ``text`` was drawn on its heat map: where its cell is, and its colour."""
+        im, row, col = self._maps[id(text)]
+        colours = self._colours.get(id(im))
+        if colours is None or colours.shape[:2] != np.shape(im.get_array()) or row >= colours.shape[0]:
+            self._cells.pop(id(text), None)
+            return
+        string, pos = text.get_text(), tuple(text.get_position())
+        known = self._cells.get(id(text))
+        if known is not None and known[1] == string and known[2] == pos:
+            box = known[3]
+        else:
+            box = self._cell_box(im, text)
+        self._cells[id(text)] = (text, string, pos, box, colours[row, col].copy())
+
+    def _reusable_cells(self, group) -> dict:
+        """Copies of the last frame's pixels of the cells whose text and cell colour are
+        unchanged (keyed by the text's id)."""
+        saved = {}
+        canvas = self.figure.canvas
+        maps = [a for a in group.animated if getattr(a, "texts", None) and id(a) in self._colours]
+        for im in maps:
+            colours = self._cell_colours(im)
+            if colours.shape != self._colours[id(im)].shape:
+                continue
+            for t in im.texts:
+                known = self._cells.get(id(t))
+                if known is None or known[3] is None or t.stale or known[0] is not t:
+                    continue
+                _, row, col = self._maps[id(t)]
+                if np.array_equal(colours[row, col], known[4]):
+                    saved[id(t)] = canvas.copy_from_bbox(_bbox(known[3]))
+        return saved
