@@ -3,9 +3,9 @@
 * ``damping._modal_basis``: C_m = Xᵀ (C X) with C X from the diagonals of a banded C, no
   products for C = 0, and the cluster rotation applied to C_m's rows and columns instead of
   recomputing Xᵀ C X.  Reference: the dense products of the code before.
-* ``response._scan2`` (doubling scan of the first-order-hold recursion of single modes) and
-  ``response._foh_single`` against the step-by-step recursion ``_loop2`` and the closed-form
-  SDOF responses (free vibration; a step force from rest).
+* ``_first_order_hold.foh_single`` (single modes: the balanced transition matrices of
+  ``mstmm.modal_integration``, the 2 x 2 steps written out) against the closed-form SDOF
+  responses (free vibration; a step force from rest), on even and uneven time grids.
 * ``response._modal_load`` (only the loaded rows of F) against Xᵀ F.
 """
 
@@ -18,7 +18,7 @@ import vibkit as vk
 from vibkit import fem
 from vibkit._banded import half_bandwidth
 from vibkit.damping import _CM_RTOL, _modal_basis, _times
-from vibkit.response import _loop2, _modal_load, _scan2, forced_response, free_response
+from vibkit.response import _modal_load, forced_response, free_response
 
 EPS = np.finfo(float).eps
 
@@ -75,22 +75,25 @@ def test_band_product_equals_the_matrix_product(make):
     np.testing.assert_array_less(np.abs(_times(A, X) - A @ X), 2 * (2 * b + 1) * EPS * (np.abs(A) @ np.abs(X)) + 1e-300)
 
 
-@pytest.mark.parametrize("nb,nt", [(1, 65), (3, 100), (50, 1000), (7, 2049), (120, 777), (5, 4096)])
-def test_doubling_scan_equals_the_step_by_step_recursion(nb, nt):
-    # reference: _loop2 (one step at a time); both are sums of the same inputs propagated by
-    # products of the same transition, so they differ by the rounding of nt steps: <= 4 nt eps
-    # of the largest state (error growth linear in the number of steps for |eig Phi| <= 1;
-    # measured 2.5e-14 at nt = 1000)
+@pytest.mark.parametrize("nb,nt", [(1, 3), (2, 5), (3, 100), (50, 1000), (7, 2049), (120, 777)])
+def test_blocked_steps_equal_the_step_by_step_recursion(nb, nt):
+    # reference: _steps_2x2, one step at a time; the blocks form the same products in another
+    # association, so they differ by the rounding of nt steps: <= 4 nt eps of the largest
+    # state (error growth linear in the number of steps for |eig Phi| <= 1; measured <= 0.02
+    # of it, both BLAS thread settings)
+    from vibkit._first_order_hold import _blocked_steps, _steps_2x2
+
     rng = np.random.default_rng(nb * nt)
     th, r = rng.uniform(0.0, 0.3, nb), np.exp(-rng.uniform(0.0, 0.01, nb))
     coef = (r * np.cos(th), r * np.sin(th), -r * np.sin(th), r * np.cos(th))
-    U0, U1 = rng.standard_normal((nt - 1, nb)), rng.standard_normal((nt - 1, nb))
-    q0, v0 = rng.standard_normal(nb), rng.standard_normal(nb)
-    Q, V = _scan2(coef, U0, U1, q0, v0)
-    Qr, Vr = _loop2([coef], np.zeros(nt - 1, int), U0, U1, q0, v0)
-    scale = max(np.max(np.abs(Qr)), np.max(np.abs(Vr)))
-    assert np.max(np.abs(Q - Qr)) <= 4 * nt * EPS * scale
-    assert np.max(np.abs(V - Vr)) <= 4 * nt * EPS * scale
+    g0, g1 = rng.standard_normal((nt - 1, nb)), rng.standard_normal((nt - 1, nb))
+    Q, V = np.empty((nt, nb)), np.empty((nt, nb))
+    Q[0], V[0] = rng.standard_normal(nb), rng.standard_normal(nb)
+    Qr, Vr = Q.copy(), V.copy()
+    _blocked_steps(coef, g0, g1, Q, V)
+    _steps_2x2([coef], None, g0, g1, Qr, Vr, 0, nt - 1)
+    assert np.max(np.abs(Q - Qr)) <= 4 * nt * EPS * np.max(np.abs(Qr))
+    assert np.max(np.abs(V - Vr)) <= 4 * nt * EPS * np.max(np.abs(Vr))
 
 
 def _closed_form(s, t, x0, v0, F0):
@@ -111,13 +114,13 @@ def _closed_form(s, t, x0, v0, F0):
     return X @ q, X @ qd
 
 
-@pytest.mark.parametrize("n", [30, 100, 300])       # the scan (n <= 128) and the loop
+@pytest.mark.parametrize("n", [30, 100, 300])       # blocked (<= 256 modes) and plain steps
 def test_step_and_free_response_equal_the_closed_forms(n):
     # reference: the closed-form SDOF solutions in modal coordinates (eigh of the pencil, an
     # independent eigen-solution); a constant force is piecewise linear, so the first-order
     # hold is exact: the difference is rounding, <= 1e-11 of the largest displacement and
     # velocity (the recursion's rounding, 4 nt eps = 9e-13 for 1000 steps, plus the
-    # eigenvectors', measured <= 5e-14)
+    # eigenvectors', measured <= 9e-14 with both BLAS thread settings)
     s = vk.rayleigh(_chain(n), 0.01, 1e-4)
     t = np.linspace(0.0, 1.0, 1000)
     rng = np.random.default_rng(n)

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import finite_array, option, positive_int, readonly, time_grid
+from ._first_order_hold import foh, foh_single
 from ._time_integration import breakpoint_times, integrate, interpolant, load_function
 from .damping import _modal_basis
 from .errors import ParameterError, ShapeError
@@ -133,161 +134,6 @@ def _sdof_free(c: np.ndarray, w2: np.ndarray, tau: np.ndarray):
     return h, g, a
 
 
-def _steps(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Group the steps of ``t`` that are equal to rounding: (representative dts, group index)."""
-    dt = np.diff(t)
-    if dt.size == 0:
-        return dt, np.zeros(0, int)
-    tol = 64 * np.finfo(float).eps * max(abs(t[0]), abs(t[-1]))
-    order = np.argsort(dt)
-    ds = dt[order]
-    gid = np.empty(dt.size, int)
-    reps, start, g = [], 0, 0
-    for i in range(1, ds.size + 1):
-        if i == ds.size or ds[i] - ds[start] > tol:
-            reps.append(ds[start:i].mean())
-            gid[order[start:i]] = g
-            g, start = g + 1, i
-    return np.array(reps), gid
-
-
-def _transitions(W2: np.ndarray, Cb: np.ndarray, dts: np.ndarray):
-    """Phi, G0, G1 (ndt, nb, 2p, .) of blocks q'' + Cb q' + W2 q = p over steps dts (Van Loan):
-    expm([[A dt, B dt, 0], [0, 0, I], [0, 0, 0]]) = [[Phi, G0, G1], ...]."""
-    from scipy.linalg import expm
-
-    nb, p = W2.shape[:2]
-    E = np.zeros((dts.size, nb, 4 * p, 4 * p))
-    I = np.eye(p)
-    d = dts[:, None, None, None]
-    E[:, :, :p, p:2 * p] = I * d
-    E[:, :, p:2 * p, :p] = -W2 * d
-    E[:, :, p:2 * p, p:2 * p] = -Cb * d
-    E[:, :, p:2 * p, 2 * p:3 * p] = I * d
-    E[:, :, 2 * p:3 * p, 3 * p:] = I
-    F = expm(E)
-    return F[..., :2 * p, :2 * p], F[..., :2 * p, 2 * p:3 * p], F[..., :2 * p, 3 * p:]
-
-
-def _foh(W2: np.ndarray, Cb: np.ndarray, t: np.ndarray, P: np.ndarray, z0: np.ndarray):
-    """Exact response of blocks q'' + Cb q' + W2 q = p(t), p piecewise linear between samples.
-
-    W2, Cb: (nb, p, p); P: (nb, p, nt); z0: (nb, 2p) = [q0, q0'].  Returns (nb, 2p, nt).
-    Each step uses the exact transition of the augmented matrix (:func:`_transitions`):
-    z_{k+1} = Phi z_k + G0 p_k + G1 (p_{k+1} - p_k).
-    """
-    nb, p = W2.shape[:2]
-    if t.size == 1:
-        return np.asarray(z0, float)[:, :, None].copy()
-    dts, gid = _steps(t)
-    Phi, G0, G1 = _transitions(W2, Cb, dts)
-    dP = np.diff(P, axis=2)
-    # the forcing terms of all steps at once (one product per step size), then the recursion
-    # z_{k+1} = Phi z_k + u_k, stored time-major
-    U = np.empty((t.size - 1, nb, 2 * p))
-    for g in range(dts.size):
-        k = np.flatnonzero(gid == g) if dts.size > 1 else slice(None)
-        U[k] = (G0[g] @ P[:, :, :-1][:, :, k] + G1[g] @ dP[:, :, k]).transpose(2, 0, 1)
-    zt = np.empty((t.size, nb, 2 * p))
-    zt[0] = z0
-    for k in range(t.size - 1):
-        zt[k + 1] = np.einsum("bij,bj->bi", Phi[gid[k]], zt[k]) + U[k]
-    return zt.transpose(1, 2, 0)
-
-
-def _foh_single(w2: np.ndarray, c: np.ndarray, t: np.ndarray, P: np.ndarray, q0, v0):
-    """:func:`_foh` for uncoupled modes q_r'' + c_r q_r' + w2_r q_r = P_r(t) (P (m, nt)): q, q'
-    as (m, nt) views of time-major arrays, the 2 x 2 steps written out."""
-    if t.size == 1:
-        return q0[:, None].copy(), v0[:, None].copy()
-    dts, gid = _steps(t)
-    Phi, G0, G1 = _transitions(w2[:, None, None], c[:, None, None], dts)
-    Pt, dPt = P[:, :-1].T, np.diff(P, axis=1).T                 # (nt - 1, m)
-    U0, U1 = np.empty(Pt.shape), np.empty(Pt.shape)
-    coef = []
-    for g in range(dts.size):
-        k = np.flatnonzero(gid == g) if dts.size > 1 else slice(None)
-        U0[k] = G0[g, :, 0, 0] * Pt[k] + G1[g, :, 0, 0] * dPt[k]
-        U1[k] = G0[g, :, 1, 0] * Pt[k] + G1[g, :, 1, 0] * dPt[k]
-        coef.append(tuple(np.ascontiguousarray(Phi[g, :, i, j]) for i, j in ((0, 0), (0, 1), (1, 0), (1, 1))))
-    if dts.size == 1 and q0.size <= _SCAN_MAX and t.size > 64:
-        Q, V = _scan2(coef[0], U0, U1, q0, v0)
-    else:
-        Q, V = _loop2(coef, gid, U0, U1, q0, v0)
-    return Q.T, V.T
-
-
-#: Up to this many single modes, a uniform step is advanced by the doubling scan of _scan2.
-_SCAN_MAX = 128
-
-
-def _loop2(coef, gid, U0, U1, q0, v0):
-    """q_{k+1} = a q_k + b v_k + U0_k, v_{k+1} = c q_k + d v_k + U1_k (coefficients of the
-    step size of step k, coef[gid[k]]), one step at a time; (nt, nb) arrays."""
-    nt, nb = U0.shape[0] + 1, q0.size
-    Q, V = np.empty((nt, nb)), np.empty((nt, nb))
-    Q[0], V[0] = q0, v0
-    a, b, c, d = coef[0]
-    tmp = np.empty(nb)
-    for k in range(nt - 1):
-        if len(coef) > 1:
-            a, b, c, d = coef[gid[k]]
-        q, v, qn, vn = Q[k], V[k], Q[k + 1], V[k + 1]
-        np.multiply(a, q, out=qn)
-        qn += np.multiply(b, v, out=tmp)
-        qn += U0[k]
-        np.multiply(c, q, out=vn)
-        vn += np.multiply(d, v, out=tmp)
-        vn += U1[k]
-    return Q, V
-
-
-def _scan2(coef, U0, U1, q0, v0):
-    """The recursion of :func:`_loop2` for one step size, by doubling (Blelloch scan): the
-    combined input of 2m steps is Phi^m c_k + c_{k+m} (up-sweep), the states at multiples of
-    the coarsest stride follow one by one, and z_{k+m} = Phi^m z_k + c_k fills in (down-sweep);
-    each level is one vectorised product over all times.  Same transition matrices (powers of
-    Phi by squaring), about 4 nt nb products instead of nt Python-level steps."""
-    nsteps, nb = U0.shape
-    levels = max(0, int(np.log2(max(nsteps // 16, 1))))
-    P = [coef]
-    for _ in range(levels):                      # Phi^(2^l) by squaring
-        a, b, c, d = P[-1]
-        P.append((a * a + b * c, a * b + b * d, c * a + d * c, c * b + d * d))
-    S = 2**levels
-    c0, c1 = [U0], [U1]                          # c[l][j]: input of the 2^l steps from j 2^l
-    for lev in range(levels):
-        a, b, c, d = P[lev]
-        x0, x1 = c0[-1], c1[-1]
-        h = x0.shape[0] // 2
-        e0, e1, o0, o1 = x0[0:2 * h:2], x1[0:2 * h:2], x0[1:2 * h:2], x1[1:2 * h:2]
-        c0.append(a * e0 + b * e1 + o0)
-        c1.append(c * e0 + d * e1 + o1)
-    # coarse states at multiples of S, one by one
-    m = nsteps // S
-    Q, V = np.empty((nsteps + 1, nb)), np.empty((nsteps + 1, nb))
-    Q[0], V[0] = q0, v0
-    a, b, c, d = P[levels]
-    for j in range(m):
-        q, v = Q[j * S], V[j * S]
-        Q[(j + 1) * S] = a * q + b * v + c0[levels][j]
-        V[(j + 1) * S] = c * q + d * v + c1[levels][j]
-    # fill in: z_{k + 2^l} = Phi^(2^l) z_k + c[l] at k = multiples of 2^(l+1), up to m S
-    for lev in range(levels - 1, -1, -1):
-        step = 2**lev
-        a, b, c, d = P[lev]
-        cnt = m * S // (2 * step)
-        q, v = Q[0:m * S:2 * step][:cnt], V[0:m * S:2 * step][:cnt]
-        Q[step:m * S:2 * step][:cnt] = a * q + b * v + c0[lev][0:2 * cnt:2]
-        V[step:m * S:2 * step][:cnt] = c * q + d * v + c1[lev][0:2 * cnt:2]
-    # the steps after the last multiple of S, one by one
-    a, b, c, d = coef
-    for k in range(m * S, nsteps):
-        Q[k + 1] = a * Q[k] + b * V[k] + U0[k]
-        V[k + 1] = c * Q[k] + d * V[k] + U1[k]
-    return Q, V
-
-
 # -- modal machinery ---------------------------------------------------------------------------
 def _modal(system: System, n_modes: int):
     """Basis restricted to the lowest ``n_modes``; refuses truncation of coupled damping."""
@@ -316,13 +162,13 @@ def _modal_solve(b, t, q0, qd0, P=None):
             q[dec] = (g + a * h) * q0[dec, None] + h * qd0[dec, None]
             qd[dec] = -w2[dec, None] * h * q0[dec, None] + (g - a * h) * qd0[dec, None]
         else:
-            qs, vs = _foh_single(w2[dec], c[dec], t, P[dec], q0[dec], qd0[dec])
+            qs, vs = foh_single(w2[dec], c[dec], t, P[dec], q0[dec], qd0[dec])
             if dec.size == m:
                 return qs, vs                    # (m, nt) views, used as they are
             q[dec], qd[dec] = qs, vs
     if cpl.size:
         Pc = np.zeros((1, cpl.size, t.size)) if P is None else P[cpl][None]
-        z = _foh(np.diag(w2[cpl])[None], b.Cm[np.ix_(cpl, cpl)][None], t, Pc,
+        z = foh(np.diag(w2[cpl])[None], b.Cm[np.ix_(cpl, cpl)][None], t, Pc,
                  np.concatenate([q0[cpl], qd0[cpl]])[None])[0]
         q[cpl], qd[cpl] = z[:cpl.size], z[cpl.size:]
     return q, qd
