@@ -159,8 +159,10 @@ def test_stiff_joint_keeps_its_first_frequency():
 
 def test_unresolvable_eigenvalue_is_a_clear_error():
     # a joint of 1e16 N m/rad on beams with EI/l = 50: the beam's own stiffness is 5e-15 of the
-    # joint rows, the lowest eigenvalue is not even positive after refinement: refused by name
-    with pytest.raises(vk.VibkitError, match=r"mode 1 is restrained .* below the resolution of double precision"):
+    # joint rows, the lowest eigenvalue is not resolved after refinement: refused by name.  The
+    # model is clamped (its structure says so: no rigid mode), so that is mode 0; the test on K
+    # alone took mode 0 for rigid and refused mode 1
+    with pytest.raises(vk.VibkitError, match=r"mode 0 is restrained .* below the resolution of double precision"):
         vk.modes(_joint(1e16, "clamped"))
 
 

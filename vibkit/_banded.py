@@ -10,10 +10,13 @@ are exactly zero -- never by their sizes:
   (divide and conquer, what a dense ``eigh(K, M)`` runs after reducing to this very matrix)
   gives every mode, bisection and inverse iteration (``stebz``, ``stein``) the lowest k.
 * :class:`BandPencil`: K and M banded (half-bandwidth ``b`` with ``8 b <= n``: finite
-  elements numbered along a chain).  The standard form ``U^-T Ks U^-1`` with the banded
-  Cholesky factor ``Ms = U^T U`` is formed by banded triangular solves (``O(n^2 b)``, where a
-  dense ``eigh(K, M)`` spends ``~2 n^3`` on its Cholesky factor, reduction and
-  back-substitution); the products, shifted solves and the rigid-body test work on the band.
+  elements numbered along a chain).  Every mode: the standard form ``U^-T Ks U^-1`` with the
+  banded Cholesky factor ``Ms = U^T U`` formed by banded triangular solves (``O(n^2 b)``,
+  where a dense ``eigh(K, M)`` spends ``~2 n^3`` on its Cholesky factor, reduction and
+  back-substitution).  The lowest k: shift-invert subspace iteration on the band with the
+  count verified by Sylvester's law of inertia (:mod:`vibkit._shift_invert`), else bisection on
+  the tridiagonal reduction of that standard form.  Products, shifted solves and the rigid-body
+  test work on the band.
 * :class:`DensePencil`: anything else, with :func:`scipy.linalg.eigh` on the pencil.
 
 Every pencil offers the same operations (``eig``, ``lam_max``, products ``K``, ``M``,
@@ -199,6 +202,72 @@ def _eigen_exponent(K_entries: np.ndarray, E: np.ndarray) -> int:
     return g + g % 2
 
 
+def _apply_q(c: np.ndarray, tau: np.ndarray, Z: np.ndarray, nb: int = 64) -> np.ndarray:
+    """``Q Z`` for the orthogonal ``Q`` of LAPACK ``dsytrd`` (lower): ``Q = H(0) ... H(n-2)``,
+    ``H(i) = I - tau_i v v^T`` with ``v[i + 1] = 1`` and ``v[i + 2:] = c[i + 2:, i]``, applied in
+    blocks of ``nb`` reflectors as ``I - V T V^T`` (the compact WY form of LAPACK ``dlarft``)."""
+    n = c.shape[0]
+    V = np.tril(c, -2)
+    V[np.arange(1, n), np.arange(n - 1)] = 1.0
+    Z = Z.copy()
+    for j0 in range(((n - 2) // nb) * nb, -1, -nb):
+        j1 = min(j0 + nb, n - 1)
+        Vb, t = V[j0 + 1:, j0:j1], tau[j0:j1]
+        G = Vb.T @ Vb
+        T = np.zeros((j1 - j0, j1 - j0))
+        for j in range(j1 - j0):
+            T[j, j] = t[j]
+            T[:j, j] = -t[j] * (T[:j, :j] @ G[:j, j])
+        Z[j0 + 1:] -= Vb @ (T @ (Vb.T @ Z[j0 + 1:]))
+    return Z
+
+
+class _StandardForm:
+    """A dense standard form ``C`` (``_standard()``, eigenvectors ``_back(Y)``), reduced once to
+    the tridiagonal ``T = Q^T C Q`` when a subset or the largest eigenvalue is asked for:
+    bisection and inverse iteration on T (``stebz``, ``stein``), then ``Q`` and ``_back``."""
+
+    _tri = None
+
+    def _reduced(self):
+        if self._tri is None:
+            from scipy.linalg.lapack import dsytrd, dsytrd_lwork
+
+            lwork, _ = dsytrd_lwork(self.n, lower=1)
+            c, d, e, tau, _ = dsytrd(self._standard(), lower=1, lwork=max(int(lwork), 1))
+            self._tri = (c, d, e, tau)
+        return self._tri
+
+    def _tri_eig(self, hi: int, vectors: bool):
+        from scipy.linalg import eigh_tridiagonal
+
+        c, d, e, tau = self._reduced()
+        kw = dict(select="i", select_range=(0, hi - 1)) if hi < self.n else {}
+        out = eigh_tridiagonal(d, e, eigvals_only=not vectors, **kw)
+        lam, Z = (out, None) if not vectors else out
+        if not kw:
+            self._all(lam)
+        return lam[:hi], (self._back(_apply_q(c, tau, Z[:, :hi])) if vectors else None)
+
+    def count_below(self, sigma: float) -> int:
+        """Number of eigenvalues <= sigma (bisection on the tridiagonal reduction)."""
+        from scipy.linalg import eigh_tridiagonal
+
+        _, d, e, _ = self._reduced()
+        if self.n == 1:
+            return int(d[0] <= sigma)
+        return len(eigh_tridiagonal(d, e, eigvals_only=True, select="v", select_range=(-np.inf, sigma)))
+
+    def _lam_max(self) -> float:
+        from scipy.linalg import eigh_tridiagonal
+
+        _, d, e, _ = self._reduced()
+        if self.n == 1:
+            return float(d[0])
+        return float(eigh_tridiagonal(d, e, eigvals_only=True, select="i",
+                                      select_range=(self.n - 1, self.n - 1))[0])
+
+
 class _Pencil:
     """Common part: the scaling (``e``, ``g``), the structural rigid basis if known."""
 
@@ -207,6 +276,18 @@ class _Pencil:
     g: int
     m_nz: int
     known_rigid: np.ndarray | None = None
+    _top: float | None = None
+
+    def lam_max(self) -> float:
+        """The largest eigenvalue (from a whole spectrum already computed, else on its own)."""
+        if self._top is None:
+            self._top = self._lam_max()
+        return self._top
+
+    def _all(self, lam: np.ndarray) -> np.ndarray:
+        """Note the largest of a whole spectrum just computed."""
+        self._top = float(lam[-1])
+        return lam
 
     def rigid(self) -> np.ndarray:
         """Rigid-body modes in scaled coordinates (structural if the model knows them)."""
@@ -218,8 +299,9 @@ class _Pencil:
         return hi < self.n and hi * SUBSET_FRACTION <= self.n
 
 
-class DensePencil(_Pencil):
-    """Dense matrices: :func:`scipy.linalg.eigh` on the scaled pencil."""
+class DensePencil(_StandardForm, _Pencil):
+    """Dense matrices: :func:`scipy.linalg.eigh` on the scaled pencil (subsets: its standard
+    form ``L^-1 Ks L^-T``, ``Ms = L L^T``, reduced to tridiagonal once)."""
 
     structure = "dense"
 
@@ -230,20 +312,27 @@ class DensePencil(_Pencil):
         self.Ms, self.Ks, self.e, self.n = Ms, np.ldexp(K, E - self.g), e, M.shape[0]
         self.m_nz = int(np.max(np.count_nonzero(self.Ks, axis=1))) if self.n else 1
         self._absK = None
+        self._L = None
+
+    def _standard(self):
+        from scipy.linalg.lapack import dsygst
+
+        self._L = np.linalg.cholesky(self.Ms)
+        return dsygst(self.Ks, self._L, itype=1, lower=1)[0]
+
+    def _back(self, Y):
+        from scipy.linalg import solve_triangular
+
+        return solve_triangular(self._L, Y, lower=True, trans="T")
 
     def eig(self, hi: int, vectors: bool):
         from scipy.linalg import eigh
 
-        sub = [0, hi - 1] if self._subset(hi) else None
-        out = eigh(self.Ks, self.Ms, subset_by_index=sub, eigvals_only=not vectors)
+        if self._subset(hi) or (not vectors and self._tri is not None):
+            return self._tri_eig(hi, vectors)
+        out = eigh(self.Ks, self.Ms, eigvals_only=not vectors)
         lam, X = (out, None) if not vectors else out
-        return lam[:hi], (X[:, :hi] if vectors else None)
-
-    def lam_max(self) -> float:
-        from scipy.linalg import eigh
-
-        return float(eigh(self.Ks, self.Ms, subset_by_index=[self.n - 1, self.n - 1],
-                          eigvals_only=True)[0])
+        return self._all(lam)[:hi], (X[:, :hi] if vectors else None)
 
     def K(self, V):
         return self.Ks @ V
@@ -335,12 +424,21 @@ class TridiagonalPencil(_BandOps):
 
         kw = dict(select="i", select_range=(0, hi - 1)) if self._subset(hi) else {}
         out = eigh_tridiagonal(self.d, self.off, eigvals_only=not vectors, **kw)
-        if not vectors:
-            return out[:hi], None
-        lam, Y = out
-        return lam[:hi], self.r[:, None] * Y[:, :hi]
+        lam, Y = (out, None) if not vectors else out
+        if not kw:
+            self._all(lam)
+        return lam[:hi], (self.r[:, None] * Y[:, :hi] if vectors else None)
 
-    def lam_max(self) -> float:
+    def count_below(self, sigma: float) -> int:
+        """Number of eigenvalues <= sigma (bisection)."""
+        from scipy.linalg import eigh_tridiagonal
+
+        if self.n == 1:
+            return int(self.d[0] <= sigma)
+        return len(eigh_tridiagonal(self.d, self.off, eigvals_only=True, select="v",
+                                    select_range=(-np.inf, sigma)))
+
+    def _lam_max(self) -> float:
         from scipy.linalg import eigh_tridiagonal
 
         if self.n == 1:
@@ -349,42 +447,62 @@ class TridiagonalPencil(_BandOps):
                                       select_range=(self.n - 1, self.n - 1))[0])
 
 
-class BandPencil(_BandOps):
+class BandPencil(_StandardForm, _BandOps):
     """K and M banded: the standard form ``U^-T Ks U^-1`` (``Ms = U^T U``, banded U)."""
 
     structure = "banded"
 
     def __init__(self, M: np.ndarray, K: np.ndarray, b: int):
-        from scipy.linalg.lapack import dpbtrf, dtbtrs
+        from scipy.linalg.lapack import dpbtrf
 
         self._setup(upper_band(M, b), upper_band(K, b))
         U, info = dpbtrf(self.mb)
         if info != 0:       # System accepted M as positive definite: only a rounding edge
             raise np.linalg.LinAlgError("banded Cholesky of the unit-diagonal mass matrix failed")
         self.U = U
-        W = dtbtrs(U, _band_dense(self.kb), uplo="U", trans="T")[0]         # U^-T K
-        self.C = dtbtrs(U, np.ascontiguousarray(W.T), uplo="U", trans="T")[0]  # U^-T K U^-1
+        self._C = None
+
+    def _standard(self):
+        from scipy.linalg.lapack import dtbtrs
+
+        if self._C is None:
+            W = dtbtrs(self.U, _band_dense(self.kb), uplo="U", trans="T")[0]          # U^-T K
+            self._C = dtbtrs(self.U, np.ascontiguousarray(W.T), uplo="U", trans="T")[0]
+        return self._C
 
     def _back(self, Y):
         from scipy.linalg.lapack import dtbtrs
 
-        return dtbtrs(self.U, Y, uplo="U", trans="N")[0]
+        return dtbtrs(self.U, np.ascontiguousarray(Y), uplo="U", trans="N")[0]
 
     def eig(self, hi: int, vectors: bool):
         from scipy.linalg import eigh
 
-        sub = [0, hi - 1] if self._subset(hi) else None
-        out = eigh(self.C, subset_by_index=sub, eigvals_only=not vectors,
-                   driver=None if sub else "evd")
-        if not vectors:
-            return out[:hi], None
-        lam, Y = out
-        return lam[:hi], self._back(np.ascontiguousarray(Y[:, :hi]))
+        from . import _shift_invert
 
-    def lam_max(self) -> float:
-        from scipy.linalg import eigh
+        if self._subset(hi) and self._tri is None:
+            out = _shift_invert.lowest(self, hi, self.lam_max())
+            if out is not None:
+                return out[0], (out[1] if vectors else None)
+        if self._subset(hi) or not vectors:
+            return self._tri_eig(hi, vectors)
+        lam, Y = eigh(self._standard(), driver="evd")
+        return self._all(lam)[:hi], self._back(Y[:, :hi])
 
-        return float(eigh(self.C, subset_by_index=[self.n - 1, self.n - 1], eigvals_only=True)[0])
+    def count_below(self, sigma: float) -> int:
+        """Number of eigenvalues below sigma: Sylvester's inertia of the band ``K - sigma M``
+        (the tridiagonal reduction's bisection once that exists)."""
+        from . import _shift_invert
+
+        if self._tri is not None:
+            return super().count_below(sigma)
+        return _shift_invert._count_below(self, sigma)
+
+    def _lam_max(self) -> float:
+        from . import _shift_invert
+
+        top = None if self._tri is not None else _shift_invert.lam_max(self)
+        return top if top is not None else super()._lam_max()
 
 
 def pencil(M: np.ndarray, K: np.ndarray, *, banded: bool = True) -> _Pencil:

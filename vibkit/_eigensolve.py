@@ -88,7 +88,9 @@ def _unresolvable(r: int, lam_r: float, lam_max: float, est: float) -> Parameter
         f"mode {r} is restrained (K is not zero on it) but its eigenvalue is below the "
         f"resolution of double precision (computed {lam_r:.3g} rad^2/s^2, estimated relative "
         f"error {est:.2g}, largest eigenvalue {lam_max:.3g}): a spring or joint many orders of "
-        "magnitude softer or stiffer than the rest; model it as absent or as rigid instead")
+        "magnitude softer or stiffer than the rest (model it as absent or as rigid instead), or "
+        "a finite-element mesh so fine that its element stiffnesses (EI / h^3) dwarf the strain "
+        "energy of this mode (use fewer elements)")
 
 
 def _low_block(lam: np.ndarray, k0: int, lam_max: float) -> int:
@@ -173,9 +175,12 @@ def solve(pc, count: int | None, vectors: bool):
     N = pc.rigid()
     k0 = N.shape[1]
     hi = n if count is None else min(n, max(count, k0) + 1)
+    if hi < n:
+        # the refined block must be computed whole: size the subset on a count of it
+        hi = min(n, max(hi, pc.count_below(_RITZ_BELOW * pc.lam_max()) + 2))
     while True:
         lam, X = pc.eig(hi, vectors)
-        lam_max = float(lam[-1]) if hi == n else pc.lam_max()
+        lam_max = pc.lam_max()
         m = _low_block(lam, k0, lam_max) if lam_max > 0 else n
         if hi < n and m >= hi:           # the refined block reaches past the computed modes
             hi = min(n, 2 * hi)

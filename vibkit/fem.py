@@ -211,10 +211,14 @@ class FEModel:
 
         Massless DOFs are condensed out (:attr:`condensed`), so M is positive definite unless
         a mass is rank-deficient on its own (a RigidBody with ``J = 0`` whose centre of mass is
-        off its input point and nothing else massive there), which System refuses.
+        off its input point and nothing else massive there), which System refuses.  It is an
+        :class:`FESystem` carrying :attr:`rigid_motions`, so that :func:`vibkit.modes` takes the
+        rigid-body modes from the structure.
         """
         C = self.C if np.any(self.C) else None
-        return System(self.M, self.K, C, dofs=self.dofs)
+        if self.rigid_motions is None:
+            return System(self.M, self.K, C, dofs=self.dofs)
+        return FESystem(self.M, self.K, C, dofs=self.dofs, rigid_motions=self.rigid_motions)
 
     def load_vector(self, loads) -> np.ndarray:
         """Consistent load vector in the reduced DOFs for MSTMM PointLoad/UniformLoad."""
