@@ -29,6 +29,8 @@ __all__ = ["Frames", "PAD"]
 #: Pixels added around each axes area (antialiased edges at the clip boundary).
 PAD = 2
 
+_UNKNOWN = object()   # a cell's pixel box not computed yet
+
 
 def _intersects(a, b) -> bool:
     return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
@@ -79,7 +81,7 @@ class Frames:
         self.groups = None          # None until a complete draw formed them (or if it could not)
         self._axes = ()
         self.complete_draws = 0     # complete draws so far (each forms the groups again)
-        self._cells = {}            # id(text) -> (text, string, position, pixel box or None, colour)
+        self._cells = {}            # id(text) -> (text, string, position, pixel box, colour)
         self._maps = {}             # id(text) -> (heat map, row, column)
         self._colours = {}          # id(heat map) -> uint8 colours of its cells when drawn
 
@@ -223,7 +225,8 @@ class Frames:
         return box if inside else None
 
     def _note_cell(self, text) -> None:
-        """After ``text`` was drawn on its heat map: where its cell is, and its colour."""
+        """After ``text`` was drawn on its heat map: the colour of its cell (its pixel box is
+        found when first needed)."""
         im, row, col = self._maps[id(text)]
         colours = self._colours.get(id(im))
         if colours is None or colours.shape[:2] != np.shape(im.get_array()) or row >= colours.shape[0]:
@@ -231,10 +234,7 @@ class Frames:
             return
         string, pos = text.get_text(), tuple(text.get_position())
         known = self._cells.get(id(text))
-        if known is not None and known[1] == string and known[2] == pos:
-            box = known[3]
-        else:
-            box = self._cell_box(im, text)
+        box = known[3] if known is not None and known[1] == string and known[2] == pos else _UNKNOWN
         self._cells[id(text)] = (text, string, pos, box, colours[row, col].copy())
 
     def _reusable_cells(self, group) -> dict:
@@ -249,9 +249,15 @@ class Frames:
                 continue
             for t in im.texts:
                 known = self._cells.get(id(t))
-                if known is None or known[3] is None or t.stale or known[0] is not t:
+                if known is None or t.stale or known[0] is not t:
                     continue
                 _, row, col = self._maps[id(t)]
-                if np.array_equal(colours[row, col], known[4]):
-                    saved[id(t)] = canvas.copy_from_bbox(_bbox(known[3]))
+                if not np.array_equal(colours[row, col], known[4]):
+                    continue
+                box = known[3]
+                if box is _UNKNOWN:       # unchanged since drawn, so is its place
+                    box = self._cell_box(im, t)
+                    self._cells[id(t)] = known[:3] + (box,) + known[4:]
+                if box is not None:
+                    saved[id(t)] = canvas.copy_from_bbox(_bbox(box))
         return saved
