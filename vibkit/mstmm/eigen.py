@@ -77,7 +77,7 @@ from .._checks import positive_int, readonly, scalar
 from ..errors import ModelError, ParameterError
 from .chain import check_chain
 from .dynamic_stiffness import DynamicStiffness
-from .augmented import ModeLayout
+from .mode_layout import ModeLayout
 from .kinds import KIND
 from .scaled_shooting import ScaledShooting
 from .roots import MAX_ROUNDS, NOISE_RTOL, POLISH_RTOL, PhaseScale, illinois
@@ -126,7 +126,7 @@ class ChainModes:
         displacement component at the points).
     layout : ModeLayout
         The shooting system (``layout.system``) and quadrature the vectors are evaluated on
-        (:class:`~vibkit.mstmm.augmented.ModeLayout`).
+        (:class:`~vibkit.mstmm.mode_layout.ModeLayout`).
 
     Indexing ``m[k]`` gives the :class:`~vibkit.mstmm.AugmentedEigenvector` of mode ``k``.
 
