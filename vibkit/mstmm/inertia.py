@@ -73,12 +73,7 @@ def bordered_ldl(Kb, Bm, S, n_rigid: int, w):
     diag = np.zeros((nw, N + rf))
     diag[:, :N] = Kb[:, :, 0]
     tiny = np.finfo(float).tiny
-    W = np.zeros((nw, b + 1, b + 1))
-    for r in range(min(b + 1, N)):
-        for d in range(min(r, b) + 1):
-            W[:, r, r - d] = W[:, r - d, r] = Kb[:, r, d]
-    for r in range(N, b + 1):
-        W[:, r, r] = 1.0
+    W = _first_window(Kb)
     for i in range(N):
         p = W[:, 0, 0]
         piv[:, i] = p
@@ -156,12 +151,7 @@ def _band_ldl(Kb):
     b = width - 1
     piv = np.zeros((nw, N))
     diag = Kb[:, :, 0].copy()
-    W = np.zeros((nw, b + 1, b + 1))
-    for r in range(min(b + 1, N)):
-        for d in range(min(r, b) + 1):
-            W[:, r, r - d] = W[:, r - d, r] = Kb[:, r, d]
-    for r in range(N, b + 1):
-        W[:, r, r] = 1.0
+    W = _first_window(Kb)
     last = np.eye(b + 1)[b][None, :].repeat(nw, 0)
     eps, tiny = np.finfo(float).eps, np.finfo(float).tiny
     for i in range(N):
@@ -181,3 +171,17 @@ def _band_ldl(Kb):
         Wn[:, :, b] = row
         W = Wn
     return np.sum(piv < 0, axis=1), piv, diag
+
+
+def _first_window(Kb):
+    """The leading ``(b + 1) x (b + 1)`` block of the band (identity rows past its end): the
+    window the factorisation slides down the band."""
+    nw, N, width = Kb.shape
+    b = width - 1
+    W = np.zeros((nw, b + 1, b + 1))
+    for r in range(min(b + 1, N)):
+        for d in range(min(r, b) + 1):
+            W[:, r, r - d] = W[:, r - d, r] = Kb[:, r, d]
+    for r in range(N, b + 1):
+        W[:, r, r] = 1.0
+    return W
