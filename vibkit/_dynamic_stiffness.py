@@ -112,6 +112,19 @@ def scale(W: np.ndarray) -> np.ndarray:
     return np.where(W > 1, np.ldexp(1.0, e), 1.0)
 
 
+def scale_for(p: "Pencil", W: np.ndarray) -> np.ndarray:
+    """:func:`scale`, or ones where no entry of Z(W) can come near the float range.
+
+    Scaling by powers of two commutes with rounding in the normal range, so the scaled and
+    the unscaled solve give the same numbers there (bitwise); scaling is needed only where
+    |Z_ij| <= K_max + W² M_max + W C_max (diagonals bound a PSD matrix's entries) might pass
+    2^1000, which leaves a factor 2^23 for the growth of the LU."""
+    top = float(np.max(W))
+    if top < 2.0**450 and max(p.kmax, top * top * p.mmax, top * p.cmax) < 2.0**1000:
+        return np.ones(W.shape)
+    return scale(W)
+
+
 class Pencil:
     """K, M, C of a system as solved frequency by frequency, with the screen's bounds.
 
@@ -127,6 +140,7 @@ class Pencil:
         nnz = [np.count_nonzero(A) for A in (K, M, C)]
         self.damped = nnz[2] > 0
         self.lumped = nnz[1] == np.count_nonzero(np.diagonal(M))
+        self.kmax, self.mmax, self.cmax = (float(np.max(np.diagonal(A))) for A in (K, M, C))
         lim = n // BAND_RATIO
         if n <= BATCH_N:
             self.kind, self.b = "batched", None
@@ -161,6 +175,7 @@ class Pencil:
             self.reach = self.damped and n <= _REACH_MAX_N and self._reaches_every_mode(bound(self.C))
         if not np.isfinite(self.lam):
             self.lam = np.inf
+        self.rigid_limit = 1.01 * np.sqrt(RESONANCE_FLOOR * self.lam)   # module docstring, 4.
         self.screen = not self.reach      # undamped, or damping that may miss a mode
 
     # -- bounds (once per system) ----------------------------------------------------------
@@ -354,18 +369,19 @@ class _Check:
             self.check()
 
 
-def solve(p: Pencil, W: np.ndarray, F, check, label) -> np.ndarray:
+def solve(p: Pencil, W: np.ndarray, F, check, label, sig=None) -> np.ndarray:
     """Xs (nW, n, m) with Zs(W_k) Xs[k] = F[:, k] (m = 1) or the identity (F None, m = n).
 
     ``check()`` is the modal resonance test on all of W (raises, or returns if there is no
     resonance); it is called at the first frequency the screen finds suspect, or before an
     exactly singular or non-finite solve is reported (``None``: resonance already decided).
+    ``sig`` is ``scale(W)`` if the caller has it.
     """
     check = _Check(check, p.screen)
-    sig = scale(W)
+    sig = scale(W) if sig is None else sig
     pe = np.frexp(sig)[1] - 1                    # sig = 2**pe
     ws = W / sig
-    if not check.done and np.any(W <= 1.01 * np.sqrt(RESONANCE_FLOOR * p.lam)):
+    if not check.done and W.min() <= p.rigid_limit:
         check()                                  # the rigid-body rule: W (nearly) 0
     run = _batched if p.kind == "batched" else _loop
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
@@ -373,14 +389,25 @@ def solve(p: Pencil, W: np.ndarray, F, check, label) -> np.ndarray:
 
 
 def _stack(p: Pencil, pe, ws, sl):
-    """Real and imaginary parts of Zs for the frequencies sl, shape (c,) + storage.
+    """Zs for the frequencies sl, shape (c,) + storage: its real part A and, if damped, Zs
+    itself (complex, else None).
 
     K / sig² is formed as (K * 2**-pe) * 2**-pe: multiplications by powers of two, exact
     wherever the result is representable (as K / sig / sig; np.ldexp is ~10x slower)."""
-    f = np.ldexp(1.0, -pe[sl])[:, None, None]
-    A = (p.K[None] * f) * f - (ws[sl] ** 2)[:, None, None] * p.M[None]
-    B = ((ws[sl][:, None, None] * f) * p.C[None]) if p.damped else None
-    return A, B
+    w2M = (ws[sl] ** 2)[:, None, None] * p.M[None]
+    if not np.any(pe[sl]):                  # sig = 1
+        A = p.K[None] - w2M
+        f = 1.0
+    else:
+        f = np.ldexp(1.0, -pe[sl])[:, None, None]
+        A = p.K[None] * f
+        A *= f
+        A -= w2M
+    if not p.damped:
+        return A, None
+    Z = p.C[None] * (1j * ws[sl][:, None, None] * f)
+    Z += A
+    return A, Z
 
 
 def _batched(p, W, pe, ws, F, check, label):
@@ -390,8 +417,9 @@ def _batched(p, W, pe, ws, F, check, label):
     chunk = max(1, _CHUNK // (n * n))
     for lo in range(0, W.size, chunk):
         sl = slice(lo, lo + chunk)
-        A, B = _stack(p, pe, ws, sl)
-        Z = A + 1j * B if B is not None else A.astype(complex)
+        A, Z = _stack(p, pe, ws, sl)
+        damped = Z is not None
+        Z = Z if damped else A.astype(complex)
         rhs = eye[None] if F is None else F.T[sl, :, None]
         try:
             X = np.linalg.solve(Z, rhs)
@@ -407,7 +435,7 @@ def _batched(p, W, pe, ws, F, check, label):
             # exact ||A^-1||_F >= ||A^-1||_2 = 1 / sigma_min (no estimate for small systems)
             Dinv, beta = _screen_terms(p, pe[sl], ws[sl])
             try:
-                inv = X.real if (B is None and F is None) else np.linalg.solve(A, eye[None])
+                inv = X.real if (not damped and F is None) else np.linalg.solve(A, eye[None])
                 fro = np.linalg.norm(Dinv[:, :, None] * inv * Dinv[:, None, :], axis=(1, 2))
                 suspect = np.any(~np.isfinite(fro) | (SCREEN_MARGIN * beta * fro >= 1))
             except np.linalg.LinAlgError:
@@ -436,13 +464,15 @@ def _loop(p, W, pe, ws, F, check, label):
     sturm = p.sturm() if check.screen else None
     R = _probes(n) if check.screen and sturm is None else None
     eye = np.eye(n) if F is None else None
-    if F is not None:               # undamped solves are real: F as one or two real columns
+    if F is not None and not p.damped:   # undamped solves are real: F as one or two real columns
         Fre = F.real if not np.any(F.imag) else None
     chunk = max(1, _CHUNK // p.K.size)
     for lo in range(0, W.size, chunk):
         sl = slice(lo, lo + chunk)
-        A, B = _stack(p, pe, ws, sl)
-        Z = A + 1j * B if B is not None else None
+        A, Z = _stack(p, pe, ws, sl)
+        # a dense Zs is symmetric: its transpose is the same matrix in the Fortran order that
+        # LAPACK overwrites in place (no copy); band rows are copied by the wrappers
+        own = (lambda X: X.T) if p.kind == "dense" else (lambda X: X)
         probe = check.screen and sturm is None
         if probe:
             Dinv, beta = _screen_terms(p, pe[sl], ws[sl])
@@ -458,24 +488,24 @@ def _loop(p, W, pe, ws, F, check, label):
             else:
                 rhs = Fre[:, k:k + 1] if Fre is not None else np.stack([F[:, k].real, F[:, k].imag], 1)
             if not probe:
-                X = (real if Z is None else cplx).sv((A if Z is None else Z)[j].copy(), rhs)
+                X = (real if Z is None else cplx).sv(own((A if Z is None else Z)[j]), rhs)
                 if X is None:
                     check()
                     raise _singular(label, k, float(W[k]))
                 fa = Y = None
             elif Z is None:                    # undamped: the LU of Zs = A serves the screen
-                fa = real.trf(A[j].copy())
+                fa = real.trf(own(A[j]))
                 if fa is None:
                     check()
                     raise _singular(label, k, float(W[k]))
                 sol = real.trs(fa, np.hstack([rhs, Dinv[j][:, None] * R]))
                 X, Y = sol[:, :-_PROBES], sol[:, -_PROBES:]
             else:
-                X = cplx.sv(Z[j].copy(), rhs)
+                X = cplx.sv(own(Z[j]), rhs)
                 if X is None:
                     check()
                     raise _singular(label, k, float(W[k]))
-                fa = real.trf(A[j].copy())
+                fa = real.trf(own(A[j]))
                 Y = None if fa is None else real.trs(fa, Dinv[j][:, None] * R)
             if Z is None and X.shape[1] == 2 * m:
                 out[k] = X[:, :m] + 1j * X[:, m:]

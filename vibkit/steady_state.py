@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._checks import finite_array, option, positive_int, positive_vector, scalar, time_grid
-from ._dynamic_stiffness import RESONANCE_FLOOR, RESONANCE_RTOL, pencil, scale, solve
+from ._dynamic_stiffness import RESONANCE_FLOOR, RESONANCE_RTOL, pencil, scale, scale_for, solve
 from .damping import _modal_basis
 from .errors import ParameterError, ShapeError
 from .response import Response, _check_system, _response
@@ -89,8 +89,9 @@ def _harmonic(system: System, F: np.ndarray, W: np.ndarray, label, basis=None) -
     if basis is not None:
         _check_resonance(system, W, label, basis)
     check = None if basis is not None else (lambda: _check_resonance(system, W, label))
-    sig = scale(W)
-    X = solve(pencil(system), W, F, check, label)[..., 0].T
+    p = pencil(system)
+    sig = scale_for(p, W)
+    X = solve(p, W, F, check, label, sig)[..., 0].T
     with np.errstate(over="ignore", under="ignore"):
         X = X / sig / sig
     if not np.all(np.isfinite(X)):
@@ -206,11 +207,12 @@ def frf(system: System, omega, *, kind: str = "receptance", method: str = "direc
     option("method", method, ("direct", "modal"))
     W, is_scalar = _omega_grid("omega", omega)
     label = _omega_label("omega")
-    sig = scale(W)
     if method == "direct":
-        Hs = solve(pencil(system), W, None, lambda: _check_resonance(system, W, label),
-                   label).transpose(1, 2, 0)
+        p = pencil(system)
+        sig = scale_for(p, W)
+        Hs = solve(p, W, None, lambda: _check_resonance(system, W, label), label, sig).transpose(1, 2, 0)
     else:
+        sig = scale(W)
         b = _modal_basis(system)
         _check_resonance(system, W, label, b)
         Hs = _modal_frf(b, W, sig)
