@@ -132,9 +132,13 @@ def harmonic_response(system: System, F, Omega):
     Notes
     -----
     X = (K - Omega² M + i Omega C)⁻¹ F, linear in F: X(Fr + i Fi) = X(Fr) + i X(Fi).
-    Solved as (K / s² - (Omega / s)² M + i (Omega / s) C / s) X = F / s² with s the power of
-    two just above Omega (s = 1 for Omega <= 1): exact scaling, so any finite Omega works
-    (Omega = 1e300 gives X ~ -M⁻¹ F / Omega², which underflows to 0 below ~1e-308).
+    Where an entry of Z could near the float range it is solved as
+    (K / s² - (Omega / s)² M + i (Omega / s) C / s) X = F / s² with s the power of two just
+    above Omega: exact scaling (the same numbers wherever both are representable), so any
+    finite Omega works (Omega = 1e300 gives X ~ -M⁻¹ F / Omega², which underflows to 0 below
+    ~1e-308).  Banded systems (a lumped chain, a FEM model) are solved banded, and no
+    eigen-solution is computed unless a frequency may be a resonance (see
+    :mod:`vibkit._dynamic_stiffness`).
 
     Examples
     --------
