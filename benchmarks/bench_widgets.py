@@ -32,9 +32,9 @@ Exit status 1 if a target is missed.  The columns: the median, the median of its
 spent in vibkit's library calls (``LIBRARY``: solvers, responses, characteristic function
 and count, deflection lines; the rest is the widget's: artists, readout, draw, image), the
 baseline, the ratio median / baseline, the target, and during the ``MOVES`` moves the
-complete draws (the others compose the frame from the last one) and the constrained-layout
-runs (a complete draw reuses the axes positions found before for the same margin texts;
-each run costs about one draw).
+complete draws and the moves that drew some axes again on their own (the others drew only
+animated artists), and the constrained-layout runs (a complete draw reuses the axes
+positions found before for the same margin texts; each run costs about one draw).
 """
 
 from __future__ import annotations
@@ -240,20 +240,20 @@ def main() -> int:
     CLOCK = LibraryClock()
     print(f"backend {matplotlib.get_backend()}; {load_average()}")
     print(f"{'explorer: control':36s} {'kind':>9s} {'median ms':>10s} {'library':>8s} {'baseline':>9s}"
-          f" {'ratio':>6s} {'target':>8s}        {'complete':>8s} {'layouts':>7s}")
+          f" {'ratio':>6s} {'target':>8s}        {'complete':>8s} {'axes':>6s} {'layouts':>7s}")
     rows = []
     for name, kind, limit, ex, control, values in _cases():
         if not ex.uses_ipympl:
             raise RuntimeError(f"{name}: the explorer does not use the ipympl canvas")
         ex.frontend = Frontend(ex.figure.canvas)
-        before, laid, drawn = ex.updates, ex.layouts_computed, ex.frames.complete_draws
+        before, laid, drawn, own = ex.updates, ex.layouts_computed, ex.frames.complete_draws, ex.frames.static_draws
         baseline = _baseline_factory(tuple(ex.figure.get_size_inches()), ex.figure.dpi)
         per0 = dict(CLOCK.per)
         med, lib, base = measure(ex, control, values, baseline)
         assert ex.updates > before, f"{name}: the control did not trigger an update"
         split = sorted(((v - per0.get(k, 0.0)) / MOVES, k) for k, v in CLOCK.per.items())[::-1]
         print(f"{name:36s} {kind:>9s} {med:10.1f} {lib:8.1f} {base:9.1f} {med / base:6.2f} {limit:6.0f}ms"
-              f" {'ok' if med < limit else 'MISSED':6s} {ex.frames.complete_draws - drawn:8d} {ex.layouts_computed - laid:7d}", flush=True)
+              f" {'ok' if med < limit else 'MISSED':6s} {ex.frames.complete_draws - drawn:8d} {ex.frames.static_draws - own:6d} {ex.layouts_computed - laid:7d}", flush=True)
         if med >= limit:           # where the library part goes (mean per move)
             print("    library per move: " + ", ".join(f"{k} {1e3 * v:.1f} ms" for v, k in split if v > 5e-4))
         rows.append((name, kind, limit, med, lib, base))

@@ -121,15 +121,43 @@ def test_groups_where_nothing_changed_keep_their_pixels(text_draws):
     assert text_draws == [] and ex.frames.complete_draws == 1
 
 
-def test_limits_ticks_and_titles_take_a_complete_draw():
-    ex = mstmm_explorer(n_modes=3)
-    drawn = ex.frames.complete_draws
-    ex.function.value = "naive"            # a new title
-    assert ex.frames.complete_draws == drawn + 1
-    ex.n_modes.value = 4                   # new ticks, a new map size
-    assert ex.frames.complete_draws == drawn + 2
+def test_axes_whose_ticks_change_are_drawn_again_on_their_own():
+    # masses n 4 -> 5 in the modes explorer: new ticks and limits, the same layout (both
+    # states laid out once before), so those axes are drawn again without a complete draw
+    ex = modes_explorer("chain", n=4)
+    ex.n.value = 5
+    ex.n.value = 4
+    complete, axes = ex.frames.complete_draws, ex.frames.static_draws
+    ex.n.value = 5
+    assert ex.frames.complete_draws == complete and ex.frames.static_draws == axes + 1
+    composed = _frame(ex)
+    ex.redraw(full=True)
+    np.testing.assert_array_equal(composed, _frame(ex))
+
+
+@pytest.mark.parametrize("colour", ["0.9", "#fdf6e3", (0.2, 0.3, 0.4)])
+def test_regions_are_cleared_to_the_figure_colour(colour):
+    # a cleared region must hold the figure colour exactly as Agg paints it
+    ex = modes_explorer("chain", n=4)
+    ex.figure.set_facecolor(colour)
+    ex.redraw(full=True)
+    axes = ex.frames.static_draws
+    for n in (5, 4, 5):
+        ex.n.value = n
+        composed = _frame(ex)
+        ex.redraw(full=True)
+        np.testing.assert_array_equal(composed, _frame(ex))
+    assert ex.frames.static_draws > axes
+
+
+def test_a_new_layout_takes_a_complete_draw():
+    # the naive determinant's tick labels are wider: the axes move, everything is drawn
+    ex = mstmm_explorer(chain=_l_frame(), n_modes=3)
+    complete = ex.frames.complete_draws
+    ex.function.value = "naive"
+    assert ex.frames.complete_draws == complete + 1
     ex.mode.value = 2
-    assert ex.frames.complete_draws == drawn + 2
+    assert ex.frames.complete_draws == complete + 1
 
 
 def test_a_figure_with_artists_of_its_own_is_one_group():

@@ -98,14 +98,15 @@ class Explorer(widgets.VBox):
 
     Fast updates: artists registered with :meth:`animate` are left out of complete draws and
     drawn over the saved background of their axes (clipped to them); ``redraw(full=False)``
-    composes the next frame from the last one when nothing else changed, drawing again only
-    the animated artists that changed (:class:`._frames.Frames`: matplotlib's stale flags say
-    what changed), which is several times cheaper than a complete draw; otherwise it draws
-    the whole figure.
+    composes the next frame from the last one, drawing again only the animated artists that
+    changed and the axes whose limits, ticks or titles changed (:class:`._frames.Frames`:
+    matplotlib's stale flags say what changed), which is several times cheaper than a
+    complete draw.  A ``draw_event`` fires after every draw of static content, of the whole
+    figure or of some axes.
 
     Layout: ``layout_engine`` is the figure's constrained layout engine, detached from the
-    figure (which then keeps its axes where they are) and run by :meth:`layout` before
-    complete draws; ``layouts_computed`` counts its runs.
+    figure (which then keeps its axes where they are) and run by :meth:`layout` before axes
+    are drawn; ``layouts_computed`` counts its runs.
     """
 
     #: Axes positions kept for at most this many distinct sets of margin texts.
@@ -121,6 +122,7 @@ class Explorer(widgets.VBox):
         self.controls = list(controls)
         self.updates = 0
         self.frames = Frames(self.figure)
+        self._own_event = False
         self.figure.canvas.mpl_connect("draw_event", self._on_draw)
         rows = [widgets.HBox(self.controls[i:i + 3]) for i in range(0, len(self.controls), 3)]
         super().__init__(rows + [self.readout, self.view])
@@ -143,20 +145,31 @@ class Explorer(widgets.VBox):
     def _on_draw(self, event) -> None:
         # a complete draw (ours or ipympl's) has just rendered everything but the animated
         # artists: keep that as the background, then complete the frame
-        self.frames.after_complete_draw()
+        if not self._own_event:
+            self.frames.after_complete_draw()
 
     def redraw(self, full: bool = True) -> None:
         """Push the updated figure to the view.
 
         ``full=True``: a complete draw.  ``full=False``: the next frame composed from the last
-        one when only animated artists changed (their groups drawn again, see
-        :class:`._frames.Frames`), else a complete draw.  Under ipympl the canvas then sends
-        the pixels that changed (at once: no round trip to the browser for a draw request);
-        otherwise the view gets a fresh PNG.
+        one, drawing again only the groups of axes where something changed (see
+        :class:`._frames.Frames`), or a complete draw when that is not possible.  Under
+        ipympl the canvas then sends the pixels that changed (at once: no round trip to the
+        browser for a draw request); otherwise the view gets a fresh PNG.
         """
         self.updates += 1
         canvas = self.figure.canvas
-        if full or not self.frames.update():
+        drawn = None if full else self.frames.update(self.layout)
+        if drawn == "axes":              # static content drawn (some axes): say so, as a draw does
+            from matplotlib.backend_bases import DrawEvent
+
+            self._own_event = True
+            try:
+                canvas.callbacks.process("draw_event", DrawEvent("draw_event", canvas, canvas.get_renderer()))
+            finally:
+                self._own_event = False
+        if not drawn:
+            self.frames.watch()
             self.layout()
             if self.uses_ipympl and getattr(canvas, "syncing_data_url", False):
                 canvas.draw_idle()        # no front end yet: it asks for the frame when shown
@@ -207,14 +220,20 @@ class Explorer(widgets.VBox):
         if len(self._layouts) >= self.LAYOUT_CACHE:
             self._layouts.clear()
         after = [ax.get_position(original=True).frozen() for ax in fig.axes]
+        size = np.array([fig.bbox.width, fig.bbox.height] * 2)
+        moved = any(np.max(np.abs(np.subtract(a.bounds, b.bounds)) * size) >= 0.5
+                    for a, b in zip(before, after))
+        if not moved:
+            # within half a pixel the layout's answer depends on where it started (it
+            # iterates): keep the axes where they are, untouched
+            for ax, pos, was in zip(fig.axes, before, stale):
+                ax._set_position(pos)
+                if not was:
+                    ax.stale = False
+            after = before
         # the margin texts depend on the positions (the number of ticks on the axes' length):
         # keyed also by the texts at the new positions, the next call in this state finds them
         self._layouts[key] = self._layouts[self._margin_texts()] = after
-        moved = any(a.bounds != b.bounds for a, b in zip(before, after))
-        if not moved:             # the layout touched every axes but moved none
-            for ax, was in zip(fig.axes, stale):
-                if not was:
-                    ax.stale = False
         return moved
 
     def fit_limits(self, ax, axis: str, lo: float, hi: float, *, shrink: float = 0.5,

@@ -2,22 +2,29 @@
 
 An explorer's artists that change often are *animated* (:meth:`Explorer.animate`): left out
 of complete draws, drawn clipped to their axes over the saved background.  matplotlib marks
-an artist *stale* when its properties change and a draw clears the flag; :class:`Frames`
-uses these flags to compose the next frame from the last one:
+an artist *stale* when its properties change (and, unless it is animated, its axes too); a
+draw clears the flag.  :class:`Frames` uses these flags to compose the next frame from the
+last one:
 
-* the figure's axes form *groups*: axes whose boxes (the axes area, padded by :data:`PAD`
-  pixels) overlap, such as an axes and its twins; each group keeps the background of its
-  box from the last complete draw;
-* a group with a stale animated artist gets its background back and its animated artists
-  drawn again; every other group keeps its pixels;
+* the figure's axes form *groups*: axes whose regions overlap, such as an axes and its
+  twins.  An axes' region is the box of the pixels its last draw changed (its *footprint*:
+  spines, ticks, labels, title; measured on the canvas as it draws) and of the axes area,
+  padded by :data:`PAD` pixels; each group keeps the background of its region;
+* a group whose axes are stale (limits, ticks, titles, non-animated artists) is drawn again
+  whole: its region is cleared to the figure's colour, its axes drawn (their new footprints
+  measured), the result kept as its background, its animated artists drawn on top; if a new
+  footprint reaches another group's region, or the axes moved (a new layout), the figure
+  takes a complete draw instead;
+* a group with only stale animated artists gets its background back and its animated
+  artists drawn again; every other group keeps its pixels;
 * the texts of a heat map (an ``AxesImage`` whose ``texts`` label its cells row by row, see
   :func:`vibkit.plotting.cell_texts`) are drawn again only where the text or the colour of
   its cell changed; elsewhere the cell's pixels are copied from the last frame (the interior
   of a nearest-neighbour sampled cell is its colour alone, and the text lies inside it).
 
-Anything else that changed (stale axes: limits, ticks, titles, non-animated artists; the
-figure's own artists; new axes) takes a complete draw.  The frame composed is the one a
-complete draw paints, pixel for pixel (tests/test_widgets_frames.py, every explorer).
+Anything else (the figure's own artists, new axes, a figure colour that is not a plain
+opaque one) takes a complete draw.  The frame composed is the one a complete draw paints,
+pixel for pixel (tests/test_widgets_frames.py, every explorer).
 """
 
 from __future__ import annotations
@@ -26,7 +33,7 @@ import numpy as np
 
 __all__ = ["Frames", "PAD"]
 
-#: Pixels added around each axes area (antialiased edges at the clip boundary).
+#: Pixels added around each axes' region.
 PAD = 2
 
 _UNKNOWN = object()   # a cell's pixel box not computed yet
@@ -81,6 +88,9 @@ class Frames:
         self.groups = None          # None until a complete draw formed them (or if it could not)
         self._axes = ()
         self.complete_draws = 0     # complete draws so far (each forms the groups again)
+        self.static_draws = 0       # groups of axes drawn again on their own
+        self._footprints = {}       # id(axes) -> pixel box its last draw changed (or None)
+        self._blank = None          # the figure's colour as Agg paints it (None: not plain)
         self._cells = {}            # id(text) -> (text, string, position, pixel box, colour)
         self._maps = {}             # id(text) -> (heat map, row, column)
         self._colours = {}          # id(heat map) -> uint8 colours of its cells when drawn
@@ -119,6 +129,42 @@ class Frames:
         self.animated, self.groups = [], None
         self._cells, self._maps, self._colours = {}, {}, {}
 
+    def watch(self) -> None:
+        """Measure the footprint of every draw of each axes of the figure on the canvas
+        (called before draws; an axes added later is watched from its first call)."""
+        for ax in self.figure.axes:
+            if not getattr(ax, "_vibkit_watched", False):
+                ax.draw = self._watched(ax, ax.draw)
+                ax._vibkit_watched = True
+
+    def _watched(self, ax, draw):
+        def watched(renderer):
+            if renderer is not getattr(self.figure.canvas, "renderer", None):
+                return draw(renderer)              # another renderer (savefig): not our canvas
+            buf = np.asarray(renderer.buffer_rgba())
+            before = buf.copy()
+            try:
+                return draw(renderer)
+            finally:
+                changed = np.any(buf != before, axis=2)
+                rows, cols = np.flatnonzero(changed.any(axis=1)), np.flatnonzero(changed.any(axis=0))
+                h = buf.shape[0]
+                self._footprints[id(ax)] = ((int(cols[0]), h - int(rows[-1]) - 1, int(cols[-1]) + 1, h - int(rows[0]))
+                                            if rows.size else None)
+        return watched
+
+    def _region(self, ax):
+        """Pixel box of ``ax``: its area and its last footprint, padded."""
+        box = self._pixel_box(ax.bbox)
+        foot = self._footprints.get(id(ax), _UNKNOWN)
+        if foot is _UNKNOWN:
+            return None
+        if foot is not None:
+            r = self._renderer()
+            box = _union(box, (max(0, foot[0] - PAD), max(0, foot[1] - PAD), min(int(r.width), foot[2] + PAD),
+                               min(int(r.height), foot[3] + PAD)))
+        return box
+
     def _group_of(self, artist):
         if self.groups is None or artist.axes is None:
             return None
@@ -151,39 +197,90 @@ class Frames:
         return [a for a in fig.get_children() if a is not fig.patch and all(a is not ax for ax in fig.axes)]
 
     def _form_groups(self):
-        """Groups of the axes by their boxes; one group of everything (the whole figure's
-        background) if the figure has artists of its own or an animated artist outside
-        every axes."""
+        """Groups of the axes by their regions; one group of everything (the whole figure's
+        background, and no axes drawn on their own) if the figure has artists of its own, an
+        animated artist outside every axes or an axes whose footprint is unknown."""
         fig = self.figure
         self._axes = tuple(fig.axes)
-        groups = _merge([_Group([ax], self._pixel_box(ax.bbox)) for ax in fig.axes if ax.get_visible()])
+        axes = [ax for ax in fig.axes if ax.get_visible()]
+        regions = [self._region(ax) for ax in axes]
+        groups = _merge([_Group([ax], box) for ax, box in zip(axes, regions) if box is not None])
         where = [next((g for g in groups if any(ax is a.axes for ax in g.axes)), None) for a in self.animated]
-        if self._figure_artists() or any(g is None for g in where):
+        self._plain_background()
+        if self._figure_artists() or any(g is None for g in where) or any(b is None for b in regions):
             r = self._renderer()
             whole = _Group(fig.axes, (0, 0, int(r.width), int(r.height)))
             whole.animated = list(self.animated)
+            self._blank = None
             return [whole]
         for a, g in zip(self.animated, where):
             g.animated.append(a)
         return groups
 
+    def _plain_background(self) -> None:
+        """The figure's colour as Agg paints it, for clearing a group's region (None unless
+        the figure patch is visible, opaque and without edge)."""
+        from matplotlib.colors import to_rgba
+
+        patch = self.figure.patch
+        rgba = to_rgba(patch.get_facecolor())
+        edge = patch.get_linewidth() > 0 and to_rgba(patch.get_edgecolor())[3] > 0
+        plain = patch.get_visible() and rgba[3] == 1.0 and not edge
+        self._blank = np.floor(np.array(rgba) * 255 + 0.5).astype(np.uint8) if plain else None  # Agg's rounding
+
     # -- incremental frames -----------------------------------------------------------------
-    def update(self) -> bool:
-        """Compose the next frame from the last one; False (nothing drawn) if that takes a
-        complete draw instead."""
+    def update(self, layout):
+        """Compose the next frame from the last one: "axes" if some axes were drawn again,
+        "animated" if only animated artists, None if that takes a complete draw instead (the
+        canvas is then to be drawn whole).  ``layout()`` places the axes before any is drawn
+        again and says whether one moved."""
         fig = self.figure
         if self.groups is None or tuple(fig.axes) != self._axes:
-            return False
-        if any(ax.stale for ax in fig.axes) or any(a.stale for a in self._figure_artists()):
-            return False
+            return None
+        if any(a.stale for a in self._figure_artists()):
+            return None
+        static = [g for g in self.groups if any(ax.stale for ax in g.axes)]
+        if static and (self._blank is None or layout() or not self._draw_static(static)):
+            return None
         canvas = fig.canvas
         for g in self.groups:
-            if not (g.dirty or any(a.stale for a in g.animated)):
+            if any(g is s for s in static) or not (g.dirty or any(a.stale for a in g.animated)):
                 continue
             saved = {} if g.dirty else self._reusable_cells(g)
             canvas.restore_region(g.background)
             self._draw(g.animated, saved)
             g.dirty = False
+        return "axes" if static else "animated"
+
+    def _draw_static(self, static) -> bool:
+        """Draw the axes of the ``static`` groups again, on their cleared regions; False
+        (the canvas half drawn) if their new footprints reach another group."""
+        fig, canvas = self.figure, self.figure.canvas
+        self.watch()
+        buf = np.asarray(canvas.buffer_rgba())
+        h = buf.shape[0]
+        for g in static:
+            x0, y0, x1, y1 = g.box
+            buf[h - y1:h - y0, x0:x1] = self._blank
+        order = sorted(fig.axes, key=lambda a: a.zorder)            # a complete draw's order
+        for ax in [ax for ax in order if any(ax is b for g in static for b in g.axes)]:
+            fig.draw_artist(ax)
+        others = [g for g in self.groups if all(g is not s for s in static)]
+        for g in static:
+            regions = [self._region(ax) for ax in g.axes]
+            if any(r is None for r in regions):
+                return False
+            for r in regions:
+                g.box = _union(g.box, r)
+            if any(_intersects(g.box, o.box) for o in others):
+                return False
+        self.groups = others + _merge(list(static))
+        self.static_draws += 1
+        for g in self.groups:
+            if any(ax is b for s in static for ax in s.axes for b in g.axes):
+                g.background = canvas.copy_from_bbox(_bbox(g.box))
+                g.dirty = False
+                self._draw(g.animated)
         return True
 
     def _draw(self, artists, saved=None) -> None:
