@@ -45,7 +45,10 @@ from .errors import ParameterError
 from .system import System
 
 __all__ = ["beam_element", "rod_element", "shaft_element", "beam", "rod", "from_chain", "FEModel",
-           "FESystem"]
+           "FESystem", "STATIC_RESOLUTION"]
+
+#: ``FEModel.static`` refuses a solution whose error bound ``eps * cond`` reaches this value.
+STATIC_RESOLUTION = 0.5
 
 
 def _representable(kind: str, l: float, scales: dict) -> None:
@@ -274,16 +277,21 @@ class FEModel:
         ~ 4e-14``).  Otherwise K is positive definite and is solved by Cholesky after a
         symmetric diagonal scaling; the relative error is then bounded by about ``eps *
         cond`` (``cond`` of the scaled K, which grows like the number of elements to the
-        fourth power for beams: ~1e13 at 1000 elements, error measured 3e-5).
+        fourth power for beams: 2e-3 at 1000 elements, 3.5e-2 at 2000; after one step of
+        iterative refinement the tip deflection of a cantilever is within 4e-6 and 1e-4 of
+        ``P L^3 / 3 EI``: the bound is 300-500x pessimistic).  A fine mesh is valid input: the solution is refused only where that
+        bound reaches 0.5 (no digit guaranteed, as a refined eigenvalue of :func:`vibkit.modes`
+        is refused when its estimate reaches 0.5).
 
         Raises
         ------
         SingularStiffnessError
             If the chain can move as a rigid body (unrestrained).
         ParameterError
-            If ``eps * cond`` exceeds ``1e-2`` (fewer than two digits could be guaranteed; the
-            bound is pessimistic, ~1000x the measured error for beams): use fewer elements
-            (Hermite elements are nodally exact in statics with any number).
+            If ``eps * cond`` reaches ``STATIC_RESOLUTION`` = 0.5: the stored stiffness matrix
+            does not resolve the static solution (a Hermite cantilever of about 4000 elements,
+            or a joint or spring many orders of magnitude stiffer than the members); use fewer
+            elements (Hermite elements are nodally exact in statics with any number).
         """
         from scipy.linalg import LinAlgError, cho_factor, cho_solve, get_lapack_funcs
 
@@ -300,13 +308,20 @@ class FEModel:
         else:
             pocon = get_lapack_funcs("pocon", (Ks,))
             rcond = float(pocon(cf[0], float(np.linalg.norm(Ks, 1)), uplo="L" if cf[1] else "U")[0])
-        if not np.finfo(float).eps / max(rcond, np.finfo(float).tiny) <= 1e-2:
+        bound = np.finfo(float).eps / max(rcond, np.finfo(float).tiny)
+        if not bound < STATIC_RESOLUTION:
             raise ParameterError(
-                f"the FE stiffness matrix is too ill-conditioned for double precision (condition "
-                f"~{1 / max(rcond, np.finfo(float).tiny):.1e} after scaling): fewer than two digits "
-                f"of the static solution could be guaranteed; use fewer elements per member "
-                f"(Hermite elements are nodally exact in statics with any number of them)")
-        return d * cho_solve(cf, d * f)
+                f"the FE stiffness matrix does not resolve the static solution in double "
+                f"precision: its condition number after scaling is ~{1 / max(rcond, np.finfo(float).tiny):.1e}, "
+                f"so eps * cond = {bound:.2g} bounds the relative error and not one digit is "
+                f"guaranteed (element stiffnesses such as EI / h^3 of a very fine mesh, or a joint "
+                f"many orders of magnitude stiffer than the members); use fewer elements per "
+                f"member (Hermite elements are nodally exact in statics with any number of them)")
+        # one step of iterative refinement: the residual of the scaled system, solved again
+        # (a tenth of the error of a fine mesh: 4e-5 -> 4e-6 at 1000 elements, 6e-4 -> 1e-4 at 2000)
+        y = cho_solve(cf, d * f)
+        y = y + cho_solve(cf, d * f - Ks @ y)
+        return d * y
 
     def point_displacements(self, u, loads=()) -> np.ndarray:
         """Displacements of every connection point, shape ``(n_points, d)`` (``Y, Theta``; ``X``;
