@@ -23,6 +23,8 @@ BLAS thread settings (OPENBLAS_NUM_THREADS=1 and the default):
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import vibkit as vk
 from vibkit import _banded, _shift_invert, fem
@@ -314,3 +316,17 @@ def test_n_with_the_dynamical_route():
     np.testing.assert_array_equal(a.omega, b.omega[:4])
     np.testing.assert_array_equal(a.shapes, b.shapes[:, :4])
     assert vk.modes(s, n=4, method="dynamical", shapes=False).omega.tolist() == a.omega.tolist()
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 40), st.integers(0, 2**32 - 1), st.sampled_from(["fixed", "free"]),
+       st.sampled_from(["fixed", "free"]), st.integers(0, 10), st.integers(1, 12))
+def test_random_chains_equal_the_dense_reference(n, seed, left, right, spread, k):
+    # any lumped chain (masses and springs over 10^spread, free or fixed ends): the tridiagonal
+    # solver, its subsets and frequencies only equal the dense reference (module tolerances)
+    s = _chain(seed, n, left, right, spread / 2)
+    assert pencil(s.M, s.K).structure == "tridiagonal"
+    ref = _modes(s, banded=False)
+    _compare(vk.modes(s), ref, s)
+    sub = vk.modes(s, n=min(k, n), shapes=bool(seed % 2))
+    _compare(sub, ref, s, sub.n)
