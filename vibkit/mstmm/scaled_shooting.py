@@ -50,7 +50,6 @@ import numpy as np
 
 from ..errors import ModelError
 from . import fields as fl
-from .base import frequencies
 from .kinds import KIND
 from .members import member_transfer, rotation, transfer_plan
 
@@ -374,18 +373,10 @@ class ScaledShooting:
             return Ab, l, u, np.log(rmax[..., 0]).sum(axis=-1)
         return Ab, l, u
 
-    def slogdet(self, w):
-        """``(sign, log|det|)`` of the scaled, equilibrated matrix at each frequency (any shape)."""
-        w = frequencies(w)
-        shape = w.shape
-        Ab, l, u = self.band(w.ravel())
-        sg, ld = banded_slogdet(Ab, l, u)
-        return sg.reshape(shape), ld.reshape(shape)
-
     def log_characteristic(self, w):
         """``(sign, log|f|)`` of the characteristic function ``f = det A / G`` at frequencies
-        ``w`` (1-D, checked by the caller): the signs of :meth:`slogdet` (the row factors
-        and ``G`` are positive), the smooth, O(1) values of
+        ``w`` (1-D, checked by the caller): the signs of ``det A`` (the row factors and
+        ``G`` are positive), the smooth, O(1) values of
         :func:`~vibkit.mstmm.characteristic` (the row factors multiplied back, the envelope
         :meth:`log_envelope` divided out)."""
         w = np.asarray(w, float)
