@@ -4,8 +4,9 @@
 frequency: stacked numpy solves for n <= 24, banded LAPACK LU for a narrow band (tridiagonal
 for lumped chains, ``gbtrf`` for FEM beams), dense LAPACK LU otherwise.  Their resonance test
 is a screen (Sturm counts for lumped chains, inverse-iteration estimates of ||A^-1|| for the
-others, the exact ||A^-1||_F for small systems) that calls the modal test of
-``steady_state._check_resonance`` only where it can refuse a frequency.
+others, the exact ||A^-1||_F for small systems, the natural frequencies for long sweeps) that
+calls the modal test of ``steady_state._check_resonance`` only where it can refuse a
+frequency.
 
 References: the dense complex solve ``np.linalg.solve(Z, F)`` (the algorithm the steady state
 used before), and the modal test evaluated directly (its decision must be the same).
@@ -208,6 +209,35 @@ def test_screen_refuses_exactly_what_the_modal_test_refuses(name):
         # a reached mode exactly at its natural frequency is no resonance
         W = m.omega[1 if name.startswith("chain") else 2]
         assert not _refused_by_modal_test(s, W) and not _refused(s, F, W)
+
+
+@pytest.mark.parametrize("name", UNREACHED)
+def test_long_sweeps_are_screened_with_the_natural_frequencies(name, monkeypatch):
+    # a sweep long enough for the eigenvalue screen (vk.modes(shapes=False), one call) refuses
+    # what the modal test refuses (reference: the modal test on the same frequencies), names
+    # the first such frequency, and otherwise returns the per-frequency answers (reference:
+    # the same frequencies one call each, the estimate screens; equal to the solve tolerance)
+    from vibkit import modal
+
+    s = UNREACHED[name]()
+    F = np.ones(s.n)
+    m = vk.modes(s)
+    W = np.linspace(0.3, 1.2, 2 * s.n + 20) * m.omega[-1]
+    W = W[np.min(np.abs(W[:, None] - m.omega[None]), axis=1) > 1e-6 * m.omega[-1]]
+    calls = []
+    real = modal.modes
+    monkeypatch.setattr(modal, "modes", lambda *a, **k: calls.append(k.get("shapes", True)) or real(*a, **k))
+    X = harmonic_response(s, F, W)
+    if ds.pencil(s).sturm() is None:
+        assert calls == [False]          # the eigenvalue screen, no shapes (no modal basis)
+    for k in (0, W.size // 2, W.size - 1):
+        ref = harmonic_response(s, F, W[k])
+        assert np.linalg.norm(X[:, k] - ref) <= 2 * s.n * EPS * _reference(s, F, W[k])[1] * np.linalg.norm(ref)
+    r = 7 if "but 0, 7" in name else (5 if "but 0 and 5" in name else s.n // 3)   # not reached
+    Wr = np.insert(W, 5, m.omega[r])
+    assert _refused_by_modal_test(s, Wr)
+    with pytest.raises(ParameterError, match=rf"Omega\[5\]=.*omega\[{r}\]="):
+        harmonic_response(s, F, Wr)
 
 
 @pytest.mark.parametrize("name", UNREACHED)

@@ -42,7 +42,10 @@ if some frequency is suspect (it raises the error naming the mode and the freque
    orthogonal to the near-null vector v of A (|r.v| below sqrt(n) sigma_min /
    (SCREEN_MARGIN sigma_2), sigma_2 the next singular value); the estimate costs two solves
    with the LU of A (for an undamped system the LU of Z itself).  Small systems (stacked
-   solves) use the exact ||A⁻¹||_F >= ||A⁻¹||_2 instead.
+   solves) use the exact ||A⁻¹||_F >= ||A⁻¹||_2 instead.  A long sweep (see
+   :func:`_eigen_screen_from`) is screened once with the natural frequencies themselves
+   (``vk.modes(shapes=False)``, no vectors), in the same widened window, where that is less
+   work than an estimate per frequency.
 3. Damping that reaches every mode: if C - tau M is positive definite with
    tau = 8 _CM_RTOL c (c >= lambda_max(C, M), a Gershgorin bound; _CM_RTOL the level below
    which the modal test counts a modal damping entry as rounding), every mode has
@@ -137,6 +140,7 @@ class Pencil:
         K, M, C = system.K, system.M, system.C
         n = system.n
         self.n = n
+        self._system = weakref.ref(system)      # the cache must not keep its key alive
         nnz = [np.count_nonzero(A) for A in (K, M, C)]
         self.damped = nnz[2] > 0
         self.lumped = nnz[1] == np.count_nonzero(np.diagonal(M))
@@ -228,6 +232,10 @@ class Pencil:
         from scipy.linalg.lapack import dpbtrf
 
         return dpbtrf(B[:self.b + 1])[1] == 0
+
+    @property
+    def system(self):
+        return self._system()
 
     # -- solvers (built on first use) -------------------------------------------------------
     def solver(self, complex_: bool) -> "_Lapack":
@@ -383,9 +391,43 @@ def solve(p: Pencil, W: np.ndarray, F, check, label, sig=None) -> np.ndarray:
     ws = W / sig
     if not check.done and W.min() <= p.rigid_limit:
         check()                                  # the rigid-body rule: W (nearly) 0
+    if check.screen and p.sturm() is None and W.size >= _eigen_screen_from(p):
+        _eigen_screen(p, W, check)
     run = _batched if p.kind == "batched" else _loop
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
         return run(p, W, pe, ws, F, check, label)
+
+
+def _eigen_screen_from(p: Pencil) -> int:
+    """Sweeps of at least this many frequencies are screened with the natural frequencies
+    (one eigen-solution without vectors) instead of per-frequency estimates, where that is
+    cheaper: the estimates cost a real LU per frequency for damping that may miss a mode,
+    two triangular solves (and, per call, ~30 us) for an undamped system."""
+    n = p.n
+    if p.kind == "dense":
+        return 4 if p.damped else max(8, n // 8)
+    return 16 if p.kind == "batched" else max(16, n)
+
+
+def _eigen_screen(p: Pencil, W: np.ndarray, check: "_Check") -> None:
+    """The modal test's window, widened _STURM_WIDEN times, around every natural frequency
+    (``vk.modes(shapes=False)``: the frequencies of the modal test itself): suspects run the
+    modal test; none ends the screen.  If the eigen-solution refuses the system (a mode
+    below the resolution of double precision), the per-frequency screen stays."""
+    from .errors import VibkitError
+    from .modal import modes
+
+    try:
+        lam = np.sort(modes(p.system, shapes=False).omega) ** 2
+    except VibkitError:
+        return
+    with np.errstate(over="ignore"):
+        W2 = W * W
+        h = _STURM_WIDEN * 1.01 * (RESONANCE_RTOL * W2 + RESONANCE_FLOOR * np.maximum(lam[-1], W2))
+    hit = np.searchsorted(lam, W2 + h, side="right") > np.searchsorted(lam, W2 - h, side="left")
+    if np.any(hit):
+        check()
+    check._screen = False
 
 
 def _stack(p: Pencil, pe, ws, sl):
