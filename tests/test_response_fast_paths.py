@@ -28,6 +28,8 @@ from vibkit import fem, steady_state
 from vibkit.errors import ParameterError
 from vibkit.steady_state import _check_resonance, _omega_label, frf, harmonic_response
 
+from test_modal_banded import _pentadiagonal   # lumped masses, springs over one and two masses
+
 EPS = np.finfo(float).eps
 
 
@@ -41,18 +43,6 @@ def _dense(n, seed=1):
     rng = np.random.default_rng(seed)
     A, B, D = (rng.standard_normal((n, n)) for _ in range(3))
     return vk.System(A @ A.T + n * np.eye(n), B @ B.T, 0.01 * D @ D.T)
-
-
-def _band2(n, seed=2):
-    """Lumped masses with springs to the next and the next-but-one mass (half-bandwidth 2)."""
-    rng = np.random.default_rng(seed)
-    K = np.zeros((n, n))
-    for step in (1, 2):
-        for i in range(n - step):
-            k = rng.uniform(1.0, 2.0)
-            K[np.ix_([i, i + step], [i, i + step])] += k * np.array([[1.0, -1.0], [-1.0, 1.0]])
-    K[0, 0] += 1.0
-    return vk.System(np.diag(rng.uniform(1.0, 2.0, n)), K)
 
 
 def _modal_subset(s, keep):
@@ -71,7 +61,7 @@ SYSTEMS = {
         np.linspace(1.0, 2.0, 30), np.linspace(1e3, 2e3, 29), np.full(29, 0.5)),
     "FEM cantilever undamped (band 3, consistent mass)": lambda: fem.beam(2e5, 7.8, 3.0, 20),
     "FEM cantilever Rayleigh": lambda: vk.rayleigh(fem.beam(2e5, 7.8, 3.0, 20), 0.5, 1e-5),
-    "lumped, springs over two masses (band 2)": lambda: _band2(40),
+    "lumped, springs over two masses (band 2)": lambda: _pentadiagonal(40),
     "dense, non-proportional": lambda: _dense(30),
     "small chain (stacked solves)": lambda: _chain(6, dampers=[0.0, 0.0, 0.0, 0.0, 0.0, 0.7]),
 }
@@ -180,7 +170,7 @@ UNREACHED = {
     "FEM cantilever undamped": lambda: fem.beam(2e5, 7.8, 3.0, 20),
     "FEM, modal damping on all modes but 0 and 5": lambda: _modal_subset(
         fem.beam(2e5, 7.8, 3.0, 20), np.setdiff1d(np.arange(40), [0, 5])),
-    "band 2 undamped": lambda: _band2(40),
+    "band 2 undamped": lambda: _pentadiagonal(40),
     "dense undamped": lambda: _dense(30).undamped(),
     "small chain undamped": lambda: _chain(6),
 }
@@ -308,7 +298,7 @@ def test_stiff_model_near_its_first_mode_falls_back_to_the_modal_test(monkeypatc
 
 def test_upper_bounds_hold():
     # lam >= omega_max² (Gershgorin; reference: vk.modes), for lumped and consistent masses
-    for s in (SYSTEMS["chain Rayleigh"](), SYSTEMS["FEM cantilever Rayleigh"](), _dense(30), _band2(40)):
+    for s in (SYSTEMS["chain Rayleigh"](), SYSTEMS["FEM cantilever Rayleigh"](), _dense(30), _pentadiagonal(40)):
         p = ds.Pencil(s)
         w = vk.modes(s).omega[-1]
         assert w**2 <= p.lam <= 64 * n_rows(s) * w**2
