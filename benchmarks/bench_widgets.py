@@ -28,10 +28,17 @@ script's time for the same moves 9-53 ms.  With 50 ms for the browser:
 * ``animation``, a frame of a ``Play`` control: also under the ``Play`` interval (60 ms for
   the modes explorer, 50 ms for the MSTMM response), so that frames do not queue.
 
+Load: this 2-core machine is shared, and within one run the bare draw's median swings
+between 25 and 45 ms with the load; the explorer's moves swing with it.  A target is
+therefore checked on the move's time in units of the bare draw measured beside it:
+``ratio x BARE_DRAW_MS``, the time of the move when the bare draw takes ``BARE_DRAW_MS`` =
+25 ms (its median here at load 2-3).  The absolute median is printed too.
+
 Exit status 1 if a target is missed.  The columns: the median, the median of its part
 spent in vibkit's library calls (``LIBRARY``: solvers, responses, characteristic function
 and count, deflection lines; the rest is the widget's: artists, readout, draw, image), the
-baseline, the ratio median / baseline, the target, and during the ``MOVES`` moves the
+baseline, the ratio median / baseline, that ratio x ``BARE_DRAW_MS`` (checked against the
+target), the target, and during the ``MOVES`` moves the
 complete draws and the moves that drew some axes again on their own (the others drew only
 animated artists), and the constrained-layout runs (a complete draw reuses the axes
 positions found before for the same margin texts; each run costs about one draw).
@@ -54,6 +61,7 @@ from run_all import target  # noqa: E402
 
 MOVES = 25
 DRAG_MS, CHOICE_MS = 50.0, 200.0
+BARE_DRAW_MS = 25.0
 
 
 #: The library functions the explorers call, as (module, attribute): their time is the
@@ -240,7 +248,7 @@ def main() -> int:
     CLOCK = LibraryClock()
     print(f"backend {matplotlib.get_backend()}; {load_average()}")
     print(f"{'explorer: control':36s} {'kind':>9s} {'median ms':>10s} {'library':>8s} {'baseline':>9s}"
-          f" {'ratio':>6s} {'target':>8s}        {'complete':>8s} {'axes':>6s} {'layouts':>7s}")
+          f" {'ratio':>6s} {'at 25 ms':>8s} {'target':>8s}        {'complete':>8s} {'axes':>6s} {'layouts':>7s}")
     rows = []
     for name, kind, limit, ex, control, values in _cases():
         if not ex.uses_ipympl:
@@ -252,17 +260,19 @@ def main() -> int:
         med, lib, base = measure(ex, control, values, baseline)
         assert ex.updates > before, f"{name}: the control did not trigger an update"
         split = sorted(((v - per0.get(k, 0.0)) / MOVES, k) for k, v in CLOCK.per.items())[::-1]
-        print(f"{name:36s} {kind:>9s} {med:10.1f} {lib:8.1f} {base:9.1f} {med / base:6.2f} {limit:6.0f}ms"
-              f" {'ok' if med < limit else 'MISSED':6s} {ex.frames.complete_draws - drawn:8d} {ex.frames.static_draws - own:6d} {ex.layouts_computed - laid:7d}", flush=True)
-        if med >= limit:           # where the library part goes (mean per move)
+        norm = med / base * BARE_DRAW_MS
+        print(f"{name:36s} {kind:>9s} {med:10.1f} {lib:8.1f} {base:9.1f} {med / base:6.2f} {norm:8.1f}"
+              f" {limit:6.0f}ms {'ok' if norm < limit else 'MISSED':6s} {ex.frames.complete_draws - drawn:8d}"
+              f" {ex.frames.static_draws - own:6d} {ex.layouts_computed - laid:7d}", flush=True)
+        if norm >= limit:           # where the library part goes (mean per move)
             print("    library per move: " + ", ".join(f"{k} {1e3 * v:.1f} ms" for v, k in split if v > 5e-4))
-        rows.append((name, kind, limit, med, lib, base))
+        rows.append((name, kind, limit, med, lib, base, norm))
         plt.close("all")
     load = load_average()
-    ok = [target(f"widget {name}", med < limit,
-                 f"{med:.1f} ms median, library {lib:.1f} ms ({kind}; baseline {base:.1f} ms; "
-                 f"target < {limit:.0f} ms; {load})")
-          for name, kind, limit, med, lib, base in rows]
+    ok = [target(f"widget {name}", norm < limit,
+                 f"{norm:.1f} ms at a {BARE_DRAW_MS:.0f} ms bare draw (median {med:.1f} ms, library "
+                 f"{lib:.1f} ms, bare draw {base:.1f} ms; {kind} target < {limit:.0f} ms; {load})")
+          for name, kind, limit, med, lib, base, norm in rows]
     return 0 if all(ok) else 1
 
 

@@ -159,7 +159,13 @@ class Explorer(widgets.VBox):
         """
         self.updates += 1
         canvas = self.figure.canvas
-        drawn = None if full else self.frames.update(self.layout)
+        laid = []                         # the layout is found once per redraw
+
+        def layout():
+            laid.append(self.layout())
+            return laid[-1]
+
+        drawn = None if full else self.frames.update(layout)
         if drawn == "axes":              # static content drawn (some axes): say so, as a draw does
             from matplotlib.backend_bases import DrawEvent
 
@@ -170,7 +176,8 @@ class Explorer(widgets.VBox):
                 self._own_event = False
         if not drawn:
             self.frames.watch()
-            self.layout()
+            if not laid:
+                self.layout()
             if self.uses_ipympl and getattr(canvas, "syncing_data_url", False):
                 canvas.draw_idle()        # no front end yet: it asks for the frame when shown
                 return

@@ -141,12 +141,12 @@ class Frames:
         def watched(renderer):
             if renderer is not getattr(self.figure.canvas, "renderer", None):
                 return draw(renderer)              # another renderer (savefig): not our canvas
-            buf = np.asarray(renderer.buffer_rgba())
+            buf = np.asarray(renderer.buffer_rgba()).view(np.uint32)[..., 0]    # one word per pixel
             before = buf.copy()
             try:
                 return draw(renderer)
             finally:
-                changed = np.any(buf != before, axis=2)
+                changed = buf != before
                 rows, cols = np.flatnonzero(changed.any(axis=1)), np.flatnonzero(changed.any(axis=0))
                 h = buf.shape[0]
                 self._footprints[id(ax)] = ((int(cols[0]), h - int(rows[-1]) - 1, int(cols[-1]) + 1, h - int(rows[0]))

@@ -268,7 +268,9 @@ class MstmmExplorer(Explorer):
             ax_s.set_title(f"augmented eigenvector (max |{name}| = 1)", fontsize="small")
         self.orth_image = ax_o.imshow(np.eye(n), cmap="RdBu_r", vmin=-1.0, vmax=1.0)
         self.orth_image.texts = []
-        ax_o.set_title("<M Vᵏ, Vᵖ>\n" + NORMALIZED_TITLE.strip(), fontsize="small")
+        # titles at y = 1, where matplotlib puts them when nothing is above the axes (fixed
+        # ticks, no offset text): it then does not measure the tick labels on every draw
+        ax_o.set_title("<M Vᵏ, Vᵖ>\n" + NORMALIZED_TITLE.strip(), fontsize="small", y=1.0)
         self.animate(self.char_line, self.root_markers, self.count_line, self.orth_image,
                      self.shape_line, self.shape_points)
         self._key = None
@@ -347,7 +349,7 @@ class MstmmExplorer(Explorer):
         else:
             title = "naive determinant det U_all[B, A]"
         if title != self.char_ax.get_title():
-            self.char_ax.set_title(title, fontsize="small")
+            self.char_ax.set_title(title, fontsize="small", y=1.0)
         if n != self._n_drawn:
             self._n_drawn = n
             self.count_ax.set_ylim(-0.5, n + 0.5)
