@@ -102,10 +102,12 @@ def _band_sparse(ab: np.ndarray):
 
 
 def _band_dense(ab: np.ndarray) -> np.ndarray:
+    """The symmetric matrix of an upper band, dense (Fortran order, for LAPACK)."""
     b, n = ab.shape[0] - 1, ab.shape[1]
-    A = np.diag(ab[b])
-    for i in range(1, b + 1):
-        A += np.diag(ab[b - i, i:], i) + np.diag(ab[b - i, i:], -i)
+    A = np.zeros((n, n), order="F")
+    for i in range(b + 1):
+        j = np.arange(i, n)
+        A[j - i, j] = A[j, j - i] = ab[b - i, i:]
     return A
 
 
@@ -466,14 +468,15 @@ class BandPencil(_StandardForm, _BandOps):
         from scipy.linalg.lapack import dtbtrs
 
         if self._C is None:
-            W = dtbtrs(self.U, _band_dense(self.kb), uplo="U", trans="T")[0]          # U^-T K
-            self._C = dtbtrs(self.U, np.ascontiguousarray(W.T), uplo="U", trans="T")[0]
+            W = dtbtrs(self.U, _band_dense(self.kb), uplo="U", trans="T", overwrite_b=1)[0]
+            # W = U^-T K; C = W U^-1 is symmetric, so C = C^T = U^-T W^T
+            self._C = dtbtrs(self.U, W.T, uplo="U", trans="T", overwrite_b=1)[0]
         return self._C
 
     def _back(self, Y):
         from scipy.linalg.lapack import dtbtrs
 
-        return dtbtrs(self.U, np.ascontiguousarray(Y), uplo="U", trans="N")[0]
+        return dtbtrs(self.U, np.asfortranarray(Y), uplo="U", trans="N", overwrite_b=1)[0]
 
     def eig(self, hi: int, vectors: bool):
         from scipy.linalg import eigh
@@ -486,7 +489,8 @@ class BandPencil(_StandardForm, _BandOps):
                 return out[0], (out[1] if vectors else None)
         if self._subset(hi) or not vectors:
             return self._tri_eig(hi, vectors)
-        lam, Y = eigh(self._standard(), driver="evd")
+        C, self._C = self._standard(), None          # overwritten by LAPACK, not kept
+        lam, Y = eigh(C, driver="evd", overwrite_a=True, check_finite=False)
         return self._all(lam)[:hi], self._back(Y[:, :hi])
 
     def count_below(self, sigma: float) -> int:

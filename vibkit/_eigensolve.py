@@ -157,16 +157,16 @@ def _refine(pc, lam, X, N, m, lam_max, vectors):
     Q = np.concatenate([Nm, X_b], axis=1)
     if vectors:
         # the other modes: M-orthogonal to the refined block (a change of the size of the
-        # block's correction, <= eps / _RITZ_BELOW), unit modal mass again
-        rest = X[:, m:] - Q @ (Q.T @ pc.M(X[:, m:]))
-        X = np.concatenate([Q, rest / np.sqrt(np.einsum("ir,ir->r", rest, pc.M(rest)))], axis=1)
+        # block's correction, <= eps / _RITZ_BELOW); the caller restores unit modal mass
+        X = np.concatenate([Q, X[:, m:] - Q @ (Q.T @ pc.M(X[:, m:]))], axis=1)
     return np.concatenate([np.zeros(k0), lam_b, lam[m:]]), X, block_tol
 
 
 def solve(pc, count: int | None, vectors: bool):
-    """Eigenvalues (scaled, ascending, rigid ones exactly 0), M-orthonormal vectors in scaled
-    coordinates (None if ``vectors`` is False), the number of rigid modes, the repeated
-    clusters and the largest eigenvalue of the pencil ``pc``.
+    """Eigenvalues (scaled, ascending, rigid ones exactly 0), M-orthogonal vectors in scaled
+    coordinates (None if ``vectors`` is False; their modal masses are 1 to O(eps / _RITZ_BELOW)
+    and are normalised by the caller), the number of rigid modes, the repeated clusters and the
+    largest eigenvalue of the pencil ``pc``.
 
     ``count``: the lowest ``count`` modes only (None: all), extended to the end of a repeated
     eigenvalue that the count would cut (the rigid modes are one such eigenvalue).
