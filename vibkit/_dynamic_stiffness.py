@@ -277,8 +277,6 @@ class _Lapack:
         name = {"dense": ("gesv", "getrf", "getrs"), "tri": ("gtsv", "gttrf", "gttrs"),
                 "band": ("gbsv", "gbtrf", "gbtrs")}[self.form]
         self._sv, self._trf, self._trs = (getattr(lapack, t + x) for x in name)
-        self._tri = getattr(lapack, t + "getri") if self.form == "dense" else None
-        self._tri_lwork = getattr(lapack, t + "getri_lwork") if self.form == "dense" else None
 
     def _ab(self, A):
         ab = np.zeros((3 * self.b + 1, A.shape[1]), A.dtype)
@@ -286,13 +284,6 @@ class _Lapack:
         return ab
 
     def sv(self, A, B):
-        """A^-1 B, or A^-1 for B None (dense: LU and its inverse, getri, 2 n³ flops; not the
-        identity as n right-hand sides, 8/3 n³)."""
-        if B is None:
-            if self.form == "dense":
-                f = self.trf(A)
-                return None if f is None else self.inv(f)
-            B = np.eye(A.shape[1])
         if self.form == "dense":
             x, info = self._sv(A, B, overwrite_a=True)[2:]
         elif self.form == "tri":
@@ -310,14 +301,6 @@ class _Lapack:
             return None if info else f
         lu, piv, info = self._trf(self._ab(A), self.b, self.b, overwrite_ab=True)
         return None if info else (lu, piv)
-
-    def inv(self, f):
-        """The inverse from the factors f (kept: the screen solves with them again)."""
-        if self.form == "dense":
-            work, _ = self._tri_lwork(f[0].shape[0])          # the blocked algorithm's workspace
-            x, info = self._tri(f[0], f[1], lwork=max(int(np.real(work)), f[0].shape[0]))
-            return x
-        return self.trs(f, np.eye(f[0].shape[-1] if self.form == "band" else f[1].size))
 
     def trs(self, f, B):
         if self.form == "dense":
@@ -522,6 +505,7 @@ def _loop(p, W, pe, ws, F, check, label):
     real, cplx = p.solver(False), p.solver(True)
     sturm = p.sturm() if check.screen else None
     R = _probes(n) if check.screen and sturm is None else None
+    eye = np.eye(n) if F is None else None
     if F is not None and not p.damped:   # undamped solves are real: F as one or two real columns
         Fre = F.real if not np.any(F.imag) else None
     chunk = max(1, _CHUNK // p.K.size)
@@ -540,7 +524,7 @@ def _loop(p, W, pe, ws, F, check, label):
                 check()
             probe = probe and check.screen
             if F is None:
-                rhs = None                     # the inverse
+                rhs = eye
             elif Z is not None:
                 rhs = F[:, k:k + 1]
             else:
@@ -556,11 +540,8 @@ def _loop(p, W, pe, ws, F, check, label):
                 if fa is None:
                     check()
                     raise _singular(label, k, float(W[k]))
-                if rhs is None:
-                    X, Y = real.inv(fa), real.trs(fa, Dinv[j][:, None] * R)
-                else:
-                    sol = real.trs(fa, np.hstack([rhs, Dinv[j][:, None] * R]))
-                    X, Y = sol[:, :-_PROBES], sol[:, -_PROBES:]
+                sol = real.trs(fa, np.hstack([rhs, Dinv[j][:, None] * R]))
+                X, Y = sol[:, :-_PROBES], sol[:, -_PROBES:]
             else:
                 X = cplx.sv(own(Z[j]), rhs)
                 if X is None:
