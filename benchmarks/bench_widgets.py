@@ -38,10 +38,10 @@ Exit status 1 if a target is missed.  The columns: the median, the median of its
 spent in vibkit's library calls (``LIBRARY``: solvers, responses, characteristic function
 and count, deflection lines; the rest is the widget's: artists, readout, draw, image), the
 baseline, the ratio median / baseline, that ratio x ``BARE_DRAW_MS`` (checked against the
-target), the target, and during the ``MOVES`` moves the
-complete draws and the moves that drew some axes again on their own (the others drew only
-animated artists), and the constrained-layout runs (a complete draw reuses the axes
-positions found before for the same margin texts; each run costs about one draw).
+target), the target, and during the ``MOVES`` moves the complete draws, the moves that drew
+some axes again on their own (the others drew only animated artists) and the
+constrained-layout runs (a complete draw reuses the axes positions found before for the
+same margin texts; each run costs about one draw).
 """
 
 from __future__ import annotations
