@@ -127,7 +127,7 @@ class Frames:
 
     def reset(self) -> None:
         self.animated, self.groups = [], None
-        self._cells, self._maps, self._colours = {}, {}, {}
+        self._cells, self._maps, self._colours, self._footprints = {}, {}, {}, {}
 
     def watch(self) -> None:
         """Measure the footprint of every draw of each axes of the figure on the canvas
