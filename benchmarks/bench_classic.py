@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 from _timing import load_average, timed
+from run_all import target
 from scipy.optimize import brentq
 from scipy.sparse import csc_matrix
 from scipy.sparse.linalg import eigsh
@@ -34,7 +35,7 @@ import vibkit as vk
 from vibkit import fem
 
 CHAIN_TARGET = 3.0       # eigh / vk.modes on the chain
-FEM_TARGET = 1.0         # eigh / vk.modes on the beam
+FEM_TARGET = 1.0         # eigh / vk.modes on the beam (faster: ratio above 1)
 
 
 def _best(cases: dict, repeats: int) -> dict:
@@ -109,7 +110,9 @@ def main() -> int:
     c = bench_chain()
     t, a = c["t"], c["acc"]
     ratio = t["eigh"] / t["modes"]
-    ok &= ratio >= CHAIN_TARGET
+    ok &= target(f"vk.modes / dense eigh(K, M), chain of {c['n']} masses", ratio >= CHAIN_TARGET,
+                 f"eigh / modes {ratio:.2f} (>= {CHAIN_TARGET:g}), residual {a['modes'][0]:.1e} vs "
+                 f"{a['eigh'][0]:.1e}, {load_average()}")
     print(f"chain of {c['n']} masses: vk.modes {t['modes'] * 1e3:.1f} ms (residual {a['modes'][0]:.1e}, "
           f"orthogonality {a['modes'][1]:.1e}); dense eigh(K, M) {t['eigh'] * 1e3:.1f} ms (residual "
           f"{a['eigh'][0]:.1e}, orthogonality {a['eigh'][1]:.1e}); eigh / modes = {ratio:.2f} "
@@ -125,14 +128,16 @@ def main() -> int:
     b = bench_beam()
     t, a = b["t"], b["acc"]
     ratio = t["eigh"] / t["modes"]
-    ok &= ratio >= FEM_TARGET
+    ok &= target(f"vk.modes / dense eigh(K, M), cantilever of {b['n_el']} Hermite elements",
+                 ratio > FEM_TARGET, f"eigh / modes {ratio:.2f} (> {FEM_TARGET:g}), first {b['k']} "
+                 f"frequencies at {a['modes']:.1e} vs {a['eigh']:.1e}, {load_average()}")
     print(f"cantilever of {b['n_el']} Hermite elements ({2 * b['n_el']} DOFs): vk.modes {t['modes'] * 1e3:.0f} ms, "
           f"dense eigh(K, M) {t['eigh'] * 1e3:.0f} ms: eigh / modes = {ratio:.2f} (target >= {FEM_TARGET}); "
           f"first {b['k']} frequencies vs exact: modes {a['modes']:.1e}, eigh {a['eigh']:.1e} [{load_average()}]")
     print(f"  lowest {b['k']}: vk.modes(n={b['k']}) {t['modes n=20'] * 1e3:.1f} ms at {a['modes n=20']:.1e}, "
           f"sparse eigsh(sigma=0) {t['eigsh'] * 1e3:.1f} ms at {a['eigsh']:.1e}: eigsh / modes = "
           f"{t['eigsh'] / t['modes n=20']:.2f} [{load_average()}]")
-    print("PASS" if ok else "FAIL")
+    print("PASS" if ok else "FAIL: a target is missed")
     return 0 if ok else 1
 
 

@@ -151,9 +151,9 @@ def _compare(a, b, s, k=None):
     if not a.has_shapes:
         return
     X, Y, M = a.shapes, b.shapes[:, :k], s.M
-    # unit modal mass (n eps of the eigensolvers, then renormalised to rounding) and the sign
+    # unit modal mass (renormalised: the rounding of the n-term sums, here and in vk.modes) and the sign
     # convention: the largest-magnitude component of every shape is positive
-    np.testing.assert_allclose(np.sum(X * (M @ X), axis=0), 1.0, rtol=0, atol=s.n * EPS)
+    np.testing.assert_allclose(np.sum(X * (M @ X), axis=0), 1.0, rtol=0, atol=(s.n + 4) * EPS)
     A = np.abs(X)
     first = np.argmax(A >= A.max(axis=0) * (1 - 1e-9), axis=0)
     assert np.all(X[first, np.arange(k)] > 0)

@@ -300,6 +300,10 @@ class _Pencil:
     def _subset(self, hi: int) -> bool:
         return hi < self.n and hi * SUBSET_FRACTION <= self.n
 
+    def modal_masses(self, X: np.ndarray) -> np.ndarray:
+        """diag(X^T M X) of the columns of X."""
+        return np.einsum("ir,ir->r", X, self.M(X))
+
 
 class DensePencil(_StandardForm, _Pencil):
     """Dense matrices: :func:`scipy.linalg.eigh` on the scaled pencil (subsets: its standard
@@ -420,6 +424,9 @@ class TridiagonalPencil(_BandOps):
 
     def M(self, V):
         return self.mb[1][:, None] * V
+
+    def modal_masses(self, X: np.ndarray) -> np.ndarray:
+        return self.mb[1] @ (X * X)
 
     def eig(self, hi: int, vectors: bool):
         from scipy.linalg import eigh_tridiagonal

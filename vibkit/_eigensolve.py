@@ -73,6 +73,19 @@ def _scale(X: np.ndarray, M: np.ndarray, how: str, *, unit_mass: bool = False) -
     return X / first
 
 
+def finish_shapes(X: np.ndarray, pc, M: np.ndarray, how: str) -> np.ndarray:
+    """The shapes in the original coordinates: unit modal mass (to rounding: the eigensolvers
+    leave n eps, up to eps cond(M) with a dense M; computed with the pencil's own product,
+    O(n^2) for a band), the sign convention and the normalisation ``how``, in as few passes over
+    the n x n array as these take (the row scaling 2**e is exact)."""
+    mass = pc.modal_masses(X)
+    X = X * np.ldexp(1.0, pc.e)[:, None]
+    A = np.abs(X)
+    i = np.argmax(A >= A.max(axis=0) * (1 - 1e-9), axis=0)
+    X *= np.where(X[i, np.arange(X.shape[1])] < 0, -1.0, 1.0) / np.sqrt(mass)
+    return X if how == "mass" else _scale(X, M, how, unit_mass=True)
+
+
 def _m_orthonormal_columns(V: np.ndarray, pc, k: int) -> np.ndarray:
     """The k columns of V with the largest M-norm, in their order, M-orthonormalised by
     Cholesky (Gram-Schmidt order: column 1 keeps its direction).  Keeping the order matters:

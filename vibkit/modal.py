@@ -323,12 +323,10 @@ def _modes(system, *, n=None, normalize="mass", method="eigh", shapes=True, band
     omega = np.ldexp(np.sqrt(lam), pc.g // 2)
     rigid = np.arange(lam.size) < k0
     if shapes:
-        # unit modal mass to rounding (the eigensolvers leave n eps, up to eps cond(M) with a
-        # dense M), computed with the pencil's own product (O(n^2) for a band)
-        X = X / np.sqrt(np.einsum("ir,ir->r", X, pc.M(X)))
-        # 2**e is exact: X * 2**e is exactly ldexp(X, e), and keeps the unit modal masses
-        X = readonly(_scale(X * np.ldexp(1.0, pc.e)[:, None], system.M, normalize, unit_mass=True))
+        X = readonly(_eigensolve.finish_shapes(X, pc, system.M, normalize))
     return Modes(readonly(omega), X, readonly(rigid), system, normalize, method, repeated)
+
+
 @dataclass(frozen=True, repr=False, eq=False)
 class Orthogonality:
     """Generalised mass and stiffness matrices of a set of mode shapes.
