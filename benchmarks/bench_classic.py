@@ -132,7 +132,7 @@ def main() -> int:
                  ratio > FEM_TARGET, f"eigh / modes {ratio:.2f} (> {FEM_TARGET:g}), first {b['k']} "
                  f"frequencies at {a['modes']:.1e} vs {a['eigh']:.1e}, {load_average()}")
     print(f"cantilever of {b['n_el']} Hermite elements ({2 * b['n_el']} DOFs): vk.modes {t['modes'] * 1e3:.0f} ms, "
-          f"dense eigh(K, M) {t['eigh'] * 1e3:.0f} ms: eigh / modes = {ratio:.2f} (target >= {FEM_TARGET}); "
+          f"dense eigh(K, M) {t['eigh'] * 1e3:.0f} ms: eigh / modes = {ratio:.2f} (target > {FEM_TARGET}); "
           f"first {b['k']} frequencies vs exact: modes {a['modes']:.1e}, eigh {a['eigh']:.1e} [{load_average()}]")
     print(f"  lowest {b['k']}: vk.modes(n={b['k']}) {t['modes n=20'] * 1e3:.1f} ms at {a['modes n=20']:.1e}, "
           f"sparse eigsh(sigma=0) {t['eigsh'] * 1e3:.1f} ms at {a['eigsh']:.1e}: eigsh / modes = "
