@@ -177,26 +177,31 @@ def _bound(mdl):
 
 @pytest.mark.slow
 def test_static_of_fine_meshes(cantilever_2000):
-    # refused before at eps cond > 1e-2 (1200 elements and more); refused now only where the
-    # bound reaches 0.5 (no digit guaranteed)
-    for mdl in (fem.from_chain(tm.Chain([_beam()]), elements_per_member=1000), cantilever_2000):
-        bound = _bound(mdl)
-        assert bound < fem.STATIC_RESOLUTION
-        for load, exact in (([tm.PointLoad(at=1, F=1.0)], 1 / 3), ([tm.UniformLoad(element=0, q=1.0)], 1 / 8)):
-            tip = mdl.point_displacements(mdl.static(load))[-1, 0]
-            assert abs(tip / exact - 1) <= bound
+    # a solution is returned where eps cond stays below STATIC_RESOLUTION (1000 elements: 2e-3)
+    # and is within that bound of P L^3 / 3 EI and q L^4 / 8 EI; 2000 elements (3.5e-2) is
+    # refused by name, with the bound in the message
+    mdl = fem.from_chain(tm.Chain([_beam()]), elements_per_member=1000)
+    bound = _bound(mdl)
+    assert bound < fem.STATIC_RESOLUTION
+    for load, exact in (([tm.PointLoad(at=1, F=1.0)], 1 / 3), ([tm.UniformLoad(element=0, q=1.0)], 1 / 8)):
+        tip = mdl.point_displacements(mdl.static(load))[-1, 0]
+        assert abs(tip / exact - 1) <= bound
+    assert _bound(cantilever_2000) >= fem.STATIC_RESOLUTION
+    with pytest.raises(ParameterError, match=r"does not resolve the static solution .* eps \* cond = "):
+        cantilever_2000.static([tm.PointLoad(at=1, F=1.0)])
 
 
 def test_static_refuses_only_what_double_precision_cannot_resolve():
-    # two unit beams joined by a rotational spring k: eps cond ~ 1.5e-3 k / 1e12.  k = 1e14 is
-    # solved within its bound (0.15), k = 1e16 is refused by name
+    # two unit beams joined by a rotational spring k: eps cond ~ 1.5e-3 k / 1e12.  k = 1e12 is
+    # solved within its bound (1.5e-3); k = 1e14 (bound 0.14, actual error 0.6 %) is refused
     def model(k):
         ch = tm.Chain([_beam(), tm.RotationalSpring(k=k), _beam()])
         return fem.from_chain(ch, elements_per_member=20)
 
-    mdl = model(1e14)
+    mdl = model(1e12)
     tip = mdl.point_displacements(mdl.static([tm.PointLoad(at=3, F=1.0)]))[-1, 0]
-    exact = 8 / 3 + 1 / 1e14          # P L^3 / 3 EI for L = 2, plus the joint's turn P L2 / k times L2
+    exact = 8 / 3 + 1 / 1e12          # P L^3 / 3 EI for L = 2, plus the joint's turn P L2 / k times L2
     assert abs(tip / exact - 1) <= _bound(mdl) < fem.STATIC_RESOLUTION
-    with pytest.raises(ParameterError, match=r"does not resolve the static solution .* eps \* cond = "):
-        model(1e16).static([tm.PointLoad(at=3, F=1.0)])
+    for k in (1e14, 1e16):
+        with pytest.raises(ParameterError, match=r"does not resolve the static solution .* eps \* cond = "):
+            model(k).static([tm.PointLoad(at=3, F=1.0)])

@@ -49,7 +49,7 @@ __all__ = ["beam_element", "rod_element", "shaft_element", "beam", "rod", "from_
            "FESystem", "STATIC_RESOLUTION"]
 
 #: ``FEModel.static`` refuses a solution whose error bound ``eps * cond`` reaches this value.
-STATIC_RESOLUTION = 0.5
+STATIC_RESOLUTION = 1e-2
 
 
 def _representable(kind: str, l: float, scales: dict) -> None:
@@ -250,19 +250,21 @@ class FEModel:
         cond`` (``cond`` of the scaled K, which grows like the number of elements to the
         fourth power for beams: 2e-3 at 1000 elements, 3.5e-2 at 2000; after one step of
         iterative refinement the tip deflection of a cantilever is within 4e-6 and 1e-4 of
-        ``P L^3 / 3 EI``: the bound is 300-500x pessimistic).  A fine mesh is valid input: the solution is refused only where that
-        bound reaches 0.5 (no digit guaranteed, as a refined eigenvalue of :func:`vibkit.modes`
-        is refused when its estimate reaches 0.5).
+        ``P L^3 / 3 EI``).  The bound is what is guaranteed, so a solution is returned only
+        where it stays below 1e-2: a fine mesh up to about 1300 elements per unit-length
+        cantilever; beyond, or with a joint 1e13 times stiffer than the members (whose error
+        the bound does reach: 0.6 % at 1e14), a clear error says why.
 
         Raises
         ------
         SingularStiffnessError
             If the chain can move as a rigid body (unrestrained).
         ParameterError
-            If ``eps * cond`` reaches ``STATIC_RESOLUTION`` = 0.5: the stored stiffness matrix
-            does not resolve the static solution (a Hermite cantilever of about 4000 elements,
-            or a joint or spring many orders of magnitude stiffer than the members); use fewer
-            elements (Hermite elements are nodally exact in statics with any number).
+            If ``eps * cond`` reaches ``STATIC_RESOLUTION`` = 1e-2: the stored stiffness matrix
+            does not resolve the static solution to two digits (a Hermite cantilever of about
+            1300 elements or more, or a joint or spring many orders of magnitude stiffer than
+            the members); use fewer elements (Hermite elements are nodally exact in statics
+            with any number).
         """
         from scipy.linalg import LinAlgError, cho_factor, cho_solve, get_lapack_funcs
 
@@ -284,8 +286,8 @@ class FEModel:
             raise ParameterError(
                 f"the FE stiffness matrix does not resolve the static solution in double "
                 f"precision: its condition number after scaling is ~{1 / max(rcond, np.finfo(float).tiny):.1e}, "
-                f"so eps * cond = {bound:.2g} bounds the relative error and not one digit is "
-                f"guaranteed (element stiffnesses such as EI / h^3 of a very fine mesh, or a joint "
+                f"so eps * cond = {bound:.2g} bounds the relative error, above {STATIC_RESOLUTION:g} "
+                f"(element stiffnesses such as EI / h^3 of a very fine mesh, or a joint "
                 f"many orders of magnitude stiffer than the members); use fewer elements per "
                 f"member (Hermite elements are nodally exact in statics with any number of them)")
         # one step of iterative refinement: the residual of the scaled system, solved again
