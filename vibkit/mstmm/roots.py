@@ -2,10 +2,10 @@
 
 * :class:`PhaseScale` -- the members' summed frequency parameter, in which the count is
   sampled and wide brackets are interpolated;
-* :func:`illinois` -- the Illinois (modified regula falsi) method on the scaled
-  multiple-shooting determinant (:class:`~vibkit.mstmm.scaled_shooting.ScaledShooting`),
-  vectorised over brackets, each accepted only where the determinant changes sign across
-  ``omega (1 -+ VERIFY_RTOL)``;
+* :func:`illinois` -- regula falsi with the Illinois correction and secant steps on the
+  characteristic function ``det A / G`` of the scaled multiple-shooting matrix
+  (:class:`~vibkit.mstmm.scaled_shooting.ScaledShooting`), vectorised over brackets, each
+  root accepted only where the function changes sign across ``omega (1 -+ VERIFY_RTOL)``.
 
 All tolerances are relative to the frequency (no absolute frequency enters).
 """
@@ -27,7 +27,7 @@ STEP_RTOL = 1e-7
 VERIFY_RTOL = 4e-15
 #: Relative widening of a bracket whose ends show no sign change (count rounding window).
 NOISE_RTOL = 1e-6
-#: Most rounds of count bisection and of polishing (200 halvings of a bracket go far beyond
+#: Most rounds of count halving and of polishing (200 halvings of a bracket go far beyond
 #: the 53 bits of a double).
 MAX_ROUNDS = 200
 
