@@ -293,13 +293,19 @@ def transfer_plan(members, x, kind):
     return where, len(reps), batches
 
 
-def member_transfer(members, x, kind, w, plan=None):
+def member_transfer(members, x, kind, w):
     """Transfer matrices of member pieces over lengths ``x`` at frequencies ``w``, in global
     axes: ``w.shape + (P, s, s)``; pieces of different field layouts are batched separately
-    (``plan``: :func:`transfer_plan` of the same pieces, when the caller keeps it)."""
+    (a caller that evaluates the same pieces often keeps their :func:`transfer_plan` and
+    calls :func:`planned_transfer`)."""
+    return planned_transfer(transfer_plan(members, x, kind), kind, w)
+
+
+def planned_transfer(plan, kind, w):
+    """:func:`member_transfer` of the pieces a :func:`transfer_plan` describes."""
     w = np.asarray(w, float)
     s = KIND[kind].s
-    where, n_unique, batches = transfer_plan(members, x, kind) if plan is None else plan
+    where, n_unique, batches = plan
     Uu = np.empty(w.shape + (n_unique, s, s))
     for us, ms, xs in batches:
         Uu[..., us, :, :] = piece_transfer(ms, xs, kind, w=w)

@@ -51,7 +51,7 @@ import numpy as np
 from ..errors import ModelError
 from . import fields as fl
 from .kinds import KIND
-from .members import member_transfer, rotation, transfer_plan
+from .members import planned_transfer, rotation, transfer_plan
 
 __all__ = ["GROUP_CAP", "ScaledShooting", "banded_slogdet"]
 
@@ -147,7 +147,7 @@ class ScaledShooting:
         self._ref_index = np.array([first.setdefault(e, len(first)) for e in self.ref], int)
         self._ref_unique = list(first)
         self._envelope_points = self._envelope_groups()
-        self._plan = None                    # member_transfer batching, on first use
+        self._plan = None                    # step_matrices' batching, on first use
         self._groups = _isotropic_groups(self.kind)
         self._point_ref = _point_references(chain)
         # wavelength scaling floor: 1 / (total member length), i.e. the static wavelength
@@ -288,7 +288,7 @@ class ScaledShooting:
             self._plan = self._step_plan()
         plan, single, multi, at_points = self._plan
         out = np.empty(w.shape + (len(self.steps), self.s, self.s))
-        Ue = member_transfer(None, None, self.kind, w, plan) if plan else None
+        Ue = planned_transfer(plan, self.kind, w) if plan else None
         if single[0].size:                              # steps of one member piece
             out[..., single[0], :, :] = Ue[..., single[1], :, :]
         for k, j in at_points:
