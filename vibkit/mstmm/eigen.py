@@ -461,6 +461,16 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
                       _free_states(chain, sysm, coarse.motions), r)
 
 
+def _disagreement(w: float) -> ModelError:
+    """The count and the characteristic function place a root more than AGREE_RTOL apart."""
+    return ModelError(
+        f"the frequency count and the characteristic function disagree near {w:.10g} rad/s "
+        f"by more than {AGREE_RTOL:g} (relative): the count rounds relative to the largest "
+        "stiffness at a node, and this chain's stiffnesses differ by more than double precision "
+        "resolves there (e.g. a spring 1e15 times stiffer, or softer, than the members it "
+        "joins); make the joint rigid (one member) or the spring a Support")
+
+
 def _elastic_roots(model, sysm, omega_top, r, target):
     """Elastic roots below ``omega_top`` (bracketed above 0 by the count) and multiplicities.
 
@@ -516,7 +526,7 @@ def _elastic_roots(model, sysm, omega_top, r, target):
             pos = np.flatnonzero(simple)[idx]                 # index among all brackets
             prev_end = np.where(pos > 0, b[np.maximum(pos - 1, 0)], 0.0)
             next_start = np.where(pos < a.size - 1, a[np.minimum(pos + 1, a.size - 1)], np.inf)
-            for widen in (NOISE_RTOL, 100 * NOISE_RTOL, 1e4 * NOISE_RTOL):
+            for widen in (NOISE_RTOL, 100 * NOISE_RTOL, AGREE_RTOL):
                 wa = np.maximum(sa[idx] * (1 - widen), prev_end)
                 wb = np.minimum(sb[idx] * (1 + widen), next_start)
                 ok = model.count(wb) - model.count(wa) == 1
@@ -527,14 +537,7 @@ def _elastic_roots(model, sysm, omega_top, r, target):
                 if not idx.size:
                     break
             if idx.size:
-                w_bad = 0.5 * (sa[idx[0]] + sb[idx[0]])
-                raise ModelError(
-                    f"the frequency count and the characteristic function disagree near "
-                    f"{w_bad:.10g} rad/s by more than {1e4 * NOISE_RTOL:g} (relative): the count "
-                    "rounds relative to the largest stiffness at a node, and this chain's "
-                    "stiffnesses differ by more than double precision resolves there (e.g. a "
-                    "spring 1e15 times stiffer, or softer, than the members it joins); make the "
-                    "joint rigid (one member) or the spring a Support")
+                raise _disagreement(0.5 * (sa[idx[0]] + sb[idx[0]]))
         # the count must jump within AGREE_RTOL of every polished root (one count call): the
         # characteristic function's root and the count's jump are the same root
         # (never past the sampled points where the count is still ca below and ca + 1 above,
@@ -545,13 +548,7 @@ def _elastic_roots(model, sysm, omega_top, r, target):
         c2 = model.count(np.concatenate([lo, hi]))
         off = (c2[:rt.size] != sca) | (c2[rt.size:] != sca + 1)
         if off.any():
-            raise ModelError(
-                f"the frequency count and the characteristic function disagree near "
-                f"{float(rt[off][0]):.10g} rad/s by more than {AGREE_RTOL:g} (relative): the "
-                "count rounds relative to the largest stiffness at a node, and this chain's "
-                "stiffnesses differ by more than double precision resolves there (e.g. a "
-                "spring 1e15 times stiffer, or softer, than the members it joins); make the "
-                "joint rigid (one member) or the spring a Support")
+            raise _disagreement(float(rt[off][0]))
         roots[simple] = rt
     roots[~simple] = 0.5 * (a[~simple] + b[~simple])
     # a multiple root must have a null space of that dimension: the count's jump is checked
