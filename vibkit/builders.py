@@ -17,6 +17,7 @@ import numpy as np
 
 from ._checks import option, positive_int, positive_vector
 from .errors import ParameterError
+from .schematic import attach
 from .system import System
 
 __all__ = ["chain", "torsional_chain", "freight_cars", "chain_matrix"]
@@ -76,7 +77,9 @@ def _build(masses, springs, dampers, left, right, prefix, mass_name, spring_name
     n = m.size
     K = chain_matrix(springs, n, left=left, right=right, name=spring_name)
     C = None if dampers is None else chain_matrix(dampers, n, left=left, right=right, name="dampers")
-    return System(np.diag(m), K, C, dofs=[f"{prefix}{i + 1}" for i in range(n)])
+    system = System(np.diag(m), K, C, dofs=[f"{prefix}{i + 1}" for i in range(n)])
+    # what the chain is made of, for vibkit.drawing (values checked by chain_matrix above)
+    return attach(system, "torsional" if prefix == "theta" else "translational", m, springs, dampers, left, right)
 
 
 def chain(masses, springs, dampers=None, *, left: str = "fixed", right: str = "free") -> System:
