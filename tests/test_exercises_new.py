@@ -187,3 +187,126 @@ def test_ex09_parts_and_placeholders():
         n = sum(1 for _ in vx._part(pid).mistakes())
         assert n >= 2, pid                    # two or more recognised mistakes per part
     _status(vx.check("ex09.Mkp", np.eye(2)), "invalid", r"shape \(3, 3\)")
+
+
+# ======================================================================= exercise 10
+G10 = vx.given("ex10")
+
+
+def _ex10_closed_form():
+    """Three-moment equation (M_A = M_C = 0, one EI) and statics of each span: M_B, the
+    reactions, the mid-span deflections (simply supported span under q plus the end moment
+    M_B: -5 q L^4 / 384 EI - M_B L^2 / 16 EI) and the largest deflection of span 1 (root of
+    Y'(x) = 0 of EI Y = R_A x^3/6 - q x^4/24 + C1 x, Y(L1) = 0)."""
+    g = G10
+    q, EI, L1, L2 = g["q"], g["EI"], g["L1"], g["L2"]
+    MB = -q * (L1**3 + L2**3) / (8 * (L1 + L2))
+    RA, RC = q * L1 / 2 + MB / L1, q * L2 / 2 + MB / L2
+    R = np.array([RA, q * (L1 + L2) - RA - RC, RC])
+    L = np.array([L1, L2])
+    Y_mid = -5 * q * L**4 / (384 * EI) - MB * L**2 / (16 * EI)
+    C1 = -(RA * L1**2 / 6 - q * L1**3 / 24)
+    roots = np.roots([-q / 6, RA / 2, 0.0, C1])            # EI Y'(x) = 0
+    x = float(next(r.real for r in roots if abs(r.imag) < 1e-12 and 0 < r.real < L1))
+    Y = (RA * x**3 / 6 - q * x**4 / 24 + C1 * x) / EI
+    return R, MB, Y_mid, np.array([x, Y])
+
+
+def _ex10_beam(support=True, right="pinned"):
+    g = G10
+    mid = [tm.Support()] if support else []
+    return tm.Chain([tm.Beam(EI=g["EI"], rhoA=1.0, L=g["L1"]), *mid,
+                     tm.Beam(EI=g["EI"], rhoA=1.0, L=g["L2"])], left="pinned", right=right)
+
+
+def _ex10_loads(support=True):
+    return [tm.UniformLoad(element=0, q=-G10["q"]),
+            tm.UniformLoad(element=2 if support else 1, q=-G10["q"])]
+
+
+def test_ex10_expected_answers_against_three_moment_equation():
+    R, MB, Y_mid, largest = _ex10_closed_form()
+    # the banded static solve agrees with the closed forms to rounding (measured 4e-16);
+    # rtol 1e-10
+    assert np.allclose(vx._part("ex10.reactions").expected(), R, rtol=1e-10, atol=0)
+    assert abs(vx._part("ex10.M_B").expected() - MB) < 1e-10 * abs(MB)
+    assert np.allclose(vx._part("ex10.Y_mid").expected(), Y_mid, rtol=1e-10, atol=0)
+    # the sampled minimum: x on a grid of L1/4000 = 1 mm (half a step: 1.3e-4 relative of
+    # x), Y at a flat minimum (error ~ Y'' dx^2, 1e-7 relative)
+    e = vx._part("ex10.largest").expected()
+    assert abs(e[0] - largest[0]) <= 0.5 * G10["L1"] / (G10["n_grid"] - 1) + 1e-12
+    assert abs(e[1] / largest[1] - 1) < 1e-6
+    _status(vx.check("ex10.reactions", R), "correct", "indeterminate")
+    _status(vx.check("ex10.M_B", MB), "correct", "hogs")
+    _status(vx.check("ex10.Y_mid", Y_mid), "correct")
+    _status(vx.check("ex10.largest", largest), "correct", "Closer to A")      # exact extremum
+
+
+def test_ex10_against_fem():
+    """FEM with Hermite elements and consistent loads is exact at the nodes for uniform
+    spans: the spans split at mid-span (nodes there), one element per half."""
+    g = G10
+    halves = [tm.Beam(EI=g["EI"], rhoA=1.0, L=g["L1"] / 2)] * 2 + [tm.Support()] + \
+        [tm.Beam(EI=g["EI"], rhoA=1.0, L=g["L2"] / 2)] * 2
+    beam = tm.Chain(halves, left="pinned", right="pinned")
+    loads = [tm.UniformLoad(element=j, q=-g["q"]) for j in (0, 1, 3, 4)]
+    model = fem.from_chain(beam, elements_per_member=1)
+    Y_fem = model.point_displacements(model.static(loads))[:, 0]     # A, mid 1, B, B, mid 2, C
+    _, _, Y_mid, _ = _ex10_closed_form()
+    # nodal exactness: rounding of the FEM solve only (measured 2e-16 relative); rtol 1e-10
+    assert np.allclose(Y_fem[[1, 4]], Y_mid, rtol=1e-10, atol=0)
+    assert np.all(np.abs(Y_fem[[0, 2, 3, 5]]) < 1e-10 * np.abs(Y_mid).max())
+    _status(vx.check("ex10.Y_mid", Y_fem[[1, 4]]), "correct")
+    # the split chain is the same beam for MSTMM too
+    s = tm.static_response(beam, loads=loads)
+    _status(vx.check("ex10.reactions", [r.force for r in s.reactions]), "correct")
+
+
+def test_ex10_reaction_mistakes():
+    g = G10
+    q, L1, L2 = g["q"], g["L1"], g["L2"]
+    R, *_ = _ex10_closed_form()
+    _status(vx.check("ex10.reactions", [q * L1 / 2, q * (L1 + L2) / 2, q * L2 / 2]),
+            "incorrect", "simply supported beam of its own")
+    _status(vx.check("ex10.reactions", [3 * q * L1 / 8, 5 * q * L1 / 8 + 5 * q * L2 / 8,
+                                        3 * q * L2 / 8]), "incorrect", "propped cantilever")
+    # the support forgotten: one simply supported beam of L1 + L2
+    s = tm.static_response(_ex10_beam(support=False), loads=_ex10_loads(support=False))
+    _status(vx.check("ex10.reactions", [s.reactions[0].force, 0.0, s.reactions[1].force]),
+            "incorrect", "support is missing")
+    _status(vx.check("ex10.reactions", -R), "incorrect", "wrong sign")
+    _status(vx.check("ex10.reactions", R / 1000), "incorrect", r"0\.001 times .*\(N\)")
+    _status(vx.check("ex10.reactions", R[:2]), "invalid", r"shape \(3,\)")
+
+
+def test_ex10_moment_and_deflection_mistakes():
+    g = G10
+    q, EI, L1, L2 = g["q"], g["EI"], g["L1"], g["L2"]
+    _, MB, Y_mid, largest = _ex10_closed_form()
+    for wrong, pattern in [(-q * L1**2 / 8, "EQUAL spans L1"), (-q * L2**2 / 8, "EQUAL spans L2"),
+                           (q * L1**2 / 8, "simply supported span"), (0.0, "continuous over B"),
+                           (-q * (L1**2 + L2**2) / 16, "averaging"), (-MB, "wrong sign")]:
+        _status(vx.check("ex10.M_B", wrong), "incorrect", pattern)
+    L = np.array([L1, L2])
+    ss = -5 * q * L**4 / (384 * EI)
+    _status(vx.check("ex10.Y_mid", ss), "incorrect", "simply supported span alone")
+    _status(vx.check("ex10.Y_mid", ss + MB * L**2 / (16 * EI)), "incorrect", "lifts the middle")
+    _status(vx.check("ex10.Y_mid", -q * L**4 / (192 * EI)), "incorrect", "propped cantilever")
+    _status(vx.check("ex10.Y_mid", 1000 * Y_mid), "incorrect", r"1000 times .*\(m\)")
+    _status(vx.check("ex10.Y_mid", -Y_mid), "incorrect", "wrong sign")
+    # part (d): mid-span taken as the extremum, x from B, a coarse grid
+    _status(vx.check("ex10.largest", [L1 / 2, Y_mid[0]]), "incorrect", "not at its middle")
+    _status(vx.check("ex10.largest", [L1 - largest[0], largest[1]]), "incorrect", "not from the support B")
+    s = tm.static_response(_ex10_beam(), loads=_ex10_loads())
+    x = np.linspace(0.0, L1, 11)
+    Y = s.at(0, x)[0]
+    i = int(np.argmin(Y))
+    assert abs(x[i] / largest[0] - 1) > 2e-3             # 0.4 m steps miss the extremum
+    _status(vx.check("ex10.largest", [x[i], Y[i]]), "incorrect", "not precise enough")
+
+
+def test_ex10_parts_and_placeholders():
+    assert vx.exercise_ids("ex10") == ("ex10.reactions", "ex10.M_B", "ex10.Y_mid", "ex10.largest")
+    for pid in vx.exercise_ids("ex10"):
+        _status(vx.check(pid, ...), "unanswered")
+        assert sum(1 for _ in vx._part(pid).mistakes()) >= 2, pid
