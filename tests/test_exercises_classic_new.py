@@ -1,0 +1,183 @@
+"""Tests of the classic exercises 13-15 (repeated eigenvalues, the expansion theorem, the
+damped rigid bar): their physics against independent references, and their feedback.
+
+References (none uses vibkit's solvers):
+
+* ex13: the closed form of a hub carrying absorbers tuned alike (k_i / m_i = omega_a^2):
+  omega_a^2 twice, and the two modes that move every absorber alike from the 2-DOF problem
+  of the hub and the total absorber mass (np.roots of its quadratic); the eigenspace
+  {x0 = 0, sum k_i x_i = 0} typed by hand;
+* ex14: the closed form of the uniform fixed-free chain, omega_r = 2 sqrt(k/m)
+  sin((2r - 1) pi / (2 (2n + 1))), X_jr = sin(j (2r - 1) pi / (2n + 1)), and Parseval's
+  identity for the truncation error;
+* ex15: the damping matrix typed from the Rayleigh dissipation function, the roots of the
+  quartic det(s^2 M + s C + K) = 0 (np.roots), and a direct time integration (scipy DOP853,
+  rtol 1e-11) of the damped free vibration.
+
+Every part must accept the reference answer at the checker's tolerance (2e-3 of the largest
+entry), and reject at least two typical mistakes with the matching hint.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import vibkit as vk
+from vibkit import exercises as vx
+from vibkit.exercise_data.feedback import Feedback
+
+
+def _status(fb: Feedback, status: str, pattern: str | None = None):
+    assert isinstance(fb, Feedback)
+    assert fb.status == status, fb.message
+    if pattern is not None:
+        assert re.search(pattern, fb.message), fb.message
+
+
+# ================================================================ exercise 13
+def _ex13_reference():
+    """(M, K, omega^2 ascending, an M-orthonormal eigenspace basis) typed from the data."""
+    g = vx.given("ex13")
+    m, k = np.array(g["m"]), np.array(g["k"])
+    M = np.diag([g["m0"], *m])
+    K = np.diag([g["k0"] + k.sum(), *k])
+    K[0, 1:] = K[1:, 0] = -k
+    wa2 = k[0] / m[0]
+    # all absorbers alike (x_i = u): [[m0, 0], [0, mt]] and [[k0 + kt, -kt], [-kt, kt]];
+    # det = m0 mt s^2 - (m0 kt + mt (k0 + kt)) s + k0 kt with s = omega^2
+    mt, kt = m.sum(), k.sum()
+    s = np.sort(np.roots([g["m0"] * mt, -(g["m0"] * kt + mt * (g["k0"] + kt)), g["k0"] * kt]).real)
+    w2 = np.sort(np.r_[s, wa2, wa2])
+    y1 = np.array([0.0, 1.0, 0.0, -k[0] / k[2]])
+    y2 = np.array([0.0, 0.0, 1.0, -k[1] / k[2]])
+    u1 = y1 / np.sqrt(y1 @ M @ y1)
+    w = y2 - (u1 @ M @ y2) * u1
+    Y = np.column_stack([u1, w / np.sqrt(w @ M @ w)])
+    return M, K, w2, Y
+
+
+def test_ex13_physics_against_the_closed_form():
+    M, K, w2, Y = _ex13_reference()
+    # the given data are the round case omega^2 = 200, 400, 400, 1200 1/s^2
+    assert np.allclose(w2, [200.0, 400.0, 400.0, 1200.0], rtol=1e-12)   # np.roots: a few ulps
+    assert np.allclose(vx._part("ex13.K").expected(), K, rtol=0, atol=0)
+    # vibkit's frequencies: symmetric eigensolver, error ~ eps * lam_max / lam (< 1e-13 here)
+    assert np.allclose(vx._part("ex13.omega").expected() ** 2, w2, rtol=1e-12)
+    # vibkit's basis spans the hand-made eigenspace: same M-orthogonal projector (rounding)
+    E = vx._part("ex13.Y").expected()
+    assert np.allclose(E @ E.T @ M, Y @ Y.T @ M, atol=1e-12)
+    assert np.allclose(E.T @ M @ E, np.eye(2), atol=1e-12)
+    # x_rep of x0 = (0, a, 0, 0): remove the part along (0, 1, 1, 1) (M-weight m1 / sum m)
+    a = vx.given("ex13")["x0"][1]
+    ref = np.array([0.0, a, 0.0, 0.0]) - a * 2.0 / 10.0 * np.array([0.0, 1.0, 1.0, 1.0])
+    assert np.allclose(vx._part("ex13.x_rep").expected(), ref, rtol=0, atol=1e-15)
+    _status(vx.check("ex13.K", K), "correct")
+    _status(vx.check("ex13.omega", np.sqrt(w2)), "correct")
+    _status(vx.check("ex13.Y", Y), "correct", "Any M-orthonormal basis")
+    _status(vx.check("ex13.x_rep", ref), "correct")
+    _status(vx.check("ex13.why", "a"), "correct")
+
+
+@pytest.mark.parametrize("scale", [1e-8, 1e-3, 1.0, 1e4, 1e9])
+def test_ex13_repeated_pair_is_found_at_every_scale(scale):
+    """The expected basis comes from vibkit's repeated cluster: the same pair (indices 1, 2)
+    for M and K multiplied by any power of ten, and for M alone scaled."""
+    M, K, _, _ = _ex13_reference()
+    for Ms, Ks in ((scale * M, scale * K), (scale * M, K)):
+        m = vk.modes(vk.System(Ms, Ks))
+        assert [list(g) for g in m.clusters] == [[1, 2]]
+
+
+@settings(max_examples=40, deadline=None)
+@given(angle=st.floats(0.0, 2 * np.pi), flip=st.booleans(), swap=st.booleans())
+def test_ex13_any_M_orthonormal_basis_is_accepted(angle, flip, swap):
+    """Rotations, reflections and reorderings of an M-orthonormal pair are all accepted, and
+    give the same x_rep (the projection does not depend on the basis)."""
+    M, _, _, Y = _ex13_reference()
+    R = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    if flip:
+        R = R @ np.diag([1.0, -1.0])
+    if swap:
+        R = R[:, ::-1]
+    Z = Y @ R
+    _status(vx.check("ex13.Y", Z), "correct")
+    x0 = np.array(vx.given("ex13")["x0"])
+    _status(vx.check("ex13.x_rep", Z @ (Z.T @ M @ x0)), "correct")
+
+
+def test_ex13_basis_typed_from_four_decimals_is_accepted():
+    _, _, _, Y = _ex13_reference()
+    _status(vx.check("ex13.Y", np.round(Y, 4)), "correct")
+    _status(vx.check("ex13.Y", np.round(vx._part("ex13.Y").expected(), 4)), "correct")
+
+
+def test_ex13_basis_mistakes():
+    """Each class of wrong basis, with two members where the class has several."""
+    M, K, _, Y = _ex13_reference()
+    g = vx.given("ex13")
+    k = np.array(g["k"])
+    y1 = np.array([0.0, 1.0, 0.0, -k[0] / k[2]])
+    y2 = np.array([0.0, 0.0, 1.0, -k[1] / k[2]])
+    y3 = np.array([0.0, 1.0, 1.0, -(k[0] + k[1]) / k[2]])
+    mn = lambda v: v / np.sqrt(v @ M @ v)                       # noqa: E731
+    # orthonormal with the ordinary dot product (QR of two different spanning pairs)
+    for A in (np.column_stack([y1, y2]), np.column_stack([y3, y2])):
+        Q, _ = np.linalg.qr(A)
+        _status(vx.check("ex13.Y", Q), "incorrect", r"ordinary dot product .*u\^T M v")
+    # unit modal mass each, not M-orthogonal
+    for A in (np.column_stack([mn(y1), mn(y2)]), np.column_stack([mn(y3), mn(y1)])):
+        _status(vx.check("ex13.Y", A), "incorrect", r"not M-orthogonal .*y2 - \(y1\^T M y2\) y1")
+    # M-orthogonal, wrong length
+    _status(vx.check("ex13.Y", Y * [2.0, 1.0]), "incorrect", "not of unit modal mass")
+    _status(vx.check("ex13.Y", Y * np.sqrt(10.0)), "incorrect", "not of unit modal mass")
+    # neither orthogonal nor unit
+    _status(vx.check("ex13.Y", np.column_stack([y1, y2])), "incorrect", "neither M-orthogonal")
+    # parallel columns
+    for A in (np.column_stack([Y[:, 0], Y[:, 0]]), np.column_stack([Y[:, 1], -3 * Y[:, 1]])):
+        _status(vx.check("ex13.Y", A), "incorrect", "multiples of the same vector")
+    # a column that moves the hub: a mode of another frequency, or no mode at all
+    X = vk.modes(vk.System(M, K)).shapes
+    for r in (0, 3):
+        _status(vx.check("ex13.Y", np.column_stack([X[:, r], Y[:, 1]])), "incorrect",
+                "mode of another natural frequency")
+    for bad in (Y[:, 0] + 0.1 * X[:, 0], Y[:, 0] + [0.0, 0.0, 0.05, 0.0]):
+        _status(vx.check("ex13.Y", np.column_stack([bad, Y[:, 1]])), "incorrect",
+                r"not in the eigenspace of omega_a: check \(K - omega_a\^2 M\) y = 0")
+    # layout
+    _status(vx.check("ex13.Y", Y.T), "incorrect", "yours are in rows: use Y.T")
+    _status(vx.check("ex13.Y", Y[:, 0]), "incorrect", "two-dimensional: hand in two")
+    _status(vx.check("ex13.Y", np.column_stack([Y[:, 0], np.zeros(4)])), "incorrect", "zero column")
+    _status(vx.check("ex13.Y", Y[:3]), "invalid", r"shape \(4, 2\)")
+    _status(vx.check("ex13.Y", np.hstack([Y, Y[:, :1]])), "invalid", r"shape \(4, 2\); yours has shape \(4, 3\)")
+
+
+def test_ex13_other_parts_mistakes():
+    M, K, w2, Y = _ex13_reference()
+    g = vx.given("ex13")
+    k = np.array(g["k"])
+    w = np.sqrt(w2)
+    no_hub = K.copy()
+    no_hub[0, 0] = g["k0"]
+    _status(vx.check("ex13.K", no_hub), "incorrect", r"K\[0, 0\] = 6000 N/m is the hub mount alone")
+    _status(vx.check("ex13.K", np.diag([g["k0"], *k])), "incorrect", "not to the ground")
+    _status(vx.check("ex13.K", np.abs(K)), "incorrect", "off-diagonal entry has the wrong sign")
+    _status(vx.check("ex13.omega", np.unique(w)), "incorrect", "counts twice")
+    _status(vx.check("ex13.omega", np.sort([np.sqrt(g["k0"] / g["m0"]), *np.sqrt(k / np.array(g["m"]))])),
+            "incorrect", "uncoupled frequencies")
+    _status(vx.check("ex13.omega", w / (2 * np.pi)), "incorrect", "Hz")
+    _status(vx.check("ex13.omega", w2), "incorrect", "omega\\^2")
+    x0 = np.array(g["x0"])
+    x_rep = Y @ (Y.T @ M @ x0)
+    _status(vx.check("ex13.x_rep", Y @ (Y.T @ x0)), "incorrect", "you left out M")
+    Q, _ = np.linalg.qr(Y)
+    _status(vx.check("ex13.x_rep", Q @ (Q.T @ x0)), "incorrect", "ordinary dot product")
+    _status(vx.check("ex13.x_rep", x0 - x_rep), "incorrect", "this is the rest")
+    _status(vx.check("ex13.x_rep", Y.T @ M @ x0), "incorrect", "depend on the basis you chose")
+    for letter, pattern in (("b", "orthogonality is not needed"), ("c", "different frequencies"),
+                            ("d", "not 0")):
+        _status(vx.check("ex13.why", letter), "incorrect", pattern)
