@@ -4,12 +4,16 @@
 # and two for developers (README, "For developers"):
 #   make notebooks    re-execute every notebook in notebooks/ and exercises/ in place
 #   make portability  the whole suite twice (one BLAS thread, default threads); report what changed
+# and one for lecturers:
+#   make handouts     HTML pages and reveal.js slides of every lecture and exercise sheet in
+#                     build/handouts/ (explorers as pictures; works offline); CHECKS=show keeps
+#                     the closing "Checks" cells, which are left out by default
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: lab test install browser-deps bench clean notebooks portability
+.PHONY: lab test install browser-deps bench clean notebooks portability handouts
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -53,6 +57,14 @@ test: $(STAMP) browser-deps
 # Stored outputs = what the code computes today: fresh kernel per notebook, no timestamps.
 notebooks: $(STAMP)
 	$(PY) tools/execute_notebooks.py
+
+# Handouts: each notebook executed in a fresh kernel (exercise sheets as their student versions,
+# solutions stripped), exported to build/handouts/<folder>/<name>.html and <name>.slides.html, with
+# MathJax and reveal.js copied to build/handouts/_static.  CHECKS=hide|show; JOBS notebooks at once.
+CHECKS ?= hide
+JOBS   ?= 1
+handouts: $(STAMP)
+	$(PY) tools/handouts.py --checks $(CHECKS) -j $(JOBS) $(HANDOUTS_ARGS)
 
 # Run before each submission: `make test` with OPENBLAS/OMP/MKL_NUM_THREADS=1, then with the
 # default thread count; fails on any test failing in either run, any compared notebook output

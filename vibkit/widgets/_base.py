@@ -22,11 +22,17 @@ axes and colour bars fit its fixed size.  That layout costs as much as a draw, s
 left to run on every draw: :meth:`Explorer.layout` runs it before a complete draw only when
 the texts that set the margins (tick labels, titles, axis labels) changed, and reuses the
 axes positions it found for the same texts before.
+
+Pictures for handouts: with the environment variable ``VIBKIT_EXPLORER_PNG=1`` in the kernel
+(``tools/handouts.py`` sets it), an explorer's display bundle also holds an ``image/png`` of
+its figure as it is when displayed, which HTML exports show where no widget state is stored.
 """
 
 from __future__ import annotations
 
+import base64
 import io
+import os
 
 import ipywidgets as widgets
 import numpy as np
@@ -72,6 +78,16 @@ def new_figure(figsize=(8.0, 4.0), dpi: int = 80):
     FigureCanvasAgg(fig)
     view = widgets.Image(format="png", layout=widgets.Layout(width=f"{figsize[0] * dpi:.0f}px"))
     return fig, view
+
+
+def _canvas_png(canvas) -> bytes:
+    """The canvas' current pixels as PNG (fast compression)."""
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1).save(
+        buf, "png", compress_level=1)
+    return buf.getvalue()
 
 
 def stems(x, y, base: float = 0.0):
@@ -187,12 +203,18 @@ class Explorer(widgets.VBox):
         elif self.uses_ipympl:
             canvas.blit(self.figure.bbox)
             return
-        from PIL import Image
+        self.view.value = _canvas_png(canvas)
 
-        buf = io.BytesIO()
-        Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1).save(
-            buf, "png", compress_level=1)
-        self.view.value = buf.getvalue()
+    def _repr_mimebundle_(self, **kwargs):
+        bundle = super()._repr_mimebundle_(**kwargs)
+        if bundle is not None and os.environ.get("VIBKIT_EXPLORER_PNG") == "1":
+            if self.uses_ipympl:
+                self.figure.canvas.draw()   # its last frame may wait for a front end: draw it now
+                png = _canvas_png(self.figure.canvas)
+            else:
+                png = self.view.value       # the frame the view shows
+            bundle["image/png"] = base64.b64encode(png).decode("ascii")
+        return bundle
 
     def _margin_texts(self) -> tuple:
         """What decides the margins: the axes, their titles and labels, and the length of
