@@ -60,14 +60,15 @@ def _status(fb: Feedback, status: str, pattern: str | None = None):
 
 
 def test_every_part_accepts_vibkits_own_answer_and_has_a_title():
-    """Self-consistency (all 42 parts of the eight exercises): the expected value passes its
-    own comparison.  The registry is exactly the set of parts the notebooks check (8 exercises:
-    5 + 4 + 5 + 5 + 3 + 7 + 6 + 7 parts)."""
+    """Self-consistency (every part of every exercise): the expected value passes its own
+    comparison.  The parts of the first eight exercises are exactly the ones their notebooks
+    check (5 + 4 + 5 + 5 + 3 + 7 + 6 + 7 parts); every part a notebook checks exists."""
     ids = vx.exercise_ids()
     used = {pid for path in NOTEBOOKS
             for pid in re.findall(r'check\(\\?"(ex\d\d\.\w+)', path.read_text())}
-    assert len(ids) == len(set(ids)) == 42
-    assert set(ids) == used
+    first = {i for i in ids if i[:4] <= "ex08"}
+    assert len(ids) == len(set(ids)) and len(first) == 42
+    assert first == {i for i in used if i[:4] <= "ex08"} and used <= set(ids)
     for pid in ids:
         part = vx._part(pid)
         e = part.expected()

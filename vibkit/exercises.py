@@ -8,28 +8,42 @@ rows, a forgotten wall spring, ...) are recognised and named.  A bad answer (wro
 shape, NaN, sympy symbols left in) gives a readable "cannot be checked" message, never a
 traceback.  The placeholder ``...`` gives "not answered yet".
 
-The expected answers ship with the library, so these checks serve practice, not grading.
+Personal numbers: ``given(exercise, student=..., data=...)`` (the setup cell of a student's
+variant) makes the checks use that student's data; in such a graded variant wrong answers get
+the recognised-mistake hints but no entry-by-entry report, and the self-study helpers
+(:func:`hint`, :func:`solution`) refuse.  The grader recomputes each student's data from the id.
 
-Command line (student versions with solutions stripped and outputs cleared)::
+Command line (``vibkit-exercises`` or ``python -m vibkit.exercises``)::
 
-    python -m vibkit.exercises student exercises/01_chain_matrices.ipynb -o out/
-    python -m vibkit.exercises list
+    vibkit-exercises student exercises/*.ipynb -o out/                      # one version
+    vibkit-exercises student exercises/*.ipynb -o out/ --roster roster.csv  # one per student
+    vibkit-exercises student exercises/*.ipynb -o out/ --self-study         # hints, solutions
+    vibkit-exercises grade submissions/ -o grades.csv --jobs 2
+    vibkit-exercises new ex14_my_topic
+    vibkit-exercises list
 """
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
-from .errors import OptionError
+from .errors import OptionError, ParameterError
+from .exercise_data import _REGISTRY, _load
 from .exercise_data import given as _given
-from .exercise_data import registry as _registry
-from .exercise_data.feedback import Feedback, Report
+from .exercise_data import module as _module
+from .exercise_data import selfstudy as _selfstudy
+from .exercise_data import variants as _variants
+from .exercise_data.feedback import Feedback, Note, Report
 from .exercise_data.student import strip_notebook, write_student_version
 
-__all__ = ["Feedback", "Report", "check", "check_all", "exercise_ids", "given", "describe",
-           "make_student_version", "strip_notebook", "main"]
+__all__ = ["Feedback", "Report", "Note", "check", "check_all", "exercise_ids", "given", "describe",
+           "hint", "solution", "self_study", "make_student_version", "strip_notebook", "main"]
+
+
+def _registry() -> dict:
+    _load()
+    return _REGISTRY
 
 
 def exercise_ids(exercise: str | None = None) -> tuple[str, ...]:
@@ -59,17 +73,46 @@ def _part(exercise_id: str):
     return reg[exercise_id]
 
 
-def given(exercise: str) -> dict:
+def given(exercise: str, *, student: str | None = None, data: dict | None = None) -> dict:
     """The given data of an exercise (SI units), the numbers the notebook states.
+
+    Without ``student``: the single (default) version, and the self-study helpers work.  With
+    ``student`` (a graded variant's setup cell): the checks of this exercise use ``data`` (the
+    numbers written into that student's notebook; drawn from the id if omitted) until the
+    kernel restarts; the grader recomputes the data from the id and reports a notebook whose
+    data differ.
 
     Examples
     --------
     >>> from vibkit import exercises as vx
     >>> vx.given("ex02")
     {'m': 10.0, 'k': 4000.0}
+    >>> g = vx.given("ex02", student="s001")
+    >>> g
+    {'m': 11.0, 'k': 2100.0}
+    >>> vx.check("ex02.omega", [1.0, 2.0, 3.0]).hints[0]     # no entry-by-entry report
+    'your omega does not match'
+    >>> _ = vx.given("ex02")                                 # back to the single version
     """
     exercise_ids(exercise)     # validates the name
-    return _given(exercise)
+    if student is None:
+        if data is not None:
+            raise ParameterError("data belongs to a student's variant: pass student=... with it")
+        _variants.deactivate(exercise)
+        return _given(exercise)
+    _variants.check_student_id(student)
+    default = _given(exercise)
+    if data is None:
+        data = _variants.draw(_module(exercise), student)
+    if not isinstance(data, dict):
+        raise ParameterError(f"data must be a dict of the given data of {exercise}; got "
+                             f"{type(data).__name__}")
+    data = _variants.normalise(data)
+    if set(data) != set(default):
+        raise ParameterError(f"data of {exercise} must have the keys {sorted(default)}; got "
+                             f"{sorted(data)}")
+    _variants.activate(_variants.Variant(exercise, data, student, graded=True))
+    return dict(data)
 
 
 def describe(exercise_id: str) -> str:
@@ -123,7 +166,36 @@ def check(exercise_id: str, answer) -> Feedback:
     >>> vx.check("ex02.omega", ...).status
     'unanswered'
     """
-    return _part(exercise_id).check(answer)
+    part = _part(exercise_id)
+    fb = part.check(answer)
+    _selfstudy.record(part, fb.status)
+    return fb
+
+
+def hint(exercise_id: str) -> Note:
+    """Self-study: one more hint for a part each call (refused in a graded variant).
+
+    Examples
+    --------
+    >>> from vibkit import exercises as vx
+    >>> print(vx.hint("ex01.M"))
+    [ex01.M] mass matrix M [kg] of chain (a):
+      1. M is diagonal: M[i, i] = m_(i+1).
+      (2 more hint(s): call vx.hint('ex01.M') again)
+    """
+    return _selfstudy.hint(_part(exercise_id))
+
+
+def solution(exercise_id: str) -> Note:
+    """Self-study: the worked solution of a part, after it failed its check
+    :data:`~vibkit.exercise_data.selfstudy.SOLUTION_AFTER` times (self-study version only)."""
+    return _selfstudy.solution(_part(exercise_id))
+
+
+def self_study(exercise: str, solutions: str, *, after: int = _selfstudy.SOLUTION_AFTER) -> None:
+    """Turn on the self-study mode of ``exercise`` (the self-study version's setup cell)."""
+    exercise_ids(exercise)
+    _selfstudy.register(exercise, solutions, after)
 
 
 def check_all(answers: dict) -> Report:
@@ -143,38 +215,24 @@ def check_all(answers: dict) -> Report:
     return Report(tuple(check(k, v) for k, v in answers.items()))
 
 
-def make_student_version(src, out_dir, *, overwrite: bool = False) -> Path:
+def make_student_version(src, out_dir, *, overwrite: bool = False, student: str | None = None,
+                         self_study: bool = False) -> Path:
     """Write the student version of the solved notebook ``src`` into ``out_dir``.
 
     Solution blocks are removed (the ``name = ...  # YOUR CODE HERE`` placeholder stays),
-    hidden tests dropped, outputs cleared.  See :mod:`vibkit.exercise_data.student`.
+    hidden tests dropped, outputs cleared.  ``student``: that student's graded variant (their
+    numbers in the setup cell); ``self_study``: the self-study version (worked solutions for
+    :func:`solution`).  See :mod:`vibkit.exercise_data.student`.
     """
-    return write_student_version(src, out_dir, overwrite=overwrite)
+    return write_student_version(src, out_dir, overwrite=overwrite, student=student,
+                                 self_study=self_study)
 
 
 def main(argv=None) -> int:
-    """Command-line entry point: ``python -m vibkit.exercises {student,list} ...``."""
-    parser = argparse.ArgumentParser(prog="python -m vibkit.exercises",
-                                     description="vibkit homework tools")
-    sub = parser.add_subparsers(dest="command", required=True)
-    st = sub.add_parser("student", help="write student versions (solutions stripped, outputs cleared)")
-    st.add_argument("notebooks", nargs="+", type=Path, help="solved .ipynb files")
-    st.add_argument("-o", "--out", type=Path, required=True, help="output folder")
-    st.add_argument("--force", action="store_true", help="replace existing files in the output folder")
-    sub.add_parser("list", help="list every checkable part")
-    args = parser.parse_args(argv)
-    if args.command == "list":
-        for i in exercise_ids():
-            print(f"{i:<20} {describe(i)}")
-        return 0
-    for nb in args.notebooks:
-        try:
-            dest = make_student_version(nb, args.out, overwrite=args.force)
-        except ValueError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 1
-        print(f"wrote {dest}")
-    return 0
+    """Command-line entry point (see :mod:`vibkit.exercise_data.cli`)."""
+    from .exercise_data.cli import main as _main
+
+    return _main(argv)
 
 
 if __name__ == "__main__":   # pragma: no cover

@@ -10,19 +10,19 @@ Expected answers come from :func:`vibkit.chain` and :meth:`vibkit.System.potenti
 
 from __future__ import annotations
 
-from functools import cache
 
 import numpy as np
 
 from .parts import Part
+from .variants import Given, cache, spread
 
 EXERCISE = "ex01"
-GIVEN = {
+GIVEN = Given(EXERCISE, {
     "masses": (2.0, 1.0, 1.5),          # kg
     "springs": (1200.0, 800.0, 400.0),  # N/m, k1 (wall), k2, k3
     "k4": 600.0,                        # N/m, right wall spring of variant (b)
     "x": (0.01, 0.02, -0.01),           # m, displacement for the energy part
-}
+})
 
 
 @cache
@@ -95,15 +95,18 @@ def _energy_mistakes():
 PARTS = [
     Part(f"{EXERCISE}.M", "mass matrix M [kg] of chain (a)", "array",
          expected=lambda: _system().M, symbol="M", unit="kg", mistakes=_m_mistakes,
-         hint="M is diagonal: M[i, i] = m_(i+1)."),
+         hint="M is diagonal: M[i, i] = m_(i+1).",
+         flagged=("vibkit.chain",)),
     Part(f"{EXERCISE}.K", "stiffness matrix K [N/m] of chain (a)", "array",
          expected=lambda: _system().K, symbol="K", unit="N/m", mistakes=_k_mistakes,
          hint="Free-body diagram of mass i: springs k_i (left) and k_(i+1) (right) act on it; "
               "K[i, i] is their sum and K[i, i+1] = -k_(i+1).",
-         note="K is symmetric and tridiagonal; its last entry is k3 alone (free end)."),
+         note="K is symmetric and tridiagonal; its last entry is k3 alone (free end).",
+         flagged=("vibkit.chain", "vibkit.builders.chain_matrix")),
     Part(f"{EXERCISE}.K_fixed", "stiffness matrix K [N/m] of chain (b), both ends fixed", "array",
          expected=lambda: _system_fixed().K, symbol="K_fixed", unit="N/m", mistakes=_k4_mistakes,
-         hint="Only K[2, 2] changes with respect to chain (a)."),
+         hint="Only K[2, 2] changes with respect to chain (a).",
+         flagged=("vibkit.chain", "vibkit.builders.chain_matrix")),
     Part(f"{EXERCISE}.coupling", "coupling of chain (a)", "flags",
          expected=lambda: {"static": _coupling().static, "inertia": _coupling().inertia},
          flags={"static": {True: "K has non-zero off-diagonal entries, so the equations are "
@@ -113,10 +116,12 @@ PARTS = [
                             False: "M is diagonal (absolute displacements as coordinates), so "
                                    "there is no inertia (mass) coupling"}},
          note="Statically coupled only: each equation involves the neighbours' displacements, "
-              "so the equations must be solved together."),
+              "so the equations must be solved together.",
+         flagged=("vibkit.coupling",)),
     Part(f"{EXERCISE}.V", "potential energy V [J] at the given x", "scalar",
          expected=lambda: float(_system().potential_energy(GIVEN["x"])), symbol="V", unit="J",
-         mistakes=_energy_mistakes, hint="V = x^T K x / 2 with x in metres."),
+         mistakes=_energy_mistakes, hint="V = x^T K x / 2 with x in metres.",
+         flagged=("vibkit.System.potential_energy",)),
 ]
 
 
@@ -125,3 +130,23 @@ def _coupling():
     import vibkit as vk
 
     return vk.coupling(_system())
+
+
+def draw(pick):
+    """A variant: masses 0.5-3 kg, springs 200-2000 N/m, k4 200-1000 N/m, |x_i| 5-30 mm."""
+    return {"masses": tuple(pick(0.5, 3.0, 0.1) for _ in range(3)),
+            "springs": tuple(pick(200.0, 2000.0, 50.0) for _ in range(3)),
+            "k4": pick(200.0, 1000.0, 50.0),
+            "x": tuple(pick(5.0, 30.0, 1.0) * pick.choice((-1e-3, 1e-3)) for _ in range(3))}
+
+
+def well_posed(g):
+    """Masses and springs 15 % apart (reversed masses, k1 for k2, ... stay recognisable), and
+    the spring stretches 15 % apart (sum k_i x_i^2 / 2 stays far from x^T K x / 2)."""
+    if spread(g["masses"]) < 0.15:
+        return "two masses within 15 %"
+    if spread((*g["springs"], g["k4"])) < 0.15:
+        return "two springs within 15 %"
+    if spread(np.diff(np.concatenate([[0.0], g["x"]]))) < 0.15:
+        return "two spring stretches within 15 %"
+    return None

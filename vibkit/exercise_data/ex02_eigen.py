@@ -13,14 +13,14 @@ tests compare them with the closed form.
 
 from __future__ import annotations
 
-from functools import cache
 
 import numpy as np
 
 from .parts import Part
+from .variants import Given, cache
 
 EXERCISE = "ex02"
-GIVEN = {"m": 10.0, "k": 4000.0}   # kg, N/m  ->  sqrt(k/m) = 20 rad/s
+GIVEN = Given(EXERCISE, {"m": 10.0, "k": 4000.0})   # kg, N/m  ->  sqrt(k/m) = 20 rad/s
 
 
 @cache
@@ -75,18 +75,27 @@ PARTS = [
          expected=lambda: _modes().omega, symbol="omega", unit="rad/s", mistakes=_omega_mistakes,
          hint="Solve det(K - omega^2 M) = 0 for omega^2 (e.g. scipy.linalg.eigh(K, M)), then take "
               "square roots.",
-         note="omega_1 is the fundamental frequency; all three are distinct."),
+         note="omega_1 is the fundamental frequency; all three are distinct.",
+         flagged=("vibkit.modes",)),
     Part(f"{EXERCISE}.X_first", "modal matrix X (modes as columns, first component 1)", "modes",
          expected=lambda: _modes("first").shapes, symbol="X", normalization="first",
          mass=lambda: _system().M, mistakes=_shape_mistakes,
-         hint="For each omega_r solve (K - omega_r^2 M) X = 0 with X[0] = 1."),
+         hint="For each omega_r solve (K - omega_r^2 M) X = 0 with X[0] = 1.",
+         flagged=("vibkit.modes",)),
     Part(f"{EXERCISE}.X_mass", "mass-orthonormal modal matrix (X^T M X = I)", "modes",
          expected=lambda: _modes("mass").shapes, symbol="X", normalization="mass",
          mass=lambda: _system().M, mistakes=_mass_shape_mistakes,
          hint="Divide each column of the first-normalised X by sqrt(X_r^T M X_r).",
-         note="Each column may be multiplied by -1 and stay mass-orthonormal; both signs are accepted."),
+         note="Each column may be multiplied by -1 and stay mass-orthonormal; both signs are accepted.",
+         flagged=("vibkit.modes",)),
     Part(f"{EXERCISE}.XtKX", "generalised stiffness matrix X^T K X [1/s^2] of the mass-orthonormal modes",
          "array", expected=lambda: np.diag(_modes().omega**2), symbol="XtKX", unit="1/s^2",
          mistakes=_xtkx_mistakes, rtol=2e-3,
-         hint="Compute X.T @ K @ X with the mass-orthonormal X; the off-diagonal entries vanish."),
+         hint="Compute X.T @ K @ X with the mass-orthonormal X; the off-diagonal entries vanish.",
+         flagged=("vibkit.modes", "vibkit.orthogonality")),
 ]
+
+
+def draw(pick):
+    """A variant: m 2-20 kg, k 1000-9000 N/m (the frequencies stay 0.445, 1.247, 1.802 sqrt(k/m))."""
+    return {"m": pick(2.0, 20.0, 0.5), "k": pick(1000.0, 9000.0, 100.0)}

@@ -18,18 +18,18 @@ Expected answers: :func:`vibkit.modal_constants` on the first-normalised modes o
 
 from __future__ import annotations
 
-from functools import cache
 
 import numpy as np
 
 from .parts import Part, close
+from .variants import Given, cache
 
 EXERCISE = "ex03"
-GIVEN = {"m": 10.0, "k": 4000.0,        # kg, N/m (as exercise 02)
-         "x10": 0.01,                   # m, initial displacement of mass 1 (both cases)
-         "x30": -0.01,                  # m, initial displacement of mass 3 in case (b)
-         "v30": 0.2,                    # m/s, initial velocity of mass 3 in case (b)
-         "t1": 0.25}                    # s
+GIVEN = Given(EXERCISE, {"m": 10.0, "k": 4000.0,        # kg, N/m (as exercise 02)
+                         "x10": 0.01,                   # m, initial displacement of mass 1 (both cases)
+                         "x30": -0.01,                  # m, initial displacement of mass 3 in case (b)
+                         "v30": 0.2,                    # m/s, initial velocity of mass 3 in case (b)
+                         "t1": 0.25})                    # s
 
 
 @cache
@@ -199,20 +199,44 @@ PARTS = [
          expected=lambda: _amp_phase("a")[0], symbol="A", unit="m", mistakes=_a_mistakes,
          hint="Write x(0) = sum_i A_i cos(phi_i) X_i and v(0) = sum_i A_i omega_i sin(phi_i) X_i "
               "and solve; with v(0) = 0 all phi_i = 0 and X A = x(0).",
-         note="A_1 + A_2 + A_3 = x10 because every mode has first component 1."),
+         note="A_1 + A_2 + A_3 = x10 because every mode has first component 1.",
+         flagged=("vibkit.modal_constants",)),
     Part(f"{EXERCISE}.phi", "phase angles phi_i [rad] for case (a)", "array",
          expected=lambda: _amp_phase("a")[1], symbol="phi", unit="rad", periodic=True,
          mistakes=lambda: _phi_mistakes("a"),
-         hint="With zero initial velocity sin(phi_i) = 0; with A_i >= 0, phi_i = 0."),
+         hint="With zero initial velocity sin(phi_i) = 0; with A_i >= 0, phi_i = 0.",
+         flagged=("vibkit.modal_constants",)),
     Part(f"{EXERCISE}.A_b", "amplitudes A_i [m] for case (b)", "array",
          expected=lambda: _amp_phase("b")[0], symbol="A_b", unit="m",
          mistakes=_a_b_mistakes,
-         hint="A_i = sqrt(c_i^2 + (d_i / omega_i)^2) with c = X^-1 x(0) and d = X^-1 v(0)."),
+         hint="A_i = sqrt(c_i^2 + (d_i / omega_i)^2) with c = X^-1 x(0) and d = X^-1 v(0).",
+         flagged=("vibkit.modal_constants",)),
     Part(f"{EXERCISE}.phi_b", "phase angles phi_i [rad] for case (b)", "array",
          expected=lambda: _amp_phase("b")[1], symbol="phi_b", unit="rad", periodic=True,
          mistakes=lambda: _phi_mistakes("b"),
-         hint="phi_i = arctan2(d_i / omega_i, c_i) keeps A_i >= 0 and picks the right quadrant."),
+         hint="phi_i = arctan2(d_i / omega_i, c_i) keeps A_i >= 0 and picks the right quadrant.",
+         flagged=("vibkit.modal_constants",)),
     Part(f"{EXERCISE}.x_t1", "displacements x(t1) [m] for case (b)", "array",
          expected=_x_t1, symbol="x_t1", unit="m", mistakes=_x_mistakes,
-         hint="x(t1) = X @ (A * cos(omega * t1 - phi)) with the first-normalised X."),
+         hint="x(t1) = X @ (A * cos(omega * t1 - phi)) with the first-normalised X.",
+         flagged=("vibkit.free_response", "vibkit.modal_constants")),
 ]
+
+
+def draw(pick):
+    """A variant: m and k as exercise 02, x10 and |x30| 5-20 mm, v30 0.05-0.4 m/s, t1 0.1-0.5 s."""
+    return {"m": pick(2.0, 20.0, 0.5), "k": pick(1000.0, 9000.0, 100.0),
+            "x10": pick(5.0, 20.0, 1.0) * 1e-3, "x30": -pick(5.0, 20.0, 1.0) * 1e-3,
+            "v30": pick(0.05, 0.4, 0.01), "t1": pick(0.1, 0.5, 0.01)}
+
+
+def well_posed(g):
+    """Case (b) keeps a mode with c_i < 0 (the arctan slip is caught) and every amplitude above
+    5 % of the largest (each phase is well defined)."""
+    c, _s = _cs("b")
+    A, _phi = _amp_phase("b")
+    if not np.any(c < -0.05 * np.max(A)):
+        return "no mode of case (b) with a clearly negative c_i"
+    if np.min(A) < 0.05 * np.max(A):
+        return "an amplitude of case (b) below 5 % of the largest"
+    return None

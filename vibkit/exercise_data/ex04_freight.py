@@ -11,16 +11,16 @@ mode (1, 1, 1).  Expected answers come from :func:`vibkit.models.freight_cars_ex
 
 from __future__ import annotations
 
-from functools import cache
 
 import numpy as np
 
 from .parts import Part, parallel
+from .variants import Given, cache
 
 EXERCISE = "ex04"
-GIVEN = {"m": 4000.0,       # kg, each car
-         "k": 1.0e5,        # N/m, each coupling spring
-         "v1": 1.5}         # m/s, initial velocity of car 1 (the others at rest, x(0) = 0)
+GIVEN = Given(EXERCISE, {"m": 4000.0,       # kg, each car
+                         "k": 1.0e5,        # N/m, each coupling spring
+                         "v1": 1.5})         # m/s, initial velocity of car 1 (the others at rest, x(0) = 0)
 
 
 @cache
@@ -67,19 +67,22 @@ PARTS = [
          expected=lambda: _system().K, symbol="K", unit="N/m", mistakes=_k_mistakes,
          hint="Spring k1 stretches by x2 - x1, spring k2 by x3 - x2; V = k1 (x2 - x1)^2 / 2 + "
               "k2 (x3 - x2)^2 / 2 and K = d2V / dx dx.",
-         note="Every row of K sums to zero, so K (1, 1, 1) = 0: K is singular."),
+         note="Every row of K sums to zero, so K (1, 1, 1) = 0: K is singular.",
+         flagged=("vibkit.freight_cars", "vibkit.models.freight_cars_example")),
     Part(f"{EXERCISE}.omega", "natural frequencies omega [rad/s], ascending", "frequencies",
          expected=lambda: _modes().omega, symbol="omega", unit="rad/s",
          hint="Expand det(K - omega^2 M) = 0: it factors as omega^2 (k - m omega^2)(3k - m omega^2) "
               "for equal cars.",
-         note="omega_1 = 0 is the rigid-body (zero) mode: the train rolls away without vibrating."),
+         note="omega_1 = 0 is the rigid-body (zero) mode: the train rolls away without vibrating.",
+         flagged=("vibkit.modes",)),
     Part(f"{EXERCISE}.rigid", "shape of the rigid-body mode (any non-zero scaling)", "modes",
          expected=lambda: _modes("first").shapes[:, 0], symbol="x_rigid",
          mistakes=lambda: [(lambda a: any(parallel(a, _modes("first").shapes[:, r])
                                           for r in (1, 2)),
                             "this is an elastic mode (omega > 0); the rigid-body mode stretches no "
                             "spring, so every car moves by the same amount")],
-         hint="Solve K x = 0: every spring must keep its length."),
+         hint="Solve K x = 0: every spring must keep its length.",
+         flagged=("vibkit.modes",)),
     Part(f"{EXERCISE}.why_D", "why D = K^-1 M cannot be used here", "choice",
          expected=lambda: "b",
          choices={"a": (False, "M = diag(m1, m2, m3) is positive definite and invertible; the "
@@ -98,5 +101,12 @@ PARTS = [
                            (GIVEN["m"] * GIVEN["v1"], "that is the momentum [kg m/s]; divide by the "
                                                       "total mass to get a velocity")],
          hint="Expansion theorem: beta = X_1^T M v(0) / (X_1^T M X_1) with X_1 = (1, 1, 1).",
-         note="beta is the velocity of the centre of mass: total momentum / total mass."),
+         note="beta is the velocity of the centre of mass: total momentum / total mass.",
+         flagged=("vibkit.expand", "vibkit.modal_constants")),
 ]
+
+
+def draw(pick):
+    """A variant: m 1000-8000 kg per car, k 2e4-2e5 N/m per spring, v1 0.5-3 m/s."""
+    return {"m": pick(1000.0, 8000.0, 100.0), "k": pick(2.0e4, 2.0e5, 1.0e3),
+            "v1": pick(0.5, 3.0, 0.1)}

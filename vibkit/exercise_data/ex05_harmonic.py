@@ -13,17 +13,17 @@ Expected answers: :func:`vibkit.harmonic_response` of :func:`vibkit.models.three
 
 from __future__ import annotations
 
-from functools import cache
 
 import numpy as np
 
 from .parts import Part
+from .variants import Given, cache
 
 EXERCISE = "ex05"
-GIVEN = {"m": 10.0, "k": 4000.0,       # kg, N/m (as exercise 02)
-         "F0": 50.0,                   # N, on mass 3
-         "Omega": 15.0,                # rad/s, forcing frequency of parts (a) and (b)
-         "alpha": 0.5, "beta": 1e-4}   # Rayleigh damping C = alpha M + beta K [1/s, s]
+GIVEN = Given(EXERCISE, {"m": 10.0, "k": 4000.0,       # kg, N/m (as exercise 02)
+                         "F0": 50.0,                   # N, on mass 3
+                         "Omega": 15.0,                # rad/s, forcing frequency of parts (a) and (b)
+                         "alpha": 0.5, "beta": 1e-4})   # Rayleigh damping C = alpha M + beta K [1/s, s]
 
 
 @cache
@@ -137,14 +137,37 @@ PARTS = [
          expected=_x_expected, symbol="X", unit="m", mistakes=_x_mistakes,
          hint="Solve (K - Omega^2 M) X = F with F = (0, 0, F0).",
          note="Omega is above omega_1: the dominant first mode responds in anti-phase, and here all "
-              "three masses move against the force (X_i < 0)."),
+              "three masses move against the force (X_i < 0).",
+         flagged=("vibkit.harmonic_response", "vibkit.frf")),
     Part(f"{EXERCISE}.X_1mode", "one-mode approximation of X [m] (mode 1 only)", "array",
          expected=_x_one_mode, symbol="X_1mode", unit="m", mistakes=_one_mode_mistakes,
-         hint="Use the mass-orthonormal mode X_1: X ~ X_1 (X_1^T F) / (omega_1^2 - Omega^2)."),
+         hint="Use the mass-orthonormal mode X_1: X ~ X_1 (X_1^T F) / (omega_1^2 - Omega^2).",
+         flagged=("vibkit.harmonic_response", "vibkit.frf")),
     Part(f"{EXERCISE}.X_damped", "complex amplitudes X [m] at Omega = omega_1 with Rayleigh damping",
          "array", expected=_x_damped, symbol="X_damped", unit="m", complex_ok=True,
          mistakes=_damped_mistakes,
          hint="Solve (K - Omega^2 M + i Omega C) X = F with C = alpha M + beta K and Omega = omega_1.",
          note="At resonance only damping limits the amplitude, and the response lags the force by "
-              "about 90 degrees (X is nearly imaginary)."),
+              "about 90 degrees (X is nearly imaginary).",
+         flagged=("vibkit.harmonic_response", "vibkit.frf")),
 ]
+
+
+def draw(pick):
+    """A variant: m and k as exercise 02, F0 10-100 N, Omega 0.6-0.9 sqrt(k/m) (between omega_1
+    and omega_2, rounded to 0.1 rad/s), alpha 0.1-1 1/s, beta 0.5e-4-3e-4 s."""
+    m, k = pick(2.0, 20.0, 0.5), pick(1000.0, 9000.0, 100.0)
+    return {"m": m, "k": k, "F0": pick(10.0, 100.0, 5.0),
+            "Omega": round(pick(0.6, 0.9, 0.01) * float(np.sqrt(k / m)), 1),
+            "alpha": pick(0.1, 1.0, 0.05), "beta": pick(0.5, 3.0, 0.1) * 1e-4}
+
+
+def well_posed(g):
+    """Omega at least 15 % from omega_1 and omega_2, and every mass moving against the force
+    (the note of part X says so)."""
+    w = _modes().omega
+    if min(abs(g["Omega"] / w[0] - 1), abs(g["Omega"] / w[1] - 1)) < 0.15:
+        return "Omega within 15 % of a natural frequency"
+    if not np.all(_x_expected() < 0):
+        return "a mass moving with the force"
+    return None

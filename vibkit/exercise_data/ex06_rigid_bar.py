@@ -20,19 +20,19 @@ re-derive them with :func:`vibkit.symbolic.lagrange` from
 
 from __future__ import annotations
 
-from functools import cache
 
 import numpy as np
 
 from .parts import Part
+from .variants import Given, cache, spread
 
 EXERCISE = "ex06"
-GIVEN = {"m": 1000.0,    # kg
-         "J": 810.0,     # kg m^2, about G
-         "l1": 1.0,      # m, G to spring 1 (left end)
-         "l2": 1.5,      # m, G to spring 2 (right end)
-         "k1": 18000.0,  # N/m
-         "k2": 22000.0}  # N/m
+GIVEN = Given(EXERCISE, {"m": 1000.0,    # kg
+                         "J": 810.0,     # kg m^2, about G
+                         "l1": 1.0,      # m, G to spring 1 (left end)
+                         "l2": 1.5,      # m, G to spring 2 (right end)
+                         "k1": 18000.0,  # N/m
+                         "k2": 22000.0})  # N/m
 
 
 @cache
@@ -116,16 +116,20 @@ _FLAG_TEXT = {"static": {True: "K has an off-diagonal entry, so y and theta are 
 PARTS = [
     Part(f"{EXERCISE}.M_cg", "mass matrix M [kg, kg m^2] in coordinates (y, theta) at G", "array",
          expected=lambda: _matrices("cg")[0], symbol="M_cg", mistakes=_m_cg_mistakes,
-         hint="T = m y'^2 / 2 + J_G theta'^2 / 2 and M_ij = d2T / dq'_i dq'_j."),
+         hint="T = m y'^2 / 2 + J_G theta'^2 / 2 and M_ij = d2T / dq'_i dq'_j.",
+         flagged=("vibkit.models.rigid_bar",)),
     Part(f"{EXERCISE}.K_cg", "stiffness matrix K in coordinates (y, theta) at G", "array",
          expected=lambda: _matrices("cg")[1], symbol="K_cg", mistakes=_k_cg_mistakes,
-         hint="V = k1 (y - l1 theta)^2 / 2 + k2 (y + l2 theta)^2 / 2 and K_ij = d2V / dq_i dq_j."),
+         hint="V = k1 (y - l1 theta)^2 / 2 + k2 (y + l2 theta)^2 / 2 and K_ij = d2V / dq_i dq_j.",
+         flagged=("vibkit.models.rigid_bar",)),
     Part(f"{EXERCISE}.M_end", "mass matrix M in coordinates (y1, theta) at the left end", "array",
          expected=lambda: _matrices("end")[0], symbol="M_end", mistakes=_m_end_mistakes,
-         hint="Substitute y_G = y1 + l1 theta into T and expand."),
+         hint="Substitute y_G = y1 + l1 theta into T and expand.",
+         flagged=("vibkit.models.rigid_bar",)),
     Part(f"{EXERCISE}.K_end", "stiffness matrix K in coordinates (y1, theta) at the left end", "array",
          expected=lambda: _matrices("end")[1], symbol="K_end", mistakes=_k_end_mistakes,
-         hint="Spring 1 stretches by y1, spring 2 by y1 + (l1 + l2) theta."),
+         hint="Spring 1 stretches by y1, spring 2 by y1 + (l1 + l2) theta.",
+         flagged=("vibkit.models.rigid_bar",)),
     Part(f"{EXERCISE}.coupling_cg", "coupling with coordinates at G", "flags",
          expected=lambda: _flags("cg"), flags=_FLAG_TEXT),
     Part(f"{EXERCISE}.coupling_end", "coupling with coordinates at the left end", "flags",
@@ -137,3 +141,24 @@ PARTS = [
          note="Same frequencies in both coordinates: a change of coordinates changes M and K but "
               "not the physics."),
 ]
+
+
+def draw(pick):
+    """A variant: m 500-1500 kg, J 300-1200 kg m^2, l1 0.8-1.4 m, l2 1.0-2.0 m, k1 and k2
+    1e4-3e4 N/m."""
+    return {"m": pick(500.0, 1500.0, 10.0), "J": pick(300.0, 1200.0, 10.0),
+            "l1": pick(0.8, 1.4, 0.05), "l2": pick(1.0, 2.0, 0.05),
+            "k1": pick(1.0e4, 3.0e4, 500.0), "k2": pick(1.0e4, 3.0e4, 500.0)}
+
+
+def well_posed(g):
+    """Statically coupled at G (|k2 l2 - k1 l1| >= 15 % of the larger), m and J 15 % apart (the
+    swapped diagonal stays recognisable), l1 and l2 too, the two frequencies 15 % apart."""
+    a, b = g["k1"] * g["l1"], g["k2"] * g["l2"]
+    if abs(a - b) < 0.15 * max(a, b):
+        return "k1 l1 and k2 l2 within 15 % (nearly uncoupled)"
+    if spread((g["m"], g["J"])) < 0.15 or spread((g["l1"], g["l2"])) < 0.15:
+        return "m and J, or l1 and l2, within 15 %"
+    if spread(_omega()) < 0.15:
+        return "the two frequencies within 15 %"
+    return None

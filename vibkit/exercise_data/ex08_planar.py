@@ -34,20 +34,20 @@ independent exact dynamic-stiffness solution in high precision (``tests/_planar_
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
 
 import numpy as np
 
 from .feedback import Feedback
 from .parts import InvalidAnswer, Part, close
+from .variants import Given, cache
 
 EXERCISE = "ex08"
-GIVEN = {"EI": 400.0, "EA": 4.0e6, "rhoA": 1.5,   # N m^2, N, kg/m (both members)
-         "L1": 1.2, "L2": 0.8,                   # m: column (vertical), arm
-         "arm_deg": 30.0,                        # deg, the arm rises this much above horizontal
-         "m": 2.0, "J": 0.02,                    # kg, kg m^2: the lamp at the arm's end
-         "n_modes": 4,
-         "meshes": (1, 2, 4, 8)}                 # FEM elements per member in part (d)
+GIVEN = Given(EXERCISE, {"EI": 400.0, "EA": 4.0e6, "rhoA": 1.5,   # N m^2, N, kg/m (both members)
+                         "L1": 1.2, "L2": 0.8,                   # m: column (vertical), arm
+                         "arm_deg": 30.0,                        # deg, the arm rises this much above horizontal
+                         "m": 2.0, "J": 0.02,                    # kg, kg m^2: the lamp at the arm's end
+                         "n_modes": 4,
+                         "meshes": (1, 2, 4, 8)})                 # FEM elements per member in part (d)
 N = 4                      # modes asked for
 RTOL = 2e-3                # frequencies typed from 4-digit printouts pass (parts.py)
 #: bound on a normalised augmented product off the diagonal: the library's products are

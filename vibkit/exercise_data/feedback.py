@@ -10,7 +10,7 @@ from __future__ import annotations
 import html
 from dataclasses import dataclass
 
-__all__ = ["Feedback", "Report", "STATUSES"]
+__all__ = ["Feedback", "Report", "Note", "STATUSES"]
 
 #: The four outcomes of a check, in the order a student meets them.
 STATUSES = ("unanswered", "invalid", "incorrect", "correct")
@@ -134,3 +134,55 @@ class Report:
             f"<td>{html.escape(f.title)}</td></tr>" for f in self.items)
         return (f"<table>{rows}</table><p>{self.n_correct} of {len(self.items)} parts correct "
                 f"({self.n_answered} answered).</p>")
+
+
+@dataclass(frozen=True)
+class Note:
+    """Text the self-study helpers show (:func:`vibkit.exercises.hint`, ``solution``).
+
+    Attributes
+    ----------
+    exercise : str
+        The part, e.g. ``"ex01.K"``.
+    title : str
+        What the part asks for.
+    lines : tuple of str
+        The hints (or the worked solution) shown.
+    footer : str
+        What comes next (more hints, when the solution opens).
+    shown : bool
+        False if nothing new could be shown (no more hints, solution still locked).
+    code : str
+        Worked solution code (empty for hints).
+    """
+
+    exercise: str
+    title: str
+    lines: tuple = ()
+    footer: str = ""
+    shown: bool = True
+    code: str = ""
+
+    @property
+    def message(self) -> str:
+        out = [f"[{self.exercise}] {self.title}:"]
+        out += [f"  {i + 1}. {h}" for i, h in enumerate(self.lines)]
+        if self.code:
+            out += ["", *("    " + x for x in self.code.split("\n"))]
+        if self.footer:
+            out.append(f"  ({self.footer})")
+        return "\n".join(out)
+
+    def __str__(self) -> str:
+        return self.message
+
+    def __repr__(self) -> str:
+        return self.message
+
+    def _repr_html_(self) -> str:
+        items = "".join(f"<li>{html.escape(h)}</li>" for h in self.lines)
+        code = f"<pre>{html.escape(self.code)}</pre>" if self.code else ""
+        foot = f"<p><i>{html.escape(self.footer)}</i></p>" if self.footer else ""
+        return (f"<div style='border-left:4px solid #1f5fa8;padding:0.2em 0.6em'>"
+                f"<b>[{html.escape(self.exercise)}]</b> {html.escape(self.title)}"
+                f"<ol style='margin:0.2em 0 0 0'>{items}</ol>{code}{foot}</div>")

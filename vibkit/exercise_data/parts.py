@@ -156,6 +156,17 @@ class Part:
     generic : bool
         Try the generic mistakes of the kind (factor 2, Hz, transposed, ...); False for
         answers such as counts where they make no sense.
+    points : float
+        What the part is worth in the grade (``vibkit-exercises grade``).
+    flagged : tuple of str
+        Dotted names of the vibkit callables that compute this answer outright
+        (``"vibkit.modes"``, ``"vibkit.mstmm.Chain.transfer_matrix"``): the grader flags (does
+        not zero) the part when the student's code calls one of them.
+    hints : tuple of str
+        Further hints after ``hint``, revealed one per call of ``vx.hint(part)`` in the
+        self-study version (the recognised mistakes follow them).
+    variable : str, optional
+        The notebook's name for the answer (default: the id after the dot).
     """
 
     id: str
@@ -176,10 +187,45 @@ class Part:
     periodic: bool = False
     generic: bool = True
     elementwise: bool = False
+    points: float = 1.0
+    flagged: tuple = ()
+    hints: tuple = ()
+    variable: str | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise ValueError(f"kind must be one of {KINDS}; got {self.kind!r}")
+        if not (isinstance(self.points, (int, float)) and self.points >= 0):
+            raise ValueError(f"points must be a number >= 0; got {self.points!r}")
+        object.__setattr__(self, "flagged", tuple(self.flagged))
+        object.__setattr__(self, "hints", tuple(self.hints))
+        if self.variable is None:
+            object.__setattr__(self, "variable", self.id.split(".", 1)[1])
+
+    @property
+    def exercise(self) -> str:
+        """The exercise this part belongs to (``"ex02"``)."""
+        return self.id.split(".", 1)[0]
+
+    @property
+    def graded(self) -> bool:
+        """True while a graded variant of this part's exercise is active: wrong answers then
+        get the recognised-mistake hints but no entry-by-entry report."""
+        from .variants import current
+
+        v = current(self.exercise)
+        return v is not None and v.graded
+
+    def hint_levels(self) -> list:
+        """The progressive hints of the self-study mode: ``hint``, ``hints``, then the hint of
+        each recognised mistake (computed from the active data)."""
+        out = [self.hint] if self.hint else []
+        out += list(self.hints)
+        try:
+            out += [h for _wrong, h in self.mistakes()]
+        except Exception:    # noqa: BLE001 - a mistake catalogue that fails only loses hints
+            pass
+        return list(dict.fromkeys(h for h in out if h))
 
     # -- public -----------------------------------------------------------------------------
     def check(self, answer) -> Feedback:
@@ -296,6 +342,8 @@ class Part:
         scale = max(float(np.max(np.abs(e))), 1e-300)
         tol = self.rtol * np.abs(e) + 1e-12 * scale if self.elementwise else self.rtol * scale
         bad = np.argwhere(np.abs(a - e) > tol)
+        if self.graded:      # no entry-by-entry report: it would locate the answer
+            return [f"your {self.symbol} does not match"] + ([self.hint] if self.hint else [])
         if e.ndim == 0:
             out = [f"your {self.symbol} = {_fmt(a)}{_unit(self.unit)} does not match"]
         else:
@@ -415,7 +463,7 @@ class Part:
             bad = [r + 1 for r in range(n) if match[r] != r]
             msg = (f"column(s) {', '.join(map(str, bad))} do not match the mode shape of the "
                    f"same column's frequency: check (K - omega_r^2 M) X_r = 0 for them")
-            if good:
+            if good and not self.graded:
                 msg += f"; column(s) {', '.join(map(str, good))} are right"
             return [msg, self.hint] if self.hint else [msg]
         if perm != list(range(n)):

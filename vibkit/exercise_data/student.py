@@ -11,17 +11,28 @@ answered yet" instead of crashing.  A code cell without such a placeholder gets
 ``raise NotImplementedError()`` (the nbgrader default).  In markdown cells the block becomes
 ``*YOUR ANSWER HERE*``.  Hidden tests are removed.  Every output and execution count is
 cleared.  The notebook is handled as plain JSON (nbformat 4), so nothing needs installing.
+
+Versions: with ``student`` the setup cell's ``vx.given("exNN")`` becomes
+``vx.given("exNN", student="ID", data={...})`` with that student's numbers (a graded variant;
+nothing else of the solution is kept); with ``self_study`` the setup cell also loads the worked
+solutions for ``vx.solution`` (never together with ``student``).  The notebook metadata
+``vibkit`` records the exercise, the student and the version.
 """
 
 from __future__ import annotations
 
 import copy
+import csv
 import json
+import re
 from pathlib import Path
 
 from ..errors import ParameterError
 
-__all__ = ["strip_notebook", "write_student_version", "PLACEHOLDER", "MARKERS"]
+__all__ = ["strip_notebook", "write_student_version", "personalise", "read_roster",
+           "notebook_exercise", "PLACEHOLDER", "MARKERS"]
+
+_GIVEN_CALL = re.compile(r'vx\.given\(\s*"(ex\d\d[a-z]?)"\s*\)')
 
 PLACEHOLDER = "YOUR CODE HERE"
 MARKERS = {"SOLUTION": ("### BEGIN SOLUTION", "### END SOLUTION"),
@@ -99,13 +110,90 @@ def strip_notebook(nb: dict, *, name: str = "notebook") -> dict:
     return nb
 
 
-def write_student_version(src, out_dir, *, overwrite: bool = False) -> Path:
+def notebook_exercise(nb: dict) -> str | None:
+    """The exercise a notebook states its data for (its ``vx.given("exNN")`` call), or None."""
+    meta = (nb.get("metadata") or {}).get("vibkit") or {}
+    if isinstance(meta, dict) and isinstance(meta.get("exercise"), str):
+        return meta["exercise"]
+    for cell in nb.get("cells", []):
+        m = re.search(r'vx\.given\(\s*"(ex\d\d[a-z]?)"', "\n".join(_source(cell)))
+        if cell.get("cell_type") == "code" and m:
+            return m.group(1)
+    return None
+
+
+def personalise(nb: dict, *, name: str = "notebook", student: str | None = None,
+                self_study: bool = False) -> dict:
+    """The student version of a solved notebook: the single version, ``student``'s graded
+    variant, or the self-study version (a new dict)."""
+    from . import module
+    from .selfstudy import encode, extract_solutions
+    from .variants import check_student_id, draw
+
+    if student is not None and self_study:
+        raise ParameterError("a graded variant (student=...) never carries solutions; choose "
+                             "student or self_study")
+    solutions = extract_solutions(nb) if self_study else None
+    out = strip_notebook(nb, name=name)
+    exercise = notebook_exercise(nb)
+    meta = {"exercise": exercise, "student": student,
+            "version": "graded" if student else "self-study" if self_study else "single"}
+    if student is not None or self_study:
+        if exercise is None:
+            raise ParameterError(f"{name} has no setup cell with vx.given(\"exNN\"); a variant or "
+                                 "self-study version needs it")
+        cell = next(c for c in out["cells"] if c.get("cell_type") == "code"
+                    and _GIVEN_CALL.search("\n".join(_source(c))))
+        text = "\n".join(_source(cell))
+        if student is not None:
+            check_student_id(student)
+            data = draw(module(exercise), student)
+            call = f'vx.given("{exercise}", student="{student}", data={data!r})'
+            text = _GIVEN_CALL.sub(lambda m: call, text, count=1)
+        else:
+            lines = text.split("\n")
+            i = next(i for i, x in enumerate(lines) if _GIVEN_CALL.search(x))
+            lines.insert(i + 1, f'vx.self_study("{exercise}", solutions="{encode(solutions)}")')
+            text = "\n".join(lines)
+        parts = text.split("\n")
+        cell["source"] = [p + "\n" for p in parts[:-1]] + ([parts[-1]] if parts[-1] else [])
+    out.setdefault("metadata", {})["vibkit"] = meta
+    return out
+
+
+def read_roster(path) -> list:
+    """Student ids from a roster file: the first column of each non-empty row (a header row
+    "student" / "id" / "student_id" is skipped)."""
+    from .variants import check_student_id
+
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"roster must be an existing file with one student id per row; got "
+                             f"{str(path)!r}")
+    ids, seen = [], {}
+    with path.open(newline="", encoding="utf-8-sig") as fh:
+        for row_no, row in enumerate(csv.reader(fh), start=1):
+            sid = row[0].strip() if row and row[0].strip() else None
+            if sid is None or (row_no == 1 and sid.lower() in ("student", "id", "student_id")):
+                continue
+            check_student_id(sid, where=f"{path.name}, row {row_no}")
+            if sid in seen:
+                raise ParameterError(f"{path.name}: student id {sid!r} on rows {seen[sid]} and {row_no}")
+            seen[sid] = row_no
+            ids.append(sid)
+    if not ids:
+        raise ParameterError(f"{path.name} lists no student ids (one per row expected)")
+    return ids
+
+
+def write_student_version(src, out_dir, *, overwrite: bool = False, student: str | None = None,
+                          self_study: bool = False) -> Path:
     """Read the solved notebook ``src``, write its student version into ``out_dir``.
 
     Returns the path written (same file name as ``src``).  ``out_dir`` is created if needed
     and must not be the folder of ``src`` (the solved version would be overwritten).  An
     existing file of the same name is replaced only with ``overwrite=True`` (it may hold a
-    student's answers).
+    student's answers).  ``student`` / ``self_study``: see :func:`personalise`.
     """
     src, out_dir = Path(src), Path(out_dir)
     if not src.is_file():
@@ -118,11 +206,11 @@ def write_student_version(src, out_dir, *, overwrite: bool = False) -> Path:
     except json.JSONDecodeError as exc:
         raise ParameterError(f"{src} is not a valid notebook (JSON error: {exc.msg} at line "
                              f"{exc.lineno})") from None
-    student = strip_notebook(nb, name=src.name)
+    version = personalise(nb, name=src.name, student=student, self_study=self_study)
     out_dir.mkdir(parents=True, exist_ok=True)
     dest = out_dir / src.name
     if dest.exists() and not overwrite:
         raise ParameterError(f"{dest} exists (it may hold a student's work); remove it or pass "
                              "overwrite=True (--force on the command line)")
-    dest.write_text(json.dumps(student, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    dest.write_text(json.dumps(version, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
     return dest
