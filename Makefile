@@ -59,8 +59,8 @@ notebooks: $(STAMP)
 	$(PY) tools/execute_notebooks.py
 
 # Handouts: each notebook executed in a fresh kernel (exercise sheets as their student versions,
-# solutions stripped), exported to build/handouts/<folder>/<name>.html and <name>.slides.html, with
-# MathJax and reveal.js copied to build/handouts/_static.  CHECKS=hide|show; JOBS notebooks at once.
+# solutions stripped), exported to build/handouts/<folder>/<name>.html and <name>.slides.html;
+# MathJax and reveal.js copied to build/handouts/_static.  CHECKS=hide|show, JOBS at once.
 CHECKS ?= hide
 JOBS   ?= 1
 handouts: $(STAMP)

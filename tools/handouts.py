@@ -16,7 +16,10 @@ For each notebook it writes ``OUT/<folder>/<name>.html`` (the page) and
   ``VIBKIT_EXPLORER_PNG=1`` in the kernel's environment: every explorer then adds a PNG of its
   figure, as it is when displayed, to its display bundle (``vibkit/widgets/_base.py``).  No
   widget state is stored, and the pages keep no widget views: an explorer is its picture, a
-  figure under ipympl its PNG.  An explorer without a picture stops the build.
+  figure under ipympl its PNG.  An explorer without a picture stops the build.  (nbconvert
+  renders a widget view only when the notebook stores that widget's state; otherwise it takes
+  the next format of its display priority: ipympl's HTML snapshot, with its "Figure" label, or
+  an explorer's text repr, ``ModesExplorer(children=(HBox(...``; hence the reduction to PNG.)
 * Exercise sheets are the student versions (``vibkit-exercises student``: solutions and hidden
   tests stripped), executed as such, and shown as a sheet before it is worked: the answer
   cells (their placeholders) and the cells that check an answer (``vx.check``,
