@@ -310,3 +310,150 @@ def test_ex10_parts_and_placeholders():
     for pid in vx.exercise_ids("ex10"):
         _status(vx.check(pid, ...), "unanswered")
         assert sum(1 for _ in vx._part(pid).mistakes()) >= 2, pid
+
+
+# ======================================================================= exercise 11
+G11 = vx.given("ex11")
+
+
+def _ex11_closed_form(Omega=None, tip_mass=None):
+    """Tip amplitude of the cantilever with a tip mass: the cantilever's closed-form tip
+    receptance H (beam functions, lambda = L (rhoA Omega^2 / EI)^(1/4)) and Y = F / (1/H -
+    m Omega^2)."""
+    g = G11
+    W = g["Omega"] if Omega is None else Omega
+    m = g["m_tip"] if tip_mass is None else tip_mass
+    lam = g["L"] * (g["rhoA"] * W**2 / g["EI"]) ** 0.25
+    H = g["L"] ** 3 / (g["EI"] * lam**3) * (np.sin(lam) * np.cosh(lam) - np.cos(lam) * np.sinh(lam)) \
+        / (1 + np.cos(lam) * np.cosh(lam))
+    return g["F"] / (1 / H - m * W**2)
+
+
+def _ex11_E_tip(m=None, F=None, W=None, power=2, row=3):
+    g = G11
+    E = np.eye(5)
+    E[3, 0] = (g["m_tip"] if m is None else m) * (g["Omega"] if W is None else W) ** power
+    E[row, 4] = g["F"] if F is None else F
+    return E
+
+
+def _ex11_E_beam():
+    """The beam's transfer matrix from its field equations, z' = A z with Y' = Theta,
+    Theta' = M / EI, M' = Q, Q' = rhoA Omega^2 Y: expm(A L) (scipy)."""
+    from scipy.linalg import expm
+
+    g = G11
+    A = np.zeros((5, 5))
+    A[0, 1], A[1, 2], A[2, 3], A[3, 0] = 1.0, 1 / g["EI"], 1.0, g["rhoA"] * g["Omega"] ** 2
+    return expm(A * g["L"])
+
+
+def _ex11_solve(E, row=0):
+    a, b, c = E[2, 2], E[2, 3], -E[2, 4]
+    d, e, f = E[3, 2], E[3, 3], -E[3, 4]
+    det = a * e - b * d
+    M0, Q0 = (c * e - b * f) / det, (a * f - c * d) / det
+    return E[row, 2] * M0 + E[row, 3] * Q0 + E[row, 4]
+
+
+def _ex11_chain():
+    g = G11
+    return tm.Chain([tm.Beam(EI=g["EI"], rhoA=g["rhoA"], L=g["L"]), tm.LumpedMass(m=g["m_tip"])],
+                    left="clamped", right="free")
+
+
+def test_ex11_matrices_against_field_equations():
+    E_beam = _ex11_E_beam()
+    E_tip = _ex11_E_tip()
+    # expm of the field equations vs the library's closed-form beam functions: rounding
+    # (measured 1.8e-16 of the largest entry); the checker compares entry by entry (2e-3)
+    assert np.allclose(vx._part("ex11.E_all").expected(), E_tip @ E_beam, rtol=1e-12,
+                       atol=1e-12 * np.abs(E_beam).max())
+    _status(vx.check("ex11.E_tip", E_tip), "correct")
+    _status(vx.check("ex11.E_all", E_tip @ E_beam), "correct")
+    g = G11
+    for wrong, pattern in [(_ex11_E_tip(F=-g["F"]), r"sign of the force"),
+                           (_ex11_E_tip(power=1), "square Omega"),
+                           (_ex11_E_tip(m=-g["m_tip"]), "sign of the inertia term"),
+                           (_ex11_E_tip(F=0.0), "the force is missing"),
+                           (_ex11_E_tip(row=2), "shear Q")]:
+        _status(vx.check("ex11.E_tip", wrong), "incorrect", pattern)
+    for wrong, pattern in [(E_beam @ E_tip, "wrong order"),
+                           (_ex11_E_tip(F=0.0) @ E_beam, "load is missing"),
+                           (_ex11_E_tip(m=0.0) @ E_beam, "tip mass is missing"),
+                           (_ex11_E_tip(F=-g["F"]) @ E_beam, "sign of the force column")]:
+        _status(vx.check("ex11.E_all", wrong), "incorrect", pattern)
+
+
+def test_ex11_tip_amplitude_against_closed_form_and_fem():
+    g = G11
+    Y = _ex11_closed_form()
+    Y_tm = _ex11_solve(_ex11_E_tip() @ _ex11_E_beam())
+    # closed form vs the extended matrices: both exact; cosh(lambda) ~ 10 costs a digit
+    # (measured 3e-16); rtol 1e-10
+    assert abs(Y_tm / Y - 1) < 1e-10 and abs(vx._part("ex11.Y_tip").expected() / Y - 1) < 1e-10
+    _status(vx.check("ex11.Y_tip", Y), "correct", "Exact")
+    _status(vx.check("ex11.Y_tip", complex(Y)), "correct")               # a complex with 0j
+    # FEM harmonic response, 32 Hermite elements (h^4; measured 3.4e-8 relative), rtol 1e-6
+    chain = _ex11_chain()
+    loads = [tm.PointLoad(at=2, F=g["F"])]
+    model = fem.from_chain(chain, elements_per_member=32)
+    X = vk.harmonic_response(model.system, model.load_vector(loads), g["Omega"])
+    Y_fem = complex(model.point_displacements(X)[2, 0])
+    assert abs(Y_fem / Y - 1) < 1e-6
+    # mistakes
+    _status(vx.check("ex11.Y_tip", -Y), "incorrect", "moves against the force")
+    _status(vx.check("ex11.Y_tip", _ex11_solve(_ex11_E_tip() @ _ex11_E_beam(), row=1)),
+            "incorrect", "tip rotation")
+    _status(vx.check("ex11.Y_tip", _ex11_closed_form(tip_mass=0.0)), "incorrect", "tip mass is missing")
+    _status(vx.check("ex11.Y_tip", g["F"] * g["L"] ** 3 / (3 * g["EI"])), "incorrect", "static deflection")
+    _status(vx.check("ex11.Y_tip", _ex11_closed_form(Omega=g["Omega"] / (2 * np.pi))), "incorrect",
+            "divided it by 2 pi")
+    _status(vx.check("ex11.Y_tip", [Y, Y]), "invalid", "single number")
+
+
+def _ex11_sums(am, *, Omega=None, squared=True, power=2, scale=None, cumulative=True):
+    g = G11
+    W = g["Omega"] if Omega is None else Omega
+    Yk = np.array([v.points[-1, 0] for v in am])
+    if scale is not None:
+        Yk = Yk * scale
+    t = (Yk**2 if squared else Yk) * g["F"] / (am.omega**power - W**2)
+    return (np.cumsum(t) if cumulative else t)[:4]
+
+
+def test_ex11_modal_approximation_converges_to_the_exact_amplitude():
+    g = G11
+    Y = _ex11_closed_form()
+    am = tm.modes(_ex11_chain(), n=60)
+    Yk = np.array([v.points[-1, 0] for v in am])
+    # reference for the unit modal mass: at Omega = 0 the modal sum is the static tip
+    # flexibility, sum Y_k^2 / omega_k^2 = L^3 / 3EI (60 modes: measured 3e-11 short)
+    assert abs(np.sum(Yk**2 / am.omega**2) / (g["L"] ** 3 / (3 * g["EI"])) - 1) < 1e-8
+    # ... and at Omega the sum over 60 modes is the closed form (measured 1.4e-10)
+    assert abs(np.sum(Yk**2 * g["F"] / (am.omega**2 - g["Omega"] ** 2)) / Y - 1) < 1e-8
+    sums = _ex11_sums(am)
+    err = np.abs(sums - Y) / abs(Y)
+    assert np.all(np.diff(err) < 0) and err[0] > 0.01 and err[-1] < 2e-4
+    _status(vx.check("ex11.Y_modal", sums), "correct")
+    _status(vx.check("ex11.modal_error", err), "correct", "falls fast")
+    four = tm.modes(_ex11_chain(), n=4)
+    mx = four.normalize("max")
+    scale = np.array([mx[k].points[-1, 0] / four[k].points[-1, 0] for k in range(4)])
+    for kw, pattern in [(dict(cumulative=False), "single terms"), (dict(squared=False), "enters twice"),
+                        (dict(power=1), r"omega_k\^2 - Omega\^2"), (dict(scale=scale), "unit modal mass"),
+                        (dict(Omega=g["Omega"] / (2 * np.pi)), "divided it by 2 pi")]:
+        _status(vx.check("ex11.Y_modal", _ex11_sums(four, **kw)), "incorrect", pattern)
+    _status(vx.check("ex11.Y_modal", -sums), "incorrect", "wrong sign")
+    _status(vx.check("ex11.modal_error", np.abs(sums - Y)), "incorrect", "absolute errors")
+    _status(vx.check("ex11.modal_error", 100 * err), "incorrect", "percent")
+    _status(vx.check("ex11.modal_error", np.abs(sums - Y) / np.abs(sums)), "incorrect",
+            "relative to the exact amplitude")
+
+
+def test_ex11_parts_and_placeholders():
+    assert vx.exercise_ids("ex11") == ("ex11.E_tip", "ex11.E_all", "ex11.Y_tip", "ex11.Y_modal",
+                                       "ex11.modal_error")
+    for pid in vx.exercise_ids("ex11"):
+        _status(vx.check(pid, ...), "unanswered")
+        assert sum(1 for _ in vx._part(pid).mistakes()) >= 2, pid
