@@ -181,3 +181,106 @@ def test_ex13_other_parts_mistakes():
     for letter, pattern in (("b", "orthogonality is not needed"), ("c", "different frequencies"),
                             ("d", "not 0")):
         _status(vx.check("ex13.why", letter), "incorrect", pattern)
+
+
+# ================================================================ exercise 14
+def _ex14_reference():
+    """Modes (first component 1), coefficients and errors at 50 digits (mpmath), as floats."""
+    import mpmath as mp
+
+    g = vx.given("ex14")
+    m, k = list(g["masses"]), list(g["springs"])
+    n = len(m)
+    with mp.workdps(50):
+        K = mp.zeros(n, n)
+        for i in range(n):
+            K[i, i] = k[i] + (k[i + 1] if i + 1 < n else 0)
+            if i + 1 < n:
+                K[i, i + 1] = K[i + 1, i] = -k[i + 1]
+        Mh = mp.diag([1 / mp.sqrt(mi) for mi in m])            # M^-1/2
+        lam, Q = mp.eigsy(Mh * K * Mh)
+        order = sorted(range(n), key=lambda r: lam[r])
+        X = Mh * Q
+        X = mp.matrix([[X[i, r] / X[0, r] for r in order] for i in range(n)])
+        Mm = mp.diag(m)
+        F = mp.matrix([0] * (n - 1) + [g["P"]])
+        x_s = mp.lu_solve(K, F)
+        x_t = mp.matrix([0] * (n - 1) + [g["d"]])
+        out = {"omega": [mp.sqrt(lam[r]) for r in order], "X": X}
+        for name, x in (("s", x_s), ("t", x_t)):
+            Mr = [(X[:, r].T * Mm * X[:, r])[0] for r in range(n)]
+            c = [(X[:, r].T * Mm * x)[0] / Mr[r] for r in range(n)]
+            tot = sum(c[r] ** 2 * Mr[r] for r in range(n))
+            out["c_" + name] = c
+            out["err_" + name] = [mp.sqrt(sum(c[r] ** 2 * Mr[r] for r in range(kk, n)) / tot)
+                                  for kk in range(1, n + 1)]
+            out["x_" + name] = x
+    def f(v):
+        a = np.array(v.tolist() if hasattr(v, "tolist") else v, dtype=float)
+        return a[:, 0] if a.ndim == 2 and a.shape[1] == 1 else a
+
+    return {key: f(val) for key, val in out.items()}
+
+
+def test_ex14_physics_against_mpmath():
+    ref = _ex14_reference()
+    # vibkit (double precision, symmetric solver) against 50 digits: 1e-10 relative covers
+    # eps * lam_max / lam_min = 2.2e-16 * 28 and the conditioning of the expansion
+    assert np.allclose(vk.modes(vk.chain(list(vx.given("ex14")["masses"]),
+                                         list(vx.given("ex14")["springs"]))).omega, ref["omega"], rtol=1e-10)
+    assert np.allclose(vx._part("ex14.c").expected(), ref["c_s"], rtol=1e-10)
+    assert np.allclose(vx._part("ex14.err_s").expected(), ref["err_s"], rtol=1e-9, atol=1e-12)
+    assert np.allclose(vx._part("ex14.err_t").expected(), ref["err_t"], rtol=1e-9, atol=1e-12)
+    x2 = ref["X"][:, :2] @ ref["c_s"][:2]
+    assert np.allclose(vx._part("ex14.x_2").expected(), x2, rtol=1e-10)
+    tol = vx.given("ex14")["tol"]
+    need = [int(np.argmax(ref[f"err_{w}"] < tol)) + 1 for w in "st"]
+    assert need == [2, 5]
+    # the decision has margin: the errors on both sides of tol differ from it by > 10 %
+    for w, kk in zip("st", need, strict=True):
+        e = ref[f"err_{w}"]
+        assert e[kk - 1] < 0.9 * tol and (kk == 1 or e[kk - 2] > 1.1 * tol)
+    for pid, val in (("ex14.c", ref["c_s"]), ("ex14.x_2", x2), ("ex14.err_s", ref["err_s"]),
+                     ("ex14.err_t", ref["err_t"]), ("ex14.n_needed", need), ("ex14.why", "a")):
+        _status(vx.check(pid, val), "correct")
+    # typed from 4 significant digits
+    _status(vx.check("ex14.err_s", np.round(ref["err_s"], 4)), "correct")
+    _status(vx.check("ex14.c", np.array([float(f"{v:.4g}") for v in ref["c_s"]])), "correct")
+
+
+def test_ex14_mistakes():
+    ref = _ex14_reference()
+    g = vx.given("ex14")
+    M = np.diag(g["masses"])
+    X, x_s, x_t = ref["X"], ref["x_s"], ref["x_t"]
+    Mr = np.sum(X * (M @ X), axis=0)
+    # coefficients: modal mass forgotten, Euclidean projection, transposed system, other scaling
+    _status(vx.check("ex14.c", X.T @ M @ x_s), "incorrect", "divide by the modal mass")
+    _status(vx.check("ex14.c", X.T @ x_s / np.sum(X * X, axis=0)), "incorrect", "ordinary dot product")
+    _status(vx.check("ex14.c", np.linalg.solve(X.T, x_s)), "incorrect", r"solved X\^T c = x")
+    Xm = X / np.sqrt(Mr)
+    _status(vx.check("ex14.c", Xm.T @ M @ x_s), "incorrect", "mass-normalised modes")
+    _status(vx.check("ex14.c", -(Xm.T @ M @ x_s)), "incorrect")
+    # two-mode approximation
+    c = ref["c_s"]
+    _status(vx.check("ex14.x_2", X[:, -2:] @ c[-2:]), "incorrect", "two highest modes")
+    _status(vx.check("ex14.x_2", c[1] * X[:, 1]), "incorrect", "mode 2 alone")
+    _status(vx.check("ex14.x_2", X[:, :2] @ (X[:, :2].T @ M @ x_s)), "incorrect", "unit modal mass")
+    _status(vx.check("ex14.x_2", Xm[:, :2] @ (Xm[:, :2].T @ x_s)), "incorrect", "you left out M")
+    _status(vx.check("ex14.x_2", x_s), "incorrect")
+    # errors: Euclidean norm, squared, absolute, Parseval without modal masses (both vectors)
+    for w, x in (("s", x_s), ("t", x_t)):
+        cw = ref[f"c_{w}"]
+        e = ref[f"err_{w}"]
+        eu = [np.linalg.norm(x - X[:, :kk] @ cw[:kk]) / np.linalg.norm(x) for kk in range(1, 6)]
+        _status(vx.check(f"ex14.err_{w}", eu), "incorrect", "Euclidean")
+        _status(vx.check(f"ex14.err_{w}", e**2), "incorrect", "take the square root")
+        _status(vx.check(f"ex14.err_{w}", e * np.sqrt(x @ M @ x)), "incorrect", "absolute errors")
+        nomass = np.sqrt([np.sum(cw[kk:] ** 2) / np.sum(cw**2) for kk in range(1, 6)])
+        _status(vx.check(f"ex14.err_{w}", nomass), "incorrect", "Parseval needs the modal masses")
+    _status(vx.check("ex14.err_t", ref["err_s"]), "incorrect", "static deflection x_s")
+    _status(vx.check("ex14.n_needed", [1, 4]), "incorrect", "off by one")
+    _status(vx.check("ex14.n_needed", [5, 2]), "incorrect", "swapped")
+    _status(vx.check("ex14.n_needed", [3, 5]), "incorrect", "smallest k with e_k < tol")
+    for letter, pattern in (("b", "modal masses do not favour"), ("c", "localised"), ("d", "exact")):
+        _status(vx.check("ex14.why", letter), "incorrect", pattern)
