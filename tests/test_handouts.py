@@ -95,6 +95,7 @@ def built(tmp_path_factory):
     out = tmp_path_factory.mktemp("handouts")
     ho.copy_static(out)
     result = {}
+    stored = {p: hashlib.sha256(p.read_bytes()).hexdigest() for p in (LECTURE, SHEET)}
     # executed in a worker process, as `make handouts` does: the kernel clients' sockets
     # close with it (in this process they would warn, unclosed, at garbage collection)
     with concurrent.futures.ProcessPoolExecutor(max_workers=1) as pool:
@@ -103,6 +104,8 @@ def built(tmp_path_factory):
         for checks in (False, True):
             page, slides = ho.export(nb, path.name, checks=checks)
             result[path, checks] = (nb, _Page(page), _Page(slides))
+    # the stored notebooks are read, never written (slide metadata goes on copies)
+    assert {p: hashlib.sha256(p.read_bytes()).hexdigest() for p in stored} == stored
     return result, out
 
 
@@ -186,8 +189,6 @@ def test_one_slide_per_section(built, path):
     assert sum(slides.slides) - len(slides.slides) == subslides_want
     # with the Checks section shown, it is one slide more
     assert len(built[0][path, True][2].slides) == slides_want + 1
-    # the stored notebook is not touched: no slideshow metadata written into it
-    assert '"slideshow"' not in path.read_text(encoding="utf-8")
 
 
 @pytest.mark.parametrize("path, marker", [(LECTURE, "all checks passed"), (SHEET, "check_all")],
