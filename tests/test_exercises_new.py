@@ -457,3 +457,141 @@ def test_ex11_parts_and_placeholders():
     for pid in vx.exercise_ids("ex11"):
         _status(vx.check(pid, ...), "unanswered")
         assert sum(1 for _ in vx._part(pid).mistakes()) >= 2, pid
+
+
+# ======================================================================= exercise 12
+G12 = vx.given("ex12")
+
+
+def _ex12_matrices(dampers=None):
+    """Classic M, K, C of the chain typed from the free-body diagrams."""
+    g = G12
+    m, k = np.array(g["masses"]), np.array(g["springs"])
+    c = np.array(g["dampers"] if dampers is None else dampers)
+
+    def chain_matrix(s):
+        A = np.diag(s + np.append(s[1:], 0.0))
+        return A - np.diag(s[1:], 1) - np.diag(s[1:], -1)
+
+    return np.diag(m), chain_matrix(k), chain_matrix(c)
+
+
+def _ex12_integrated(t):
+    """Direct time integration of M x'' + C x' + K x = 0 (scipy DOP853, rtol 1e-11)."""
+    from scipy.integrate import solve_ivp
+
+    M, K, C = _ex12_matrices()
+    Mi = np.linalg.inv(M)
+    A = np.block([[np.zeros((3, 3)), np.eye(3)], [-Mi @ K, -Mi @ C]])
+    y0 = np.array([0.0, 0.0, G12["x0"], 0.0, 0.0, 0.0])
+    sol = solve_ivp(lambda _, y: A @ y, (t[0], t[-1]), y0, method="DOP853", t_eval=t,
+                    rtol=1e-11, atol=1e-15)
+    return sol.y[2]
+
+
+def _ex12_chain(dampers=None):
+    g = G12
+    cs = g["dampers"] if dampers is None else dampers
+    return tm.Chain([e for k, c, m in zip(g["springs"], cs, g["masses"])
+                     for e in (tm.Spring(k=k, c=c), tm.LumpedMass(m=m))])
+
+
+def _ex12_run(damping, t=None, point=5, element=5):
+    t = np.linspace(0.0, G12["T"], G12["nt"]) if t is None else t
+    r = tm.transient_response(_ex12_chain(), t, initial={element: [G12["x0"]]}, n_modes=3,
+                              damping=damping)
+    return t, r.Y[point]
+
+
+def _ex12_idx(t):
+    return np.abs(t[:, None] - np.array(G12["t_samples"])).argmin(axis=0)
+
+
+def test_ex12_damping_matrix_against_classic_modes():
+    M, K, C = _ex12_matrices()
+    md = vk.modes(vk.System(M, K))             # classic unit-modal-mass modes (own signs)
+    Ckp = md.shapes.T @ C @ md.shapes
+    # the classic projection Phi^T C Phi equals the augmented <C V^k, V^p> up to the sign of
+    # each mode (checker: any signs); rounding of the eigenvectors (measured 1.8e-15), 1e-12 here
+    _status(vx.check("ex12.Ckp", Ckp), "correct", "couple")
+    D = np.diag([1.0, -1.0, 1.0])
+    _status(vx.check("ex12.Ckp", D @ Ckp @ D), "correct")
+    e = vx._part("ex12.Ckp").expected()
+    assert np.allclose(np.abs(e), np.abs(Ckp), rtol=0, atol=1e-12 * np.abs(e).max())
+    assert np.max(np.abs(e - np.diag(np.diag(e)))) > 0.1 * np.max(np.abs(e))     # full
+    # mistakes: a mass displacement for the stretch, the diagonal only, max-normalised modes
+    Cwrong = np.diag(G12["dampers"])             # each damper acting on one mass alone
+    _status(vx.check("ex12.Ckp", md.shapes.T @ Cwrong @ md.shapes), "incorrect", "its stretch")
+    _status(vx.check("ex12.Ckp", np.diag(np.diag(Ckp))), "incorrect", "only the diagonal")
+    S = md.shapes / np.abs(md.shapes).max(axis=0)
+    _status(vx.check("ex12.Ckp", S.T @ C @ S), "incorrect", "unit-modal-mass")
+    _status(vx.check("ex12.Ckp", 5.0 * np.eye(3)), "incorrect", "not proportional")
+    _status(vx.check("ex12.Ckp", Ckp[:2, :2]), "invalid", r"shape \(3, 3\)")
+
+
+def test_ex12_exact_reference_against_direct_integration():
+    t = np.linspace(0.0, G12["T"], G12["nt"])
+    x = _ex12_integrated(t)
+    M, K, C = _ex12_matrices()
+    exact = vk.free_response(vk.System(M, K, C), t, [0.0, 0.0, G12["x0"]]).x[2]
+    # DOP853 at rtol 1e-11 over 6 periods of mode 1 vs complex modes: measured 1.4e-13 m
+    # (x0 = 1e-2 m); atol 1e-10 m
+    assert np.max(np.abs(x - exact)) < 1e-10
+    # the treatments' errors against it, [diagonal, external] (measured 3.9e-4, 4.7e-5 m)
+    errs = np.array([np.max(np.abs(_ex12_run(k)[1] - x)) for k in ("diagonal", "external")])
+    _status(vx.check("ex12.errors", errs), "correct")
+    assert errs[0] > 5 * errs[1] > 0
+    idx = _ex12_idx(t)
+    for pid, kind in (("ex12.X_diag", "diagonal"), ("ex12.X_ext", "external")):
+        _status(vx.check(pid, _ex12_run(kind)[1][idx]), "correct")
+        _status(vx.check(pid, x[idx]), "incorrect", "exact response")
+    # error mistakes
+    _status(vx.check("ex12.errors", errs[::-1]), "incorrect", "swapped")
+    at = np.array([np.max(np.abs(_ex12_run(k)[1][idx] - x[idx])) for k in ("diagonal", "external")])
+    _status(vx.check("ex12.errors", at), "incorrect", "not only at the five sample")
+    undamped = np.max(np.abs(_ex12_run(None)[1] - x))
+    _status(vx.check("ex12.errors", [undamped, errs[1]]), "incorrect", "undamped response")
+    _status(vx.check("ex12.errors", errs / G12["x0"]), "incorrect", "in metres")
+
+
+def test_ex12_treatment_mistakes():
+    t = np.linspace(0.0, G12["T"], G12["nt"])
+    idx = _ex12_idx(t)
+    _status(vx.check("ex12.X_diag", _ex12_run(None)[1][idx]), "incorrect", "undamped")
+    _status(vx.check("ex12.X_diag", _ex12_run("external")[1][idx]), "incorrect", "treatment 4")
+    _status(vx.check("ex12.X_diag", _ex12_run("diagonal", point=3)[1][idx]), "incorrect", "mass 2")
+    _status(vx.check("ex12.X_diag", _ex12_run("diagonal", element=3)[1][idx]), "incorrect",
+            r"initial=\{3")
+    coarse = np.concatenate([[0.0], G12["t_samples"]])
+    _status(vx.check("ex12.X_ext", _ex12_run("external", t=coarse)[1][1:]), "incorrect",
+            "sample times only")
+    _status(vx.check("ex12.X_ext", _ex12_run("diagonal")[1][idx]), "incorrect", "treatment 1")
+    _status(vx.check("ex12.X_ext", _ex12_run(None)[1][idx]), "incorrect", "undamped")
+    _status(vx.check("ex12.X_ext", _ex12_run("external", point=3)[1][idx]), "incorrect", "mass 2")
+
+
+def test_ex12_step_dependence_of_the_two_treatments():
+    """The physics of part (e): the external treatment is first order in dt, the diagonal
+    one's error is independent of dt (reference: direct integration on each grid)."""
+    err = {}
+    for nt in (G12["nt"], 10 * (G12["nt"] - 1) + 1):
+        t = np.linspace(0.0, G12["T"], nt)
+        x = _ex12_integrated(t)
+        err[nt] = [np.max(np.abs(_ex12_run(k, t)[1] - x)) for k in ("diagonal", "external")]
+    a, b = err.values()
+    assert abs(a[0] / b[0] - 1) < 0.01            # measured 4e-5
+    assert 5 < a[1] / b[1] < 20                   # measured 10.0
+    _status(vx.check("ex12.finer", "b"), "correct", "first order")
+    for letter in "acd":
+        _status(vx.check("ex12.finer", letter), "incorrect", "no:")
+    _status(vx.check("ex12.finer", "e"), "invalid")
+
+
+def test_ex12_parts_and_placeholders():
+    assert vx.exercise_ids("ex12") == ("ex12.Ckp", "ex12.X_diag", "ex12.X_ext", "ex12.errors",
+                                       "ex12.finer")
+    for pid in vx.exercise_ids("ex12"):
+        _status(vx.check(pid, ...), "unanswered")
+        part = vx._part(pid)
+        n = len(part.choices) - 1 if part.kind == "choice" else sum(1 for _ in part.mistakes())
+        assert n >= 2, pid
