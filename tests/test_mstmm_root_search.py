@@ -88,3 +88,48 @@ def test_mixed_chain_every_root_is_where_the_count_jumps():
     assert np.array_equal(tm.count_below(c, mids), np.arange(101))
     lo, hi = tm.characteristic(c, w * (1 - 1e-12)), tm.characteristic(c, w * (1 + 1e-12))
     assert np.all(np.sign(lo) * np.sign(hi) < 0)
+
+
+# Frequency equations of a uniform beam (x = beta L) for the end pairs whose roots lie near
+# every multiple of pi/4 that occurs (0, 1/4, 1/2, 3/4 pi offsets): where the count is sampled
+# must never matter.  Written out by hand, independent of vibkit's transfer matrices.
+_BEAM_EQUATIONS = {
+    ("clamped", "free"): lambda x: cos(x) + 1 / cosh(x),            # 1 + cos cosh = 0
+    ("clamped", "clamped"): lambda x: cos(x) - 1 / cosh(x),         # 1 - cos cosh = 0
+    ("free", "free"): lambda x: cos(x) - 1 / cosh(x),
+    ("pinned", "pinned"): lambda x: mp.sin(x),
+    ("clamped", "pinned"): lambda x: mp.sin(x) - mp.tanh(x) * cos(x),   # tan x = tanh x
+    ("pinned", "free"): lambda x: mp.sin(x) - mp.tanh(x) * cos(x),
+    ("clamped", "sliding"): lambda x: mp.sin(x) + mp.tanh(x) * cos(x),  # tan x = -tanh x
+    ("pinned", "sliding"): lambda x: cos(x),
+}
+
+
+def _beam_roots(ends, k):
+    """The first k elastic roots x_j (mpmath, 30 digits): starting values from the asymptotic
+    spacing pi, each refined by findroot and checked to be new."""
+    mp.dps = 30
+    f = _BEAM_EQUATIONS[ends]
+    rigid = {("free", "free"): 2, ("pinned", "free"): 1}.get(ends, 0)
+    start = {("clamped", "free"): 0.5, ("clamped", "clamped"): 1.5, ("free", "free"): 1.5,
+             ("pinned", "pinned"): 1.0, ("clamped", "pinned"): 1.25, ("pinned", "free"): 1.25,
+             ("clamped", "sliding"): 0.75, ("pinned", "sliding"): 0.5}[ends]
+    xs = [findroot(f, (start + j) * pi) for j in range(k)]
+    assert all(b - a > 1 for a, b in zip(xs, xs[1:]))
+    return rigid, np.array([float(x) ** 2 for x in xs])
+
+
+@pytest.mark.parametrize("ends", sorted(_BEAM_EQUATIONS))
+def test_every_end_pair_gives_every_root(ends):
+    """30 modes of one uniform beam (EI = rhoA = L = 1, omega = x^2) and of the same beam as
+    4 equal members: every frequency within 1e-13 of the frequency equation's mpmath roots
+    (polished to ~4 eps; the frequency is x^2, so twice the relative error of x), rigid modes
+    where the ends allow them, and the count at the top equal to count_below there."""
+    rigid, ref = _beam_roots(ends, 30)
+    left, right = ends
+    for chain in (tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0)], left=left, right=right),
+                  tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=0.25)] * 4, left=left, right=right)):
+        m = tm.modes(chain, n=30)
+        assert int(m.rigid.sum()) == rigid and np.all(m.omega[:rigid] == 0)
+        assert np.max(np.abs(m.omega[rigid:] / ref[:30 - rigid] - 1)) < 1e-13
+        assert m.count_at_top == tm.count_below(chain, m.omega_top) >= 30

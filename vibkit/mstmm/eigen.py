@@ -422,8 +422,13 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
                                  f"(one per degree of freedom with mass)")
         if n is None and omega_max is None:
             n = total
+    grid = None
     if omega_max is None:
         if n > 0:
+            grid = _phase_grid(coarse, n)
+        if grid is not None:
+            omega_top, c_top = float(grid[0][-1]), int(grid[1][-1])
+        elif n > 0:
             omega_top, c_top = _find_top(coarse, n, log_s)
         else:
             omega_top = float(np.exp(np.clip(log_s, -300, 300)))
@@ -439,7 +444,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
     sysm = ScaledShooting(chain, omega_top, coarse.redundant_supports)
     target = c_top if n is None else min(n, c_top)
     target = max(target, 0)
-    roots, mult = _elastic_roots(coarse, sysm, omega_top, r, target)
+    roots, mult = _elastic_roots(coarse, sysm, omega_top, r, target, grid)
     omega = np.concatenate([np.zeros(r), np.repeat(roots, mult)])
     multiplicity = np.concatenate([np.full(r, r, int) if r else np.zeros(0, int),
                                    np.repeat(mult, mult)])
@@ -471,21 +476,59 @@ def _disagreement(w: float) -> ModelError:
         "joins); make the joint rigid (one member) or the spring a Support")
 
 
-def _elastic_roots(model, sysm, omega_top, r, target):
+def _phase_grid(model, n):
+    """The count on a grid even in the members' summed frequency parameter ``u`` up to where
+    ``n`` roots are expected (``u = pi (n + 1)``: member roots lie about ``pi`` apart in ``u``),
+    in one count call; cut one point above the first point
+    counting ``n`` or more, which becomes ``omega_top`` (so that root ``n``, even within the
+    count's rounding of that first point, lies below it).  None (the geometric search of
+    :func:`_find_top` decides) for a chain without members, or where the count there is below
+    ``n`` (lumped parts or supports shift it) or above ``4 n`` (brackets would hold several
+    roots each)."""
+    scale = PhaseScale(model.chain)
+    if not (scale.A or scale.B):
+        return None
+    npts = max(8, 2 * (n + 1))
+    # four points per expected root, at the odd multiples of pi/8: the roots of uniform
+    # members lie near multiples of pi/4 for every end condition (pi apart, offset 0, 1/4,
+    # 1/2 or 3/4 pi), and a grid point at a root would sit in the count's rounding window.
+    # Measured on cantilevers (1 and 100 members, 20 and 100 modes): 7 polishing calls and
+    # 5.7 evaluations per root, against 8 calls and 8 per root at two points per root (the
+    # count's cost hardly depends on the number of points); eight per root puts points on
+    # roots again.
+    u = np.pi / 8 + np.pi / 4 * np.arange(2 * npts + 2)
+    w = scale.inverse(u)
+    w = np.unique(w[w > 0])
+    if w.size < 2 or w[0] < OMEGA_RANGE[0] or w[-1] > OMEGA_RANGE[1]:
+        return None
+    cnt = np.maximum.accumulate(np.asarray(model.count(w)))
+    reach = np.flatnonzero(cnt >= n)
+    if not reach.size or reach[0] + 1 >= w.size or cnt[-1] > 4 * n:
+        return None
+    i = int(reach[0]) + 1
+    return w[:i + 1], cnt[:i + 1]
+
+
+def _elastic_roots(model, sysm, omega_top, r, target, grid=None):
     """Elastic roots below ``omega_top`` (bracketed above 0 by the count) and multiplicities.
 
     The count is sampled on a grid even in the summed frequency parameter (:class:`~vibkit.mstmm.roots.PhaseScale`,
-    two points per expected root), brackets holding two or more roots are halved until each
-    holds one (or is a cluster), and every isolated root is polished by :func:`illinois` from
-    its bracket as the count left it.
+    two points per expected root; ``grid``: points and counts already sampled so, ending at
+    ``omega_top``), brackets holding two or more roots are halved until each holds one (or is
+    a cluster), and every isolated root is polished by :func:`illinois` from its bracket as
+    the count left it.
     """
     scale = PhaseScale(model.chain)
-    npts = max(8, 2 * target)
-    grid = scale.inverse(np.linspace(0.0, float(scale.forward(omega_top)), npts + 1)[1:])
-    grid[-1] = omega_top
-    grid = np.unique(grid[grid > 0])
+    if grid is None:
+        npts = max(8, 2 * target)
+        grid = scale.inverse(np.linspace(0.0, float(scale.forward(omega_top)), npts + 1)[1:])
+        grid[-1] = omega_top
+        grid = np.unique(grid[grid > 0])
+        cnt = model.count(grid)
+    else:
+        grid, cnt = grid
     pts = np.concatenate([[0.0], grid])
-    cnt = np.concatenate([[r], model.count(pts[1:])])
+    cnt = np.concatenate([[r], cnt])
     cnt = np.maximum.accumulate(cnt)
     for _ in range(MAX_ROUNDS):
         a, b, ca, cb = pts[:-1], pts[1:], cnt[:-1], cnt[1:]
@@ -512,6 +555,7 @@ def _elastic_roots(model, sysm, omega_top, r, target):
     if simple.any():
         sa, sb = a[simple], b[simple]
         rt, bad = illinois(sysm, sa, sb, scale)
+        bad |= np.isnan(rt)                     # not converged in MAX_ROUNDS: as no sign change
         if bad.any():
             # no sign change of the characteristic function in the bracket: a bracket end
             # sat within the count's rounding window of the root (the count's rounding is
@@ -531,7 +575,7 @@ def _elastic_roots(model, sysm, omega_top, r, target):
                 wb = np.minimum(sb[idx] * (1 + widen), next_start)
                 ok = model.count(wb) - model.count(wa) == 1
                 rt2, bad2 = illinois(sysm, wa, wb)
-                good = ok & ~bad2
+                good = ok & ~bad2 & np.isfinite(rt2)
                 rt[idx[good]] = rt2[good]
                 idx, prev_end, next_start = idx[~good], prev_end[~good], next_start[~good]
                 if not idx.size:

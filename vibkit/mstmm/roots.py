@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["POLISH_RTOL", "STEP_RTOL", "VERIFY_RTOL", "NOISE_RTOL", "MAX_ROUNDS", "PhaseScale", "illinois"]
+__all__ = ["POLISH_RTOL", "STEP_RTOL", "STEP_PRODUCT", "VERIFY_RTOL", "NOISE_RTOL", "MAX_ROUNDS", "PhaseScale", "illinois"]
 
 #: Relative bracket width at which polishing stops: twice the sign check's half-width (a
 #: bracket this narrow whose ends have opposite signs is the same proof as the check).
@@ -23,6 +23,9 @@ POLISH_RTOL = 8e-15
 #: checked (superlinear convergence: its error is then of the order of the two steps'
 #: product; a failed check costs two evaluations, no extra round).
 STEP_RTOL = 1e-7
+#: Product of the last two relative steps below which the secant step through them is
+#: checked (its predicted error, K * product with K <= 10, is then far below VERIFY_RTOL).
+STEP_PRODUCT = 1e-17
 #: Half-width of the sign check that accepts a polished root.
 VERIFY_RTOL = 4e-15
 #: Relative widening of a bracket whose ends show no sign change (count rounding window).
@@ -106,6 +109,7 @@ def illinois(sysm, a, b, scale=None):
     sprev0 = np.zeros(a.shape)
     lprev0 = np.zeros(a.shape)
     pend, pend_x = np.zeros(0, int), np.zeros(0)   # candidates whose sign check is due
+    snapped = np.zeros(a.shape, bool)
     for _ in range(MAX_ROUNDS):
         iterate = active.copy()
         iterate[pend] = False
@@ -123,6 +127,19 @@ def illinois(sysm, a, b, scale=None):
             if wide.any():
                 uA, uB = scale.forward(A[wide]), scale.forward(B[wide])
                 x[wide] = scale.inverse(uA + (uB - uA) * t[wide])
+        # an end whose value is at rounding level beside the other's (the interpolation lands
+        # on it) is the root to rounding: its sign check is due now (measured: bisection crept
+        # from such an end on 22 of 100 cantilever roots, one bit per round)
+        gap = 0.5 * VERIFY_RTOL * np.abs(B)
+        snap_a = np.isfinite(x) & (x - A <= gap)
+        snap_b = np.isfinite(x) & (B - x <= gap) & ~snap_a
+        snap = (snap_a | snap_b) & (B - A > 4 * gap) & ~snapped[idx]
+        if snap.any():
+            snapped[idx[snap]] = True           # once per root: a failed check falls back
+            pend = np.concatenate([pend, idx[snap]])
+            pend_x = np.concatenate([pend_x, np.where(snap_a, A, B)[snap]])
+            keep = ~snap
+            idx, A, B, x, t = idx[keep], A[keep], B[keep], x[keep], t[keep]
         mid = 0.5 * (A + B)
         x = np.where((x <= A) | (x >= B) | ~np.isfinite(x), mid, x)
         # a secant step through the last two iterates where it stays inside the bracket and
@@ -171,11 +188,18 @@ def illinois(sysm, a, b, scale=None):
         xp, sp, lp = prev[idx], sprev[idx], lprev[idx]
         step = np.abs(x - xp)
         width = (b[idx] - a[idx]) <= POLISH_RTOL * np.abs(b[idx])
-        done = width | (step <= STEP_RTOL * np.abs(b[idx]))
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
             r = sp * sx * np.exp(np.clip(lp - lx, -700, 700))        # F(xp) / F(x)
             xs = x - (x - xp) / (1.0 - r)
         ok = np.isfinite(xs) & (xs >= a[idx]) & (xs <= b[idx]) & ~width
+        # the secant step's error is ~ K |xs - x| |x - xp| (K the relative curvature of F,
+        # below 10 for roots more than a tenth of their value apart): a product of the last
+        # two steps below STEP_PRODUCT predicts a candidate well inside the sign check
+        # (measured: most cantilever roots become candidates one round earlier than by the
+        # last step alone); a wrong prediction costs one round, never a result
+        bb = b[idx] * b[idx]
+        done = width | (step <= STEP_RTOL * np.abs(b[idx])) | \
+            (ok & (np.abs(xs - x) * step <= STEP_PRODUCT * bb))
         final = np.where(ok, xs, x)
         prev0[idx], sprev0[idx], lprev0[idx] = prev[idx], sprev[idx], lprev[idx]
         prev[idx], sprev[idx], lprev[idx] = x, sx, lx
@@ -184,3 +208,4 @@ def illinois(sysm, a, b, scale=None):
         pend, pend_x = idx[cand], final[cand]
         active = np.isnan(root) & ~bad
     return root, bad
+
