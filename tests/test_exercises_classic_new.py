@@ -284,3 +284,125 @@ def test_ex14_mistakes():
     _status(vx.check("ex14.n_needed", [3, 5]), "incorrect", "smallest k with e_k < tol")
     for letter, pattern in (("b", "modal masses do not favour"), ("c", "localised"), ("d", "exact")):
         _status(vx.check("ex14.why", letter), "incorrect", pattern)
+
+
+# ================================================================ exercise 15
+def _ex15_reference():
+    """(M, C, K) at G and C at end A: C as sympy's Hessian of the dissipation function with
+    the given numbers (exact rationals), M and K typed from T and V."""
+    import sympy as sp
+
+    g = vx.given("ex15")
+    v, w = sp.symbols("v w")                               # y' and theta' (or y1', theta')
+    n = {k: sp.nsimplify(val) for k, val in g.items()}
+    R = n["c1"] * (v - n["l1"] * w) ** 2 / 2 + n["c2"] * (v + n["l2"] * w) ** 2 / 2
+    R_end = n["c1"] * v**2 / 2 + n["c2"] * (v + (n["l1"] + n["l2"]) * w) ** 2 / 2
+    C = np.array(sp.hessian(R, (v, w)).tolist(), dtype=float)
+    C_end = np.array(sp.hessian(R_end, (v, w)).tolist(), dtype=float)
+    M = np.diag([g["m"], g["J"]])
+    a, b = g["k2"] * g["l2"] - g["k1"] * g["l1"], g["k1"] * g["l1"] ** 2 + g["k2"] * g["l2"] ** 2
+    K = np.array([[g["k1"] + g["k2"], a], [a, b]])
+    return M, C, K, C_end
+
+
+def _quartic_roots(M, C, K):
+    """Roots of det(s^2 M + s C + K) = 0 with Im s > 0, ascending Im s (np.roots)."""
+    P = [np.poly1d([M[i, j], C[i, j], K[i, j]]) for i in range(2) for j in range(2)]
+    r = (P[0] * P[3] - P[1] * P[2]).roots
+    r = r[r.imag > 0]
+    return r[np.argsort(r.imag)]
+
+
+def test_ex15_physics_against_sympy_and_the_quartic():
+    M, C, K, C_end = _ex15_reference()
+    # exact rationals turned into floats: C equals vibkit's to the last bit of a few products
+    assert np.allclose(vx._part("ex15.C_cg").expected(), C, rtol=1e-14)
+    assert np.allclose(vx._part("ex15.C_end").expected(), C_end, rtol=1e-14)
+    r = _quartic_roots(M, C, K)
+    # simple roots of a well-scaled quartic: np.roots (companion eigenvalues) ~1e-14 relative;
+    # 1e-9 leaves room for the conditioning of the polynomial form
+    assert np.allclose(vx._part("ex15.s").expected(), r, rtol=1e-9)
+    assert np.allclose(vx._part("ex15.zeta").expected(), -r.real / np.abs(r), rtol=1e-9)
+    assert not vk.is_proportional(vk.System(M, K, C))
+    for pid, val in (("ex15.C_cg", C), ("ex15.C_end", C_end), ("ex15.s", r),
+                     ("ex15.zeta", -r.real / np.abs(r)), ("ex15.why", "c")):
+        _status(vx.check(pid, val), "correct")
+    _status(vx.check("ex15.s", np.round(r, 3)), "correct")            # typed from 4 digits
+
+
+def test_ex15_roots_against_direct_time_integration():
+    """Started on the real part of a complex mode, the free vibration of M q'' + C q' + K q = 0
+    is Re(e^(s t) psi): DOP853 (rtol 1e-11) agrees to 1e-7 of the initial amplitude at t = 1 s
+    and 2 s (integration error ~1e-10), and a wrong s (the proportional approximation,
+    5 % off) misses it by far more."""
+    from scipy.integrate import solve_ivp
+
+    M, C, K, _ = _ex15_reference()
+    Minv = np.linalg.inv(M)
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Minv @ K, -Minv @ C]])
+    cm = vk.complex_modes(vk.System(M, K, C))
+    for s_r in vx._part("ex15.s").expected():
+        j = int(np.argmin(np.abs(cm.s - s_r)))
+        psi = cm.shapes[:, j]
+        z0 = np.real(np.r_[psi, s_r * psi])
+        sol = solve_ivp(lambda t, z: A @ z, (0.0, 2.0), z0, method="DOP853", rtol=1e-11,
+                        atol=1e-14 * np.abs(z0).max(), t_eval=[1.0, 2.0], dense_output=False)
+        for i, t in enumerate(sol.t):
+            exact = np.real(np.exp(s_r * t) * np.r_[psi, s_r * psi])
+            assert np.abs(sol.y[:, i] - exact).max() <= 1e-7 * np.abs(z0).max()
+
+
+def test_ex15_mistakes():
+    M, C, K, C_end = _ex15_reference()
+    g = vx.given("ex15")
+    _status(vx.check("ex15.C_cg", C * [[1, -1], [-1, 1]]), "incorrect", "sign of the coupling term")
+    _status(vx.check("ex15.C_cg", np.diag(np.diag(C))), "incorrect", "C is not diagonal")
+    lever = C.copy()
+    lever[1, 1] = g["c1"] * g["l1"] + g["c2"] * g["l2"]
+    _status(vx.check("ex15.C_cg", lever), "incorrect", r"c1 l1\^2 \+ c2 l2\^2")
+    _status(vx.check("ex15.C_cg", 2 * C), "incorrect", "without the 1/2 in R")
+    _status(vx.check("ex15.C_cg", K), "incorrect", "stiffness matrix K")
+    _status(vx.check("ex15.C_cg", C[::-1, ::-1]), "incorrect")
+    _status(vx.check("ex15.C_end", C), "incorrect", "this is C at G")
+    Tq = np.array([[1.0, g["l1"]], [0.0, 1.0]])
+    _status(vx.check("ex15.C_end", Tq @ C @ Tq.T), "incorrect", r"T\^T C_cg T, not T C_cg T\^T")
+    short = C_end.copy()
+    short[0, 1] = short[1, 0] = g["c2"] * g["l2"]
+    short[1, 1] = g["c2"] * g["l2"] ** 2
+    _status(vx.check("ex15.C_end", short), "incorrect", "l1 \\+ l2 from end A")
+    r = _quartic_roots(M, C, K)
+    # the proportional approximation, built independently: diag of X^T C X, X from the closed
+    # 2x2 eigenproblem (np.roots of det(K - w^2 M) and the first row of (K - w^2 M) x = 0)
+    w2 = np.sort(np.roots([M[0, 0] * M[1, 1], -(M[0, 0] * K[1, 1] + M[1, 1] * K[0, 0]),
+                           K[0, 0] * K[1, 1] - K[0, 1] ** 2]).real)
+    X = np.array([[K[0, 1], K[0, 1]], [-(K[0, 0] - w2[0] * M[0, 0]), -(K[0, 0] - w2[1] * M[0, 0])]])
+    X = X / np.sqrt(np.sum(X * (M @ X), axis=0))
+    cr = np.diag(X.T @ C @ X)
+    prop = -cr / 2 + 1j * np.sqrt(w2 - cr**2 / 4)
+    _status(vx.check("ex15.s", prop), "incorrect", "proportional approximation")
+    _status(vx.check("ex15.s", np.conj(r)), "incorrect", "negative imaginary part")
+    _status(vx.check("ex15.s", -np.conj(r)), "incorrect", "grow without bound")
+    _status(vx.check("ex15.s", 1j * np.sqrt(w2)), "incorrect", "undamped bar")
+    _status(vx.check("ex15.s", r[::-1]), "incorrect", "ascending imaginary part")
+    _status(vx.check("ex15.s", np.r_[r, np.conj(r)]), "incorrect", "only the two roots")
+    z = -r.real / np.abs(r)
+    _status(vx.check("ex15.zeta", cr / (2 * np.sqrt(w2))), "incorrect", "proportional approximation")
+    _status(vx.check("ex15.zeta", -r.real / r.imag), "incorrect", r"-Re s / \|s\|")
+    _status(vx.check("ex15.zeta", 100 * z), "incorrect", "not percent")
+    _status(vx.check("ex15.zeta", -r.real / np.sqrt(w2)), "incorrect", "not the undamped omega_r")
+    for letter, pattern in (("a", "symmetric"), ("b", "pattern of K"), ("d", "diagonal M")):
+        _status(vx.check("ex15.why", letter), "incorrect", pattern)
+
+
+def test_ex15_proportional_damping_needs_equal_ratios_or_J_equal_m_l1_l2():
+    """The claim behind ex15.why: two end dampers give C = alpha M + beta K exactly when
+    c_i = beta k_i + a_i with a2 / a1 = l1 / l2 and, for a1 != 0, J = m l1 l2."""
+    g = dict(vx.given("ex15"))
+    base = dict(g, c1=0.05 * g["k1"], c2=0.05 * g["k2"])           # c = beta K
+    assert vk.is_proportional(vk.models.rigid_bar(**base))
+    assert not vk.is_proportional(vk.models.rigid_bar(**g))
+    a1 = 400.0
+    conj = dict(base, J=g["m"] * g["l1"] * g["l2"], c1=base["c1"] + a1,
+                c2=base["c2"] + a1 * g["l1"] / g["l2"])              # + alpha M at J = m l1 l2
+    assert vk.is_proportional(vk.models.rigid_bar(**conj))
+    assert not vk.is_proportional(vk.models.rigid_bar(**dict(conj, J=g["J"])))

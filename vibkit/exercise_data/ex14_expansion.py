@@ -21,18 +21,18 @@ Expected answers: :func:`vibkit.expand` and :func:`vibkit.modal.truncated_expans
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
 from .parts import Part, close
+from .variants import Given, cache, spread
 
 EXERCISE = "ex14"
-GIVEN = {"masses": (3.0, 2.0, 2.0, 1.0, 1.0),                  # kg
-         "springs": (4000.0, 3000.0, 3000.0, 2000.0, 1000.0),  # N/m, k1 to the wall
-         "P": 100.0,                                           # N, static tip force (x_s)
-         "d": 0.01,                                            # m, tip displacement (x_t)
-         "tol": 0.10}                                          # accepted truncation error e_k
+GIVEN = Given(EXERCISE, {
+    "masses": (3.0, 2.0, 2.0, 1.0, 1.0),                  # kg
+    "springs": (4000.0, 3000.0, 3000.0, 2000.0, 1000.0),  # N/m, k1 to the wall
+    "P": 100.0,                                           # N, static tip force (x_s)
+    "d": 0.01,                                            # m, tip displacement (x_t)
+    "tol": 0.10})                                         # accepted truncation error e_k
 
 
 @cache
@@ -183,21 +183,62 @@ PARTS = [
     Part(f"{EXERCISE}.c", "coefficients c_r [m] of x_s in the modes with first component 1",
          "array", expected=_coefficients, symbol="c", unit="m", mistakes=_c_mistakes,
          hint="c_r = X_r^T M x_s / (X_r^T M X_r), or solve X c = x_s.",
-         note="x_s = X c exactly; the coefficients fall off quickly with r."),
+         note="x_s = X c exactly; the coefficients fall off quickly with r.",
+         flagged=("vibkit.expand",)),
     Part(f"{EXERCISE}.x_2", "the two-mode approximation x_2 [m] of x_s", "array",
          expected=lambda: np.array(_modes().shapes[:, :2]) @ _coefficients()[:2], symbol="x_2",
          unit="m", mistakes=_x2_mistakes,
-         hint="x_2 = c_1 X_1 + c_2 X_2, the lowest two modes."),
+         hint="x_2 = c_1 X_1 + c_2 X_2, the lowest two modes.",
+         flagged=("vibkit.truncated_expansion", "vibkit.modal.truncated_expansion")),
     Part(f"{EXERCISE}.err_s", "truncation errors e_k of x_s for k = 1 ... 5 (M-norm, relative)",
          "array", expected=lambda: _errors("s"), symbol="err_s", mistakes=lambda: _err_mistakes("s"),
          hint="e_k = ||x - x_k||_M / ||x||_M with ||u||_M = sqrt(u^T M u) and x_k the sum of the "
-              "lowest k terms.", rtol=2e-3),
+              "lowest k terms.", hints=("Parseval: e_k^2 = sum_{r > k} c_r^2 M_r / sum_r c_r^2 M_r.",),
+         flagged=("vibkit.truncated_expansion", "vibkit.modal.truncated_expansion")),
     Part(f"{EXERCISE}.err_t", "truncation errors e_k of x_t for k = 1 ... 5 (M-norm, relative)",
          "array", expected=lambda: _errors("t"), symbol="err_t", mistakes=lambda: _err_mistakes("t"),
-         hint="Same as err_s, for the tip displacement x_t."),
+         hint="Same as err_s, for the tip displacement x_t.",
+         flagged=("vibkit.truncated_expansion", "vibkit.modal.truncated_expansion")),
     Part(f"{EXERCISE}.n_needed", "the fewest modes with e_k < tol, for x_s and for x_t", "array",
          expected=_n_needed, symbol="n_needed", mistakes=_needed_mistakes, generic=False,
          hint="n_needed = [k_s, k_t], the smallest k with e_k < tol for each vector."),
     Part(f"{EXERCISE}.why", "why the static deflection needs fewer modes", "choice",
          expected=lambda: "a", choices=_WHY),
 ]
+
+
+def mistakes_apart(parts, factor: float = 12.0):
+    """None if every catalogued mistake (a value) of ``parts`` lies more than ``factor`` times
+    the part's tolerance from the right answer, measured like the checker (max|w - e| /
+    max|e|); else the reason, for ``well_posed``."""
+    for p in parts:
+        if p.kind in ("choice", "flags"):
+            continue
+        e = np.asarray(p.expected())
+        for wrong, _hint in p.mistakes():
+            if callable(wrong):
+                continue
+            w = np.asarray(wrong)
+            if w.shape == e.shape and np.max(np.abs(w - e)) <= factor * p.rtol * np.max(np.abs(e)):
+                return f"a catalogued mistake of {p.id} within {factor:g}x its tolerance"
+    return None
+
+
+def draw(pick):
+    """A variant: masses 0.5-4 kg, springs 500-5000 N/m, P 50-200 N, d 5-20 mm (tol fixed)."""
+    return {"masses": tuple(pick(0.5, 4.0, 0.25) for _ in range(5)),
+            "springs": tuple(pick(500.0, 5000.0, 100.0) for _ in range(5)),
+            "P": pick(50.0, 200.0, 10.0), "d": pick(0.005, 0.02, 0.001), "tol": 0.10}
+
+
+def well_posed(g):
+    """Frequencies 5 % apart, every truncation error at least 10 % from tol (the count of
+    modes needed is clear-cut), and every catalogued mistake 12x the tolerance away (so the
+    masses are unequal enough for the M inner product to matter)."""
+    if spread(_modes().omega) < 0.05:
+        return "two frequencies within 5 %"
+    for which in "st":
+        e = _errors(which)[:-1]
+        if np.min(np.abs(e / g["tol"] - 1)) < 0.10:
+            return f"a truncation error of x_{which} within 10 % of tol"
+    return mistakes_apart(PARTS)
