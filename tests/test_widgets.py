@@ -598,5 +598,7 @@ def test_explorer_axis_labels_carry_units():
     tors = response_explorer(vk.torsional_chain([1.0, 1.0], [1.0, 1.0], left="fixed"), nt=51)
     assert tors.time_ax.get_ylabel() == "rotation [rad]" and tors.frf_ax.get_ylabel() == "|H(ω)| [rad/(N m)]"
     assert response_explorer(nt=51).frf_ax.get_ylabel() == "|H(ω)| [m/N]"
-    assert expansion_explorer().vector_ax.get_ylabel() == "displacement [m]"
+    # a named vector is scaled to max 1 (a shape); a vector of one's own keeps its unit
+    assert expansion_explorer().vector_ax.get_ylabel() == "x / max |x| (normalised)"
+    assert expansion_explorer(x=[1.0, 0, 0, 0, 0, 0]).vector_ax.get_ylabel() == "displacement [m]"
     assert mstmm_explorer(n_modes=2).char_ax.get_xlabel() == "ω [rad/s]"

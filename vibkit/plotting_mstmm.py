@@ -4,7 +4,8 @@
 staircase) and :func:`plot_deflection` (a continuous deflection line of a 1-D chain) take
 plain arrays; :func:`plot_planar_shape` draws the deformed shape of a planar chain over its
 undeformed structure.  Conventions as in :mod:`vibkit.plotting`: ``ax=None`` makes a fresh
-figure, nothing global is touched, the artists are returned.
+figure in the figure context (:func:`vibkit.plotting.set_context`), nothing global is
+touched, the artists are returned.
 """
 
 from __future__ import annotations
@@ -15,7 +16,8 @@ import numpy as np
 
 from ._checks import finite_array, option
 from ._plot_axes import axes_or_new as _axes
-from ._plot_axes import set_symlog
+from ._plot_axes import integer_ticks, set_symlog, styled_twin
+from ._plot_context import drawn_in_context, scaled
 from ._plot_support import symlog_linthresh
 from .errors import ParameterError, ShapeError
 from .mstmm.sampling import PlanarDeflection, deflection_line
@@ -36,6 +38,7 @@ class CharacteristicPlot:
     count_axes: object
 
 
+@drawn_in_context
 def plot_characteristic(omega, values, ax=None, *, roots=None, counts=None,
                         yscale: str = "linear"):
     """A characteristic function f(omega) with its roots and the mode-count staircase.
@@ -90,11 +93,11 @@ def plot_characteristic(omega, values, ax=None, *, roots=None, counts=None,
         raise ShapeError(f"values must have the shape of omega {w.shape}; got shape {v.shape}")
     ax = _axes(ax)
     (line,) = ax.plot(w, v, color="C0", label="characteristic function")
-    ax.axhline(0.0, color="0.5", lw=0.8, zorder=0)
+    ax.axhline(0.0, color="0.5", lw=scaled(0.8), zorder=0)
     root_line = None
     if roots is not None:
         r = np.atleast_1d(finite_array("roots", getattr(roots, "omega", roots)))
-        (root_line,) = ax.plot(r, np.zeros_like(r), "o", color="C3", ms=6, label="roots", zorder=3)
+        (root_line,) = ax.plot(r, np.zeros_like(r), "o", color="C3", ms=scaled(6), label="roots", zorder=3)
     if yscale == "symlog":
         set_symlog(ax, symlog_linthresh(v), float(np.max(np.abs(v))))
     count_line = count_ax = None
@@ -102,10 +105,11 @@ def plot_characteristic(omega, values, ax=None, *, roots=None, counts=None,
         c = finite_array("counts", counts)
         if c.shape != w.shape:
             raise ShapeError(f"counts must have the shape of omega {w.shape}; got shape {c.shape}")
-        count_ax = ax.twinx()
+        count_ax = styled_twin(ax, ax.twinx())
         (count_line,) = count_ax.step(w, c, where="post", color="C2", label="mode count J(ω)")
         count_ax.set_ylabel("modes below ω", color="C2")
         count_ax.set_ylim(-0.5, max(float(c.max()), 1.0) + 0.5)
+        integer_ticks(count_ax.yaxis)         # a count of modes: whole numbers only
     ax.set_xlabel("ω [rad/s]")
     ax.set_ylabel("characteristic function")
     return CharacteristicPlot(line, root_line, count_line, count_ax)
@@ -119,6 +123,7 @@ class DeflectionPlot:
     points: object
 
 
+@drawn_in_context
 def plot_deflection(x, y=None, ax=None, *, points=None, label: str | None = None,
                     ylabel: str | None = None):
     """A deflection line Y(x) of a chain, evaluated inside its elements.
@@ -182,9 +187,9 @@ def plot_deflection(x, y=None, ax=None, *, points=None, label: str | None = None
         if px.shape != py.shape:
             raise ShapeError(f"points must be two arrays of equal shape; got {px.shape} and {py.shape}")
         seen = any(a.get_label() == "connection points" for a in ax.get_lines())
-        (pts,) = ax.plot(px, py, "s", color=line.get_color(), ms=5,
+        (pts,) = ax.plot(px, py, "s", color=line.get_color(), ms=scaled(5),
                          label="_nolegend_" if seen else "connection points")
-    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
+    ax.axhline(0.0, color="0.6", lw=scaled(0.8), zorder=0)
     ax.set_xlabel("position along the chain x [m]")
     ax.set_ylabel(ylabel)
     return DeflectionPlot(line, pts)
@@ -209,6 +214,7 @@ class PlanarShapePlot:
     deflection: PlanarDeflection
 
 
+@drawn_in_context
 def plot_planar_shape(deflection, ax=None, *, scale=None, undeformed: bool = True,
                       label: str | None = None, time_index: int | None = None):
     """The deformed shape of a planar chain over its undeformed structure (equal aspect, m).
@@ -238,9 +244,10 @@ def plot_planar_shape(deflection, ax=None, *, scale=None, undeformed: bool = Tru
     d = _planar_snapshot(deflection, time_index)
     c = planar_scale(d) if scale is None else scalar("scale", scale)
     ax = _axes(ax)
-    under = ax.plot(*d.xy.T, color="0.6", lw=1.0, label="_nolegend_")[0] if undeformed else None
-    (line,) = ax.plot(*d.deformed(c), lw=2.0, label=label)
-    (pts,) = ax.plot(*d.deformed(c, points=True), "s", color=line.get_color(), ms=5, label="_nolegend_")
+    under = ax.plot(*d.xy.T, color="0.6", lw=scaled(1.0), label="_nolegend_")[0] if undeformed else None
+    (line,) = ax.plot(*d.deformed(c), lw=scaled(2.0), label=label)
+    (pts,) = ax.plot(*d.deformed(c, points=True), "s", color=line.get_color(), ms=scaled(5),
+                     label="_nolegend_")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")

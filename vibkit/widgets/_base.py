@@ -23,6 +23,11 @@ left to run on every draw: :meth:`Explorer.layout` runs it before a complete dra
 the texts that set the margins (tick labels, titles, axis labels) changed, and reuses the
 axes positions it found for the same texts before.
 
+Figure context: an explorer takes the figure context current when it is made
+(:func:`vibkit.plotting.set_context`: size, dpi, fonts, lines) and keeps it; its
+construction and every callback of its controls run in it (:meth:`Explorer._observe`), and
+the tick-label sizes of its axes are pinned (:func:`vibkit.plotting.style_axes`).
+
 Pictures for handouts: with the environment variable ``VIBKIT_EXPLORER_PNG=1`` in the kernel
 (``tools/handouts.py`` sets it), an explorer's display bundle also holds an ``image/png`` of
 its figure as it is when displayed, which HTML exports show where no widget state is stored.
@@ -37,46 +42,46 @@ import os
 import ipywidgets as widgets
 import numpy as np
 
+from .._plot_context import get_context, hide_ipympl_chrome, ipympl_backend, style_axes, using_context
 from ._frames import Frames
 
 __all__ = ["Explorer", "new_figure", "stems"]
 
 
-def _ipympl_backend() -> bool:
-    import matplotlib
-
-    backend = matplotlib.get_backend().lower()
-    return "ipympl" in backend or backend in ("widget", "nbagg_widget")
-
-
-def new_figure(figsize=(8.0, 4.0), dpi: int = 80):
+def new_figure(figsize=(8.0, 4.0), ctx=None):
     """A figure and the widget that shows it: ``(figure, view)``.
 
+    ``figsize`` [in] is the size in the "notebook" figure context; the figure has the size,
+    dpi and fonts of ``ctx`` (default the current context, :func:`vibkit.plotting.get_context`).
     With the ipympl backend the view is the figure's own canvas widget (created under
-    ``plt.ioff()`` so it is not displayed twice); otherwise the figure lives outside pyplot
-    on an Agg canvas and the view is an :class:`ipywidgets.Image`.  Either way the figure
-    has the constrained layout engine, so that axis labels, titles, colour bars and twin
-    axes stay inside its fixed size (it runs before complete draws only).
+    ``plt.ioff()`` so it is not displayed twice; no "Figure N" header, footer or resize
+    handle); otherwise the figure lives outside pyplot on an Agg canvas and the view is an
+    :class:`ipywidgets.Image` showing the PNG at its own pixel size (at most the output's
+    width).  Either way the figure has the constrained layout engine, so that axis labels,
+    titles, colour bars and twin axes stay inside its fixed size (it runs before complete
+    draws only).
     """
-    if _ipympl_backend():
-        import matplotlib.pyplot as plt
+    from .._plot_context import figure_size
 
-        with plt.ioff():
-            fig = plt.figure(figsize=figsize, dpi=dpi, layout="constrained")
-        canvas = fig.canvas
-        if isinstance(canvas, widgets.DOMWidget):
-            for name, value in (("header_visible", False), ("footer_visible", False),
-                                ("resizable", False), ("toolbar_position", "right")):
-                if hasattr(canvas, name):
-                    setattr(canvas, name, value)
-            return fig, canvas
-        plt.close(fig)
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
+    ctx = get_context() if ctx is None else ctx
+    size = figure_size(figsize, ctx)
+    with using_context(ctx):
+        if ipympl_backend():
+            import matplotlib.pyplot as plt
 
-    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
+            with plt.ioff():
+                fig = plt.figure(figsize=size, dpi=ctx.dpi, layout="constrained")
+            if isinstance(fig.canvas, widgets.DOMWidget):
+                hide_ipympl_chrome(fig)
+                return fig, fig.canvas
+            plt.close(fig)
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=size, dpi=ctx.dpi, layout="constrained")
     FigureCanvasAgg(fig)
-    view = widgets.Image(format="png", layout=widgets.Layout(width=f"{figsize[0] * dpi:.0f}px"))
+    view = widgets.Image(format="png", layout=widgets.Layout(width=f"{size[0] * ctx.dpi:.0f}px",
+                                                             max_width="100%", height="auto"))
     return fig, view
 
 
@@ -123,13 +128,35 @@ class Explorer(widgets.VBox):
     Layout: ``layout_engine`` is the figure's constrained layout engine, detached from the
     figure (which then keeps its axes where they are) and run by :meth:`layout` before axes
     are drawn; ``layouts_computed`` counts its runs.
+
+    Figure context: ``figure_context`` (the :class:`vibkit.plotting.FigureContext` current
+    when the explorer was made) sets the figure's size (``figsize`` is given in inches of
+    the "notebook" context), dpi, fonts and lines; a subclass' ``__init__`` and every
+    callback registered with :meth:`_observe` run in it.
     """
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        init = cls.__dict__.get("__init__")
+        if init is None:
+            return
+
+        def __init__(self, *args, **kw):
+            ctx = getattr(self, "figure_context", None) or get_context()
+            self.figure_context = ctx
+            with using_context(ctx):
+                init(self, *args, **kw)
+            self._style_axes()
+
+        __init__.__doc__, __init__.__wrapped__ = init.__doc__, init
+        cls.__init__ = __init__
 
     #: Axes positions kept for at most this many distinct sets of margin texts.
     LAYOUT_CACHE = 64
 
-    def __init__(self, controls, *, figsize=(8.0, 4.0), dpi: int = 80):
-        self.figure, self.view = new_figure(figsize, dpi)
+    def __init__(self, controls, *, figsize=(8.0, 4.0)):
+        self.figure_context = getattr(self, "figure_context", None) or get_context()
+        self.figure, self.view = new_figure(figsize, self.figure_context)
         self.layout_engine = self.figure.get_layout_engine()
         self.figure.set_layout_engine("none")      # positions are set by layout() only
         self.layouts_computed = 0
@@ -174,6 +201,7 @@ class Explorer(widgets.VBox):
         browser for a draw request); otherwise the view gets a fresh PNG.
         """
         self.updates += 1
+        self._style_axes()
         canvas = self.figure.canvas
         laid = []                         # the layout is found once per redraw
 
@@ -242,6 +270,8 @@ class Explorer(widgets.VBox):
                 if old.bounds != pos.bounds:
                     ax._set_position(pos)
                     moved = True
+            if moved:         # the texts at these positions lead here too (not to a new layout)
+                self._layouts.setdefault(self._margin_texts(), self._layouts[key])
             return moved
         stale = [ax.stale for ax in fig.axes]
         self.layout_engine.execute(fig)
@@ -280,6 +310,20 @@ class Explorer(widgets.VBox):
             return
         put(lo, hi)
 
+    def _style_axes(self) -> None:
+        """Pin the context's tick sizes on axes that do not have them yet (new axes)."""
+        for ax in self.figure.axes:
+            if getattr(ax, "_vibkit_context", None) is not self.figure_context:
+                style_axes(ax, self.figure_context)
+
     def _observe(self, callback, *controls) -> None:
+        """Call ``callback(change)`` when the value of any of ``controls`` changes, in the
+        explorer's figure context."""
+        ctx = self.figure_context
+
+        def in_context(change):
+            with using_context(ctx):
+                return callback(change)
+
         for c in controls:
-            c.observe(callback, names="value")
+            c.observe(in_context, names="value")

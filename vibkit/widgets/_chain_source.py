@@ -23,6 +23,7 @@ import ipywidgets as widgets
 import numpy as np
 
 from .._checks import positive_int
+from .._plot_context import scaled
 from ..errors import ModelError, ParameterError
 from ..plotting import PLANAR_SCALE_FRACTION
 
@@ -261,13 +262,13 @@ class ShapeAxes:
     def __init__(self, explorer, ax, planar: bool, lines: dict, *, xlabel="x [m]", ylabel=""):
         self.explorer, self.ax, self.planar = explorer, ax, planar
         if planar:
-            (self.structure_line,) = ax.plot([], [], color="0.7", lw=1.2, zorder=1)
+            (self.structure_line,) = ax.plot([], [], color="0.7", lw=scaled(1.2), zorder=1)
             explorer.animate(self.structure_line)      # a callable may move it
             ax.set_aspect("equal", adjustable="box")     # limits are set, the box follows
             ax.set_ylabel("y [m]")
         else:
             self.structure_line = None
-            ax.axhline(0.0, color="0.6", lw=0.8)
+            ax.axhline(0.0, color="0.6", lw=scaled(0.8))
             ax.set_ylabel(ylabel)
         ax.set_xlabel(xlabel)
         self.lines = {name: ax.plot([], [], **kw)[0] for name, kw in lines.items()}

@@ -11,6 +11,7 @@ import ipywidgets as widgets
 import numpy as np
 
 from .._checks import finite_array, option
+from .._plot_context import scaled
 from ..builders import chain
 from ..errors import ParameterError, ShapeError
 from ..modal import modes, truncated_expansion
@@ -22,6 +23,8 @@ __all__ = ["ExpansionExplorer", "expansion_explorer", "shape_vector", "VECTORS"]
 
 #: Named vectors offered by the explorer.
 VECTORS = ("tip load", "first mass", "uniform", "alternating")
+#: y label of a named vector (scaled to a largest entry of 1).
+NORMALIZED_LABEL = "x / max |x| (normalised)"
 _LABELS = {"tip load": "static deflection under a load on the last mass (x = K⁻¹ e_n)",
            "first mass": "first mass displaced alone", "uniform": "all masses displaced equally",
            "alternating": "neighbours displaced in opposite directions", "custom": "your vector"}
@@ -96,21 +99,21 @@ class ExpansionExplorer(Explorer):
         ax_x, ax_c = self.figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1]})
         self.vector_ax, self.coef_ax = ax_x, ax_c
         dof = np.arange(1, system.n + 1)
-        ax_x.axhline(0.0, color="0.6", lw=0.8, zorder=0)
+        ax_x.axhline(0.0, color="0.6", lw=scaled(0.8), zorder=0)
         (self.vector_line,) = ax_x.plot(dof, np.zeros(system.n), "o-", color="k", label="x")
         (self.reconstruction_line,) = ax_x.plot(dof, np.zeros(system.n), "s--", color="C3",
                                                 label="sum of k modes")
         ax_x.set_xticks(dof, system.dofs)
-        ax_x.legend(loc="best", fontsize="x-small")
-        ax_x.set_ylabel(dof_quantity(system.dofs))
-        (self.coef_kept,) = ax_c.plot([], [], "-", color="C3", lw=5, solid_capstyle="butt", label="kept")
-        (self.coef_dropped,) = ax_c.plot([], [], "-", color="0.7", lw=5, solid_capstyle="butt",
+        ax_x.legend(loc="best")
+        self._quantity = dof_quantity(system.dofs)
+        (self.coef_kept,) = ax_c.plot([], [], "-", color="C3", lw=scaled(5), solid_capstyle="butt", label="kept")
+        (self.coef_dropped,) = ax_c.plot([], [], "-", color="0.7", lw=scaled(5), solid_capstyle="butt",
                                          label="dropped")
         ax_c.set_xlim(0.4, system.n + 0.6)
         ax_c.set_xticks(dof)
         ax_c.set_xlabel("mode r")
-        ax_c.set_title("|c_r| √M_r (share of x)", fontsize="medium")
-        ax_c.legend(loc="upper right", fontsize="x-small")
+        ax_c.set_title("|c_r| √M_r (share of x)")
+        ax_c.legend(loc="upper right")
         self.animate(self.reconstruction_line, self.coef_kept, self.coef_dropped)
         self._observe(self._on_vector, self.vector)
         self._observe(self._on_k, self.n_modes)
@@ -120,6 +123,10 @@ class ExpansionExplorer(Explorer):
         name = self.vector.value
         self.x = self._custom if name == "custom" else shape_vector(self.system, name)
         self.vector_line.set_ydata(self.x)
+        # the named vectors are scaled to a largest entry of 1: a shape, not a displacement
+        label = self._quantity if name == "custom" else NORMALIZED_LABEL
+        if label != self.vector_ax.get_ylabel():
+            self.vector_ax.set_ylabel(label)
         lim = 1.15 * float(np.max(np.abs(self.x))) or 1.0
         self.vector_ax.set_ylim(-lim, lim)
         self._new_vector = True

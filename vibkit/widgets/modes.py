@@ -11,6 +11,7 @@ import ipywidgets as widgets
 import numpy as np
 
 from .._checks import option, positive_int, scalar
+from .._plot_context import scaled
 from ..builders import chain, freight_cars, torsional_chain
 from ..errors import ParameterError
 from ..modal import modes
@@ -69,6 +70,18 @@ def chain_system(kind: str, n: int, mass: float, stiffness: float, *, left: str 
     return build([m] * n, [k] * count, left=left, right=right)
 
 
+def motion_label(left: str, right: str) -> str:
+    """Label under the moving masses: which ends are walls.
+
+    >>> print(motion_label("free", "free"))
+    the masses moving along the chain (free-free: no walls)
+    """
+    fixed = [side for side, end in (("left", left), ("right", right)) if end == "fixed"]
+    where = ("free-free: no walls" if not fixed else "walls: fixed ends" if len(fixed) == 2
+             else f"wall: fixed {fixed[0]} end")
+    return f"the masses moving along the chain ({where})"
+
+
 class ModesExplorer(Explorer):
     """Natural frequencies and animated mode shapes of a uniform chain.
 
@@ -116,6 +129,7 @@ class ModesExplorer(Explorer):
                      self.freq_marker)
         self._holding = False
         self._layout = None
+        self._ends = (left, right)
         self._observe(self._on_system, self.kind, self.n, self.mass, self.stiffness, self.left, self.right)
         self._observe(self._on_mode, self.mode)
         self._observe(self._on_phase, self.phase)
@@ -129,26 +143,26 @@ class ModesExplorer(Explorer):
         self.motion_ax = fig.add_subplot(gs[1, 0])
         self.freq_ax = fig.add_subplot(gs[:, 1])
         ax = self.shape_ax
-        ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
-        (self.shape_line,) = ax.plot([], [], "o--", color="0.55", lw=1, label="mode shape")
-        (self.motion_line,) = ax.plot([], [], "o-", color="C0", lw=2, label="x(t) = X cos ωt")
+        ax.axhline(0.0, color="0.6", lw=scaled(0.8), zorder=0)
+        (self.shape_line,) = ax.plot([], [], "o--", color="0.55", lw=scaled(1), label="mode shape")
+        (self.motion_line,) = ax.plot([], [], "o-", color="C0", lw=scaled(2), label="x(t) = X cos ωt")
         ax.set_ylim(-1.2, 1.2)
         ax.set_ylabel("shape (max = 1)")
-        ax.legend(loc="lower left", fontsize="x-small")
+        ax.legend(loc="lower left")
         ax = self.motion_ax
-        (self.springs,) = ax.plot([], [], "-", color="0.5", lw=1)
-        (self.masses,) = ax.plot([], [], "s", color="C0", ms=11)
-        (self.walls,) = ax.plot([], [], "|", color="k", ms=22, mew=3)
+        (self.springs,) = ax.plot([], [], "-", color="0.5", lw=scaled(1))
+        (self.masses,) = ax.plot([], [], "s", color="C0", ms=scaled(11))
+        (self.walls,) = ax.plot([], [], "|", color="k", ms=scaled(22), mew=scaled(3))
         ax.set_ylim(-1, 1)
         ax.set_yticks([])
         ax.set_xticks([])     # aligned with the DOF axis above; fewer texts, faster redraws
-        ax.set_xlabel("the masses moving along the chain (walls: fixed ends)")
+        ax.set_xlabel(motion_label("fixed", "free"))
         ax = self.freq_ax
-        (self.freq_stems,) = ax.plot([], [], "-", color="C0", lw=2)
-        (self.freq_marker,) = ax.plot([], [], "o", color="C3", ms=9)
+        (self.freq_stems,) = ax.plot([], [], "-", color="C0", lw=scaled(2))
+        (self.freq_marker,) = ax.plot([], [], "o", color="C3", ms=scaled(9))
         ax.set_xlabel("ω [rad/s]")
         ax.set_ylabel("mode")
-        ax.set_title("natural frequencies", fontsize="medium")
+        ax.set_title("natural frequencies")
 
     # -- callbacks --------------------------------------------------------------------
     def _on_system(self, change=None):
@@ -159,6 +173,11 @@ class ModesExplorer(Explorer):
         self._holding = True
         try:
             freight = kind == "freight"
+            if freight and not self.left.disabled:       # the menus show the ends: free-free
+                self._ends = (self.left.value, self.right.value)
+                self.left.value = self.right.value = "free"
+            elif not freight and self.left.disabled:     # back to the ends chosen before
+                self.left.value, self.right.value = self._ends
             self.left.disabled = self.right.disabled = freight
             self.n.min = 2 if freight or (self.left.value == "free" and self.right.value == "free") else 1
             self.mass.description, self.stiffness.description = mlabel, klabel
@@ -192,6 +211,7 @@ class ModesExplorer(Explorer):
         self.motion_ax.set_xlim(self.shape_ax.get_xlim())
         walls = [x for x, end in ((0.0, self._end("left")), (n + 1.0, self._end("right"))) if end == "fixed"]
         self.walls.set_data(walls, np.zeros(len(walls)))
+        self.motion_ax.set_xlabel(motion_label(self._end("left"), self._end("right")))
 
     def _end(self, side: str) -> str:
         if self.kind.value == "freight":

@@ -24,10 +24,13 @@ import ipywidgets as widgets
 import numpy as np
 
 from .._checks import option, positive_int, scalar
+from .._plot_context import scaled
 from ..errors import ModelError, ParameterError, VibkitError
 from ..mstmm.sampling import deflection_line
 from ..plotting import (
     NORMALIZED_TITLE,
+    NUMBERS_LEFT_OUT,
+    integer_ticks,
     PLANAR_SCALE_FRACTION,
     planar_scale,
     cell_texts,
@@ -240,37 +243,39 @@ class MstmmExplorer(Explorer):
                                                        ("naive det U[B, A]", "naive")],
                                               value="scaled", description="function")
         super().__init__(list(self.parameters.values()) + [self.n_modes, self.mode, self.function],
-                         figsize=(10.0, 3.8))
+                         figsize=(10.0, 4.3))
         planar = self.chain.kind_info.planar
-        gs = self.figure.add_gridspec(1, 3, width_ratios=[1.5, 1.2, 1.0])   # constrained layout
+        gs = self.figure.add_gridspec(1, 3, width_ratios=[1.45, 1.15, 1.1])   # constrained layout
         ax_c = self.char_ax = self.figure.add_subplot(gs[0])
         ax_s = self.shape_ax = self.figure.add_subplot(gs[1])
         ax_o = self.orth_ax = self.figure.add_subplot(gs[2])
-        ax_c.axhline(0.0, color="0.5", lw=0.8)
+        ax_c.axhline(0.0, color="0.5", lw=scaled(0.8))
         (self.char_line,) = ax_c.plot([], [], color="C0")
-        (self.root_markers,) = ax_c.plot([], [], "o", color="C3", ms=5, zorder=3)
+        (self.root_markers,) = ax_c.plot([], [], "o", color="C3", ms=scaled(5), zorder=3)
         self.count_ax = ax_c.twinx()
         (self.count_line,) = self.count_ax.step([], [], where="post", color="C2")
         self.count_ax.set_ylabel("J(ω): modes below ω", color="C2")
+        integer_ticks(self.count_ax.yaxis)       # a count: whole numbers only
         ax_c.set_xlabel("ω [rad/s]")
         ax_c.set_ylabel("f(ω) (symlog)")
         self._linthresh = self._top = None
         name = self.chain.state_names[0]
-        self.shape = ShapeAxes(self, ax_s, planar, {"shape": dict(color="C0", lw=2),
-                                                    "points": dict(ls="", marker="s", color="C1", ms=6)},
+        self.shape = ShapeAxes(self, ax_s, planar, {"shape": dict(color="C0", lw=scaled(2)),
+                                                    "points": dict(ls="", marker="s", color="C1", ms=scaled(6))},
                                ylabel=f"{name} / max |{name}|")
         self.shape_line, self.shape_points = self.shape.lines["shape"], self.shape.lines["points"]
         self.structure_line = self.shape.structure_line
         if planar:
-            ax_s.set_title("augmented eigenvector: deformed structure", fontsize="small")
+            ax_s.set_title("augmented eigenvector:\ndeformed structure")
         else:
             ax_s.set_ylim(-1.15, 1.15)
-            ax_s.set_title(f"augmented eigenvector (max |{name}| = 1)", fontsize="small")
+            ax_s.set_title(f"augmented eigenvector\n(max |{name}| = 1)")
         self.orth_image = ax_o.imshow(np.eye(n), cmap="RdBu_r", vmin=-1.0, vmax=1.0)
         self.orth_image.texts = []
         # titles at y = 1, where matplotlib puts them when nothing is above the axes (fixed
         # ticks, no offset text): it then does not measure the tick labels on every draw
-        ax_o.set_title("<M Vᵏ, Vᵖ>\n" + NORMALIZED_TITLE.strip(), fontsize="small", y=1.0)
+        self._orth_title = "<M Vᵏ, Vᵖ>\n" + NORMALIZED_TITLE.strip()
+        ax_o.set_title(self._orth_title, y=1.0)
         self.animate(self.char_line, self.root_markers, self.count_line, self.orth_image,
                      self.shape_line, self.shape_points)
         self._key = None
@@ -349,7 +354,7 @@ class MstmmExplorer(Explorer):
         else:
             title = "naive determinant det U_all[B, A]"
         if title != self.char_ax.get_title():
-            self.char_ax.set_title(title, fontsize="small", y=1.0)
+            self.char_ax.set_title(title, y=1.0)
         if n != self._n_drawn:
             self._n_drawn = n
             self.count_ax.set_ylim(-0.5, n + 0.5)
@@ -360,7 +365,11 @@ class MstmmExplorer(Explorer):
             for t in old:
                 t.remove()
             self.unanimate(*old)
-            self.animate(*cell_texts(self.orth_image))
+            self.layout()                 # the numbers' size is chosen for the cells as laid out
+            self.animate(*cell_texts(self.orth_image, widest="0.00"))
+            title = self._orth_title + (f"\n({NUMBERS_LEFT_OUT})" if self.orth_image.numbers_left_out else "")
+            if title != self.orth_ax.get_title():
+                self.orth_ax.set_title(title, y=1.0)
         update_cell_texts(self.orth_image)
         self.mode.max = n
         self._on_mode()

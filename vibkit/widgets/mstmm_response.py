@@ -18,6 +18,7 @@ import ipywidgets as widgets
 import numpy as np
 
 from .._checks import positive_int, scalar
+from .._plot_context import scaled
 from ..errors import ModelError, ParameterError, VibkitError
 from ..mstmm.sampling import deflection_line
 from ..plotting import planar_scale
@@ -117,6 +118,17 @@ def released_response(chain, t, *, n_modes: int, zeta: float = 0.0, F: float = 1
     return s, r
 
 
+def damping_text(kind: str, zeta: float) -> str:
+    """The readout's words for the damping of a transient (``TransientResponse.damping``).
+
+    >>> print(damping_text("modal", 0.02), "|", damping_text("none", 0.0))
+    modal damping, ζ = 0.02 on every mode | undamped
+    """
+    if kind == "modal":
+        return f"modal damping, ζ = {zeta:.2f} on every mode"
+    return "undamped" if kind == "none" else f"{kind} damping"
+
+
 def _point_options(chain):
     n = len(chain.elements)
     return [(f"{j}" + (" (left end)" if j == 0 else " (right end)" if j == n else ""), j)
@@ -186,20 +198,20 @@ class MstmmResponseExplorer(Explorer):
         planar = self.chain.kind_info.planar
         ax_t, ax_x = self.figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.4, 1]})
         self.tip_ax, self.shape_ax = ax_t, ax_x
-        ax_t.axhline(0.0, color="0.6", lw=0.8)
+        ax_t.axhline(0.0, color="0.6", lw=scaled(0.8))
         (self.tip_line,) = ax_t.plot(self.t, np.zeros(nt), color="C0")
-        (self.time_marker,) = ax_t.plot([0.0, 0.0], [-1.0, 1.0], color="C3", lw=1)
+        (self.time_marker,) = ax_t.plot([0.0, 0.0], [-1.0, 1.0], color="C3", lw=scaled(1))
         ax_t.set_xlim(self.t[0], self.t[-1])
         ax_t.set_xlabel("t [s]")
         d0 = names[0]
         self.shape = ShapeAxes(self, ax_x, planar, {
             "static": dict(ls="--", color="0.4", label="static (t = 0, exact)"),
-            "shape": dict(color="C0", lw=2, label="modal sum at t")},
+            "shape": dict(color="C0", lw=scaled(2), label="modal sum at t")},
             ylabel=f"deflection {d0}(x, t) [{UNITS[d0]}]")
         self.static_line, self.shape_line = self.shape.lines["static"], self.shape.lines["shape"]
         self.structure_line = self.shape.structure_line
-        (self.point_marker,) = ax_x.plot([], [], "o", color="C3", ms=6, zorder=4)
-        ax_x.legend(loc="upper left", fontsize="x-small")
+        (self.point_marker,) = ax_x.plot([], [], "o", color="C3", ms=scaled(6), zorder=4)
+        ax_x.legend(loc="upper left")
         self.animate(self.tip_line, self.time_marker, self.static_line, self.shape_line,
                      self.point_marker)
         self.error = None
@@ -278,7 +290,7 @@ class MstmmResponseExplorer(Explorer):
             self.fit_limits(self.shape_ax, "y", -lim, lim, shrink=0.5)
         w = ", ".join(f"{x:.3f}" for x in r.modes.omega)
         drawn = f"; displacements drawn × {self.shape_scale:.3g}" if self.shape.planar else ""
-        self._model_text = f"ω = [{w}] rad/s; {r.damping}{drawn}"
+        self._model_text = f"ω = [{w}] rad/s; {damping_text(r.damping, self.zeta.value)}{drawn}"
         self._on_component()
 
     def _on_component(self, change=None):

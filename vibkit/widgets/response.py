@@ -12,6 +12,7 @@ import ipywidgets as widgets
 import numpy as np
 
 from .._checks import option, scalar, time_grid
+from .._plot_context import scaled
 from ..builders import chain
 from ..errors import ParameterError
 from ..modal import modes
@@ -132,31 +133,32 @@ class ResponseExplorer(Explorer):
         self.Omega = widgets.FloatSlider(value=round(float(m.omega[m.omega > 0][0]), 2) if (m.omega > 0).any() else 1.0,
                                          min=0.0, max=round(1.3 * wmax, 2), step=0.01,
                                          description="forcing Ω [rad/s]", style=style)
-        self.compare = widgets.Checkbox(value=False, description="compare with direct integration")
+        self.compare = widgets.Checkbox(value=False, description="compare with direct integration",
+                                        indent=False, layout=widgets.Layout(width="auto"))
         super().__init__([self.x0, self.v0, self.zeta, self.F0, self.Omega, self.compare],
                          figsize=(9.5, 3.8))
         ax_t, ax_f = self.figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.8, 1]})
         self.time_ax, self.frf_ax = ax_t, ax_f
         n = self.base.n
-        self.lines = [ax_t.plot(self.t, np.zeros_like(self.t), lw=1.5, label=d)[0] for d in self.base.dofs]
-        self.direct_lines = [ax_t.plot([], [], "--", color="k", lw=0.9)[0] for _ in range(n)]
+        self.lines = [ax_t.plot(self.t, np.zeros_like(self.t), lw=scaled(1.5), label=d)[0] for d in self.base.dofs]
+        self.direct_lines = [ax_t.plot([], [], "--", color="k", lw=scaled(0.9))[0] for _ in range(n)]
         self.direct_lines[0].set_label("direct")
         ax_t.set_xlim(self.t[0], self.t[-1])
         ax_t.set_xlabel("t [s]")
         quantity = dof_quantity(self.base.dofs)
         ax_t.set_ylabel(quantity)
-        ax_t.legend(loc="upper right", fontsize="x-small", ncol=2)
+        ax_t.legend(loc="upper right", ncol=2)
         # cell-centred grid: never omega = 0 (rigid modes) and, to rounding, never exactly
         # an undamped natural frequency, where the receptance is infinite
         self._w = (np.arange(600) + 0.5) * (1.3 * wmax / 600)
         (self.frf_line,) = ax_f.plot(self._w, np.ones_like(self._w), color="C0")
-        (self.natural_lines,) = ax_f.plot(*stems(self.omega_n, np.ones(n)), ":", color="0.5", lw=0.8)
+        (self.natural_lines,) = ax_f.plot(*stems(self.omega_n, np.ones(n)), ":", color="0.5", lw=scaled(0.8))
         (self.omega_marker,) = ax_f.plot([], [], "o", color="C3")
         ax_f.set_yscale("log")
         ax_f.set_xlabel("ω [rad/s]")
         ax_f.set_ylabel("|H(ω)| " + {"displacement [m]": "[m/N]", "rotation [rad]": "[rad/(N m)]"}.get(
             quantity, "[m/N or rad/(N m)]"))
-        ax_f.set_title(f"|H| at {self.base.dofs[-1]} (force there)", fontsize="medium")
+        ax_f.set_title(f"|H| at {self.base.dofs[-1]} (force there)")
         self.animate(*self.lines, *self.direct_lines, self.omega_marker, self.frf_line, self.natural_lines)
         ax_f.set_ylim(1.0, 10.0)
         self._observe(self._on_damping, self.zeta)
