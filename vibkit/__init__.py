@@ -48,7 +48,7 @@ _LAZY = {
     # _format.py: a rounding-limited number as digits above its noise or as a bound
     "format_bound": "_format",
 }
-_SUBMODULES = ("models", "symbolic", "mstmm", "fem", "plotting", "widgets", "exercises",
+_SUBMODULES = ("models", "symbolic", "mstmm", "fem", "plotting", "widgets", "exercises", "drawing", "animation",
                "errors", "response", "steady_state", "damping", "builders", "modal", "system")
 
 __all__ = ["System", "Coupling", "coupling", "chain", "torsional_chain", "freight_cars",

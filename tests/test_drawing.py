@@ -1,0 +1,266 @@
+"""vibkit.drawing: sketches of the builders' systems and of MSTMM chains.
+
+References: the structure each model is built from (the builders' inputs, the chain's
+element list: which artists must exist, in which order), and the mode shapes of vk.modes and
+tm.modes for the deformed drawings (a drawn offset is scale * shape entry, a product and a sum
+of floats: rounding only, tolerance 1e-12 in drawing units of order 1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+from matplotlib.figure import Figure
+
+import vibkit as vk
+from vibkit import mstmm as tm
+from vibkit.drawing import DEFORM_FRACTION, TWIST_ANGLE, centre, draw
+from vibkit.errors import ModelError, NotFiniteError, ParameterError, ShapeError
+
+TOL = 1e-12          # drawing units are O(1); offsets are scale * shape: rounding only
+
+
+def _axes():
+    return Figure().add_subplot()        # no pyplot: nothing to close
+
+
+def _gids(ax, prefix):
+    arts = list(ax.patches) + list(ax.lines)
+    return sorted(a.get_gid() for a in arts if (a.get_gid() or "").startswith(prefix))
+
+
+def _count(ax, word):
+    """Artists whose gid is ``word <index>`` (e.g. "spring 2", not "spring 2 twist")."""
+    arts = list(ax.patches) + list(ax.lines)
+    return sum(1 for a in arts if (g := a.get_gid() or "").split(" ")[0] == word and len(g.split(" ")) == 2)
+
+
+BUILT = {
+    "chain fixed-free": lambda: vk.chain([1.0, 2.0, 3.0], [1.0, 2.0, 3.0]),
+    "chain fixed-fixed damped": lambda: vk.chain([1.0, 1.0], [1.0, 2.0, 3.0], [0.1, 0.0, 0.3], right="fixed"),
+    "chain free-fixed, a zero spring": lambda: vk.chain([1.0, 1.0, 1.0], [1.0, 0.0, 2.0], left="free",
+                                                         right="fixed"),
+    "torsional chain": lambda: vk.torsional_chain([1.0, 2.0, 1.0], [3.0, 4.0]),
+    "torsional fixed, damped": lambda: vk.torsional_chain([1.0, 2.0], [3.0, 4.0], [0.5, 0.0], left="fixed"),
+    "freight cars": lambda: vk.freight_cars([1.0, 1.0, 1.0, 2.0], [1.0, 1.0, 3.0]),
+    "model three_dof_chain": lambda: vk.models.three_dof_chain(),
+    "model compressor_turbine_generator": lambda: vk.models.compressor_turbine_generator(),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BUILT))
+def test_builder_systems_draw_their_parts(name):
+    s = BUILT[name]()
+    from vibkit.schematic import schematic_of
+
+    sch = schematic_of(s)
+    ax = draw(s, _axes())
+    assert _count(ax, "mass") == s.n == sch.n
+    assert _count(ax, "spring") == sum(k > 0 for k in sch.springs)
+    assert _count(ax, "damper") == (0 if sch.dampers is None else sum(c > 0 for c in sch.dampers))
+    walls = _gids(ax, "wall")
+    assert walls == sorted(f"wall {side}" for side in ("left", "right") if getattr(sch, side) == "fixed")
+    x = [centre(ax, f"mass {i}")[0] for i in range(s.n)]
+    assert np.all(np.diff(x) > 0)                       # masses left to right, in DOF order
+    # every spring lies between the parts it joins (wall at 0 and n + 1, mass i at i + 1)
+    for k, (i, j) in enumerate(sch.links()):
+        if sch.springs[k] > 0:
+            line = next(a for a in ax.lines if a.get_gid() == f"spring {k}")
+            xs = line.get_xdata()
+            lo = 0.0 if i is None else x[i]
+            hi = s.n + 1.0 if j is None else x[j]
+            assert lo <= np.nanmin(xs) < np.nanmax(xs) <= hi
+
+
+@pytest.mark.parametrize("name", ["chain fixed-free", "chain fixed-fixed damped", "freight cars"])
+def test_deformed_chain_moves_mass_i_by_scaled_shape(name):
+    s = BUILT[name]()
+    m = vk.modes(s)
+    for r in range(s.n):
+        ax = draw(s, _axes(), displacement=m.shapes[:, r], scale=0.25)
+        for i in range(s.n):
+            c = centre(ax, f"mass {i}")
+            assert abs(c[0] - (i + 1) - 0.25 * m.shapes[i, r]) < TOL
+            assert c[1] == 0.0
+    # default scale: the largest offset is DEFORM_FRACTION of the mass spacing
+    u = m.shapes[:, -1]
+    ax = draw(s, _axes(), displacement=u)
+    off = np.array([centre(ax, f"mass {i}")[0] - (i + 1) for i in range(s.n)])
+    assert abs(np.max(np.abs(off)) - DEFORM_FRACTION) < TOL
+    np.testing.assert_allclose(off, DEFORM_FRACTION * u / np.max(np.abs(u)), rtol=0, atol=TOL)
+
+
+def test_deformed_torsional_chain_turns_rim_markers():
+    s = BUILT["torsional chain"]()
+    m = vk.modes(s)
+    ax = draw(s, _axes(), displacement=m.shapes[:, 1])
+    theta = m.shapes[:, 1]
+    angle = TWIST_ANGLE * theta / np.max(np.abs(theta))
+    R = vk.drawing._LumpedScene.DISK[1]
+    for i in range(s.n):
+        # a rim point seen from the side, turned by the drawn angle, is at height R sin(angle)
+        assert abs(centre(ax, f"marker {i}")[1] - R * np.sin(angle[i])) < TOL
+        assert centre(ax, f"mass {i}")[0] == i + 1           # disks do not translate
+
+
+def _beam(L=1.0):
+    return tm.Beam(EI=1.0, rhoA=1.0, L=L)
+
+
+CHAINS = {
+    "cantilever with tip mass": (lambda: tm.Chain([_beam(), tm.LumpedMass(m=0.5)]),
+                                 {"beam 0", "mass 1", "wall left"}),
+    "beam on support, spring-damper, mass on ground spring": (
+        lambda: tm.Chain([_beam(), tm.Support(), _beam(), tm.Spring(k=5.0, c=0.1), tm.LumpedMass(m=0.5),
+                          tm.GroundSpring(k=3.0, c=0.2)], left="pinned", right="free"),
+        {"beam 0", "support 1", "beam 2", "spring 3", "damper 3", "mass 4", "ground spring 5",
+         "ground damper 5", "ground 5", "pin left"}),
+    "rigid body, hinge spring, sliding end": (
+        lambda: tm.Chain([_beam(), tm.RigidBody(m=1.0, J=0.1, L=0.5), tm.RotationalSpring(k=2.0), _beam(),
+                          tm.GroundSpring(k=0.0, c=1.0)], left="clamped", right="sliding"),
+        {"beam 0", "body 1", "spring 2", "beam 3", "ground damper 4", "ground 4", "wall left",
+         "sliding right"}),
+    "longitudinal springs, masses and rod": (
+        lambda: tm.Chain([tm.Spring(k=4.0), tm.LumpedMass(m=1.0), tm.Rod(EA=1.0, rhoA=1.0, L=1.0),
+                          tm.LumpedMass(m=2.0), tm.Spring(k=1.0)], right="clamped"),
+        {"spring 0", "mass 1", "rod 2", "rod 2 ticks", "mass 3", "spring 4", "wall left", "wall right"}),
+    "torsional shaft and disks": (
+        lambda: tm.Chain([tm.Shaft(GJ=1.0, rhoJ=1.0, L=1.0), tm.Disk(J=1.0), tm.Spring(k=2.0), tm.Disk(J=0.5)]),
+        {"shaft 0", "shaft 0 twist", "mass 1", "marker 1", "spring 2", "mass 3", "marker 3", "wall left"}),
+    "planar portal frame": (
+        lambda: tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0, EA=100.0, angle=np.pi / 2),
+                          tm.RigidBody(m=1.0, J=0.1, L=1.0),
+                          tm.Beam(EI=1.0, rhoA=1.0, L=1.0, EA=100.0, angle=-np.pi / 2),
+                          tm.Support(components=("Y",))], left="clamped", right="pinned", kind="planar"),
+        {"beam 0", "body 1", "beam 2", "support 3", "wall left", "pin right"}),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CHAINS))
+def test_mstmm_chains_draw_one_artist_per_part(name):
+    make, expected = CHAINS[name]
+    c = make()
+    ax = draw(c, _axes())
+    got = {a.get_gid() for a in list(ax.patches) + list(ax.lines)}
+    assert got == expected
+    # masses, bodies and disks along the chain in element order (1-D: drawn x increases)
+    if not c.kind_info.planar:
+        x = [centre(ax, g)[0] for j in range(len(c.elements)) for g in (f"mass {j}", f"body {j}") if g in got]
+        assert np.all(np.diff(x) > 0)
+
+
+def test_deformed_transverse_chain_follows_the_mode():
+    c = tm.Chain([_beam(), tm.Spring(k=5.0), tm.LumpedMass(m=0.5), tm.GroundSpring(k=3.0)])
+    modes = tm.modes(c, n=3)
+    base = draw(c, _axes())
+    for r in range(3):
+        v = modes[r]
+        ax = draw(c, _axes(), displacement=v, scale=0.1)
+        # the mass (element 2, at point 2) moves along y by 0.1 Y_2 of the mode
+        shift = centre(ax, "mass 2") - centre(base, "mass 2")
+        assert abs(shift[0]) < TOL and abs(shift[1] - 0.1 * v.points[2, 0]) < TOL
+        # the beam line: its ends at the points, inside it 0.1 Y(x) at the samples
+        line = next(a for a in ax.lines if a.get_gid() == "beam 0").get_xydata()
+        x = line[1:-1, 0]
+        np.testing.assert_allclose(line[1:-1, 1], 0.1 * v.at(0, x)[0], rtol=0, atol=TOL)
+        assert abs(line[-1, 1] - 0.1 * v.points[1, 0]) < TOL
+
+
+def test_deformed_longitudinal_and_planar_chains_follow_the_mode():
+    c = tm.Chain([tm.Spring(k=4.0), tm.LumpedMass(m=1.0), tm.Spring(k=2.0), tm.LumpedMass(m=1.0)])
+    v = tm.modes(c, n=2)[1]
+    base, ax = draw(c, _axes()), draw(c, _axes(), displacement=v, scale=0.3)
+    for j in (1, 3):                       # masses move along x by 0.3 X at their point
+        shift = centre(ax, f"mass {j}") - centre(base, f"mass {j}")
+        assert abs(shift[0] - 0.3 * v.points[j, 0]) < TOL and shift[1] == 0.0
+    make, _ = CHAINS["planar portal frame"]
+    p = make()
+    v = tm.modes(p, n=1)[0]
+    base, ax = draw(p, _axes()), draw(p, _axes(), displacement=v, scale=0.2)
+    body0, body = (next(a for a in axx.patches if a.get_gid() == "body 1").get_xy()[:4] for axx in (base, ax))
+    # the rigid body's corners follow its end points (X, Y at points 1 and 2), up to its rotation
+    mid = 0.5 * (v.points[1, :2] + v.points[2, :2])
+    np.testing.assert_allclose(body.mean(axis=0) - body0.mean(axis=0), 0.2 * mid, rtol=0, atol=1e-9)
+
+
+def test_loads_are_arrows_at_their_points():
+    c = tm.Chain([_beam(), _beam(), tm.LumpedMass(m=1.0)], left="pinned", right="free")
+    loads = [tm.PointLoad(at=1, F=-2.0), tm.PointLoad(at=3, M=1.0), tm.UniformLoad(element=0, q=-1.0)]
+    ax = draw(c, _axes(), loads=loads)
+    assert _count(ax, "load") == 3
+    arrow = next(a for a in ax.lines if a.get_gid() == "load 0").get_xydata()
+    # the shaft ends at point 1 (x = 1, on the axis), pointing down for F < 0
+    assert arrow[1].tolist() == [1.0, 0.0] and arrow[0, 1] > 0
+    p = CHAINS["planar portal frame"][0]()
+    ax = draw(p, _axes(), loads=[tm.PointLoad(at=1, F=(3.0, 0.0))])
+    arrow = next(a for a in ax.lines if a.get_gid() == "load 0").get_xydata()
+    np.testing.assert_allclose(arrow[1], p.point_positions()[1], atol=1e-15)
+    assert arrow[0, 0] < arrow[1, 0] and arrow[0, 1] == arrow[1, 1]      # along +x
+
+
+def test_bad_input_is_refused_before_drawing():
+    s = vk.chain([1.0, 1.0], [1.0, 1.0])
+    c = tm.Chain([_beam(), tm.LumpedMass(m=1.0)])
+    ax = _axes()
+    cases = [
+        (lambda: draw(vk.System([[1.0]], [[1.0]]), ax), ModelError, "schematic"),
+        (lambda: draw(s.with_damping(np.eye(2) * 0.1), ax), ModelError, "schematic"),
+        (lambda: draw(3.0, ax), ModelError, "model"),
+        (lambda: draw(s, ax, displacement=[1.0, 2.0, 3.0]), ShapeError, "displacement"),
+        (lambda: draw(s, ax, displacement=[1.0, np.nan]), NotFiniteError, "displacement"),
+        (lambda: draw(s, ax, displacement=[1.0, 1.0], scale="big"), ParameterError, "scale"),
+        (lambda: draw(s, ax, displacement=[1.0, 1.0], scale=np.inf), NotFiniteError, "scale"),
+        (lambda: draw(s, ax, loads=[tm.PointLoad(at=0, F=1.0)]), ModelError, "loads"),
+        (lambda: draw(c, ax, displacement=tm.modes(tm.Chain([_beam()]), n=1)[0]), ModelError, "displacement"),
+        (lambda: draw(c, ax, displacement=[0.0, 1.0]), ModelError, "displacement"),
+        (lambda: draw(c, ax, loads=[tm.PointLoad(at=5, F=1.0)]), ModelError, "at=5"),
+        (lambda: draw(s, "axes"), ParameterError, "ax"),
+        (lambda: draw(tm.Chain([tm.LumpedMass(m=1.0)], kind="planar"), ax), ModelError, "extent"),
+    ]
+    for call, error, word in cases:
+        with pytest.raises(error, match=word):
+            call()
+    assert not ax.lines and not ax.patches and not ax.texts       # a failed call drew nothing
+    import matplotlib.pyplot as plt
+
+    before = plt.get_fignums()
+    for call in (lambda: draw(s, displacement=[np.inf, 0.0]), lambda: draw(c, loads=[3.0])):
+        with pytest.raises(vk.VibkitError):
+            call()
+    assert plt.get_fignums() == before                              # nor opened a figure
+
+
+def test_own_figure_is_sized_to_the_drawing_in_the_figure_context():
+    import matplotlib.pyplot as plt
+
+    ax = draw(vk.chain([1.0] * 4, [1.0] * 4))
+    w, h = ax.figure.get_size_inches()
+    assert w > 2 * h                   # a chain is wide and low
+    assert ax.figure.number in plt.get_fignums()   # a plain figure, shown like every vibkit plot
+
+
+@settings(max_examples=20)      # each example draws two sketches (no rendering): ~0.1 s
+@given(n=st.integers(1, 6), left=st.sampled_from(["fixed", "free"]), right=st.sampled_from(["fixed", "free"]),
+       damped=st.booleans(), power=st.integers(-250, 250), data=st.data())
+def test_any_built_chain_draws_its_parts_and_its_deformation_scale_free(n, left, right, damped, power, data):
+    n_springs = n - 1 + (left == "fixed") + (right == "fixed")
+    assume(n_springs > 0)                   # a single free-free mass is no chain
+    values = st.lists(st.floats(0.1, 10.0), min_size=n_springs, max_size=n_springs)
+    k = data.draw(values)
+    c = data.draw(values) if damped else None
+    masses = data.draw(st.lists(st.floats(0.1, 10.0), min_size=n, max_size=n))
+    s = vk.chain(masses, k, c, left=left, right=right)
+    u = np.array(data.draw(st.lists(st.floats(-1.0, 1.0), min_size=n, max_size=n)))
+    if not np.any(np.abs(u) > 1e-3):
+        u[0] = 1.0
+    ax = draw(s, _axes(), displacement=u)
+    assert (_count(ax, "mass"), _count(ax, "spring"), _count(ax, "damper")) == (n, n_springs, n_springs if damped else 0)
+    assert len(_gids(ax, "wall")) == (left == "fixed") + (right == "fixed")
+    off = np.array([centre(ax, f"mass {i}")[0] - (i + 1) for i in range(n)])
+    np.testing.assert_allclose(off, DEFORM_FRACTION * u / np.max(np.abs(u)), rtol=0, atol=TOL)
+    # the automatic scale makes the picture independent of the displacement's units: 10^power u
+    ax2 = draw(s, _axes(), displacement=u * 10.0 ** power)
+    off2 = np.array([centre(ax2, f"mass {i}")[0] - (i + 1) for i in range(n)])
+    np.testing.assert_allclose(off2, off, rtol=0, atol=TOL)
