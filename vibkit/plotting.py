@@ -2,8 +2,13 @@
 (the MSTMM plots, re-exported here), :mod:`vibkit._plot_axes` and the explorers.
 
 Every function takes ``ax=None`` (a fresh pyplot figure when None), draws into that axes
-only, never calls ``plt.show()`` or touches rcParams, and returns the artists it drew (one
+only, never calls ``plt.show()`` or changes rcParams, and returns the artists it drew (one
 artist, a list, or a frozen dataclass naming them) for a notebook, widget or test to use.
+
+Figure context: :func:`set_context` ("notebook", "lecture", "print"; or for a block,
+``with context("lecture"):``) sets the size, dpi, fonts and lines of every figure vibkit
+makes: these plots, the explorers and :func:`subplots` (``plt.subplots`` in the context);
+what the plots draw into an axes of yours takes the context's fonts and lines too.
 
 Classic MDOF: :func:`plot_modes`, :func:`plot_response`, :func:`plot_orthogonality`,
 :func:`plot_frf`, :func:`plot_expansion`.  MSTMM (defined in :mod:`vibkit.plotting_mstmm`,
@@ -19,8 +24,22 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import finite_array, option
+from ._plot_axes import annotation_size
 from ._plot_axes import axes_or_new as _axes
-from ._plot_axes import set_symlog  # noqa: F401  (re-exported)
+from ._plot_axes import integer_ticks, set_symlog  # noqa: F401  (re-exported)
+from ._plot_context import (  # noqa: F401  (re-exported)
+    CONTEXTS,
+    LEGIBLE_PX,
+    FigureContext,
+    context,
+    drawn_in_context,
+    get_context,
+    rc_params,
+    scaled,
+    set_context,
+    style_axes,
+    subplots,
+)
 from ._plot_support import (  # noqa: F401
     NORMALIZED_TITLE,
     SYMLOG_DECADES,
@@ -52,7 +71,9 @@ __all__ = ["plot_modes", "plot_response", "plot_orthogonality", "plot_frf", "plo
            "CharacteristicPlot", "DeflectionPlot", "PlanarShapePlot", "DeflectionLine", "PlanarDeflection",
            "contrast_color", "cell_texts", "update_cell_texts", "symlog_linthresh", "symlog_ticks",
            "set_symlog", "dof_quantity", "max_off_diagonal", "NORMALIZED_TITLE", "SYMLOG_DECADES",
-           "PLANAR_SCALE_FRACTION"]
+           "PLANAR_SCALE_FRACTION", "set_context", "get_context", "context", "subplots", "rc_params",
+           "style_axes", "scaled", "FigureContext", "CONTEXTS", "LEGIBLE_PX", "integer_ticks",
+           "NUMBERS_LEFT_OUT"]
 
 _FRF_UNITS = {"receptance": "m/N", "mobility": "m/(N s)", "accelerance": "m/(N s²)"}
 
@@ -79,29 +100,53 @@ def mode_label(omega: float, r: int, rigid: bool = False) -> str:
     return f"mode {r + 1}: ω = {omega:.4g} rad/s ({omega / (2 * np.pi):.4g} Hz)"
 
 
+#: Title note of a heat map whose numbers would not be legible in its cells.
+NUMBERS_LEFT_OUT = "numbers left out: cells too small to read them"
+
+
+def _cell_text(v) -> str:
+    return f"{np.round(v, 2) + 0.0:.2f}"
+
+
 def update_cell_texts(im) -> None:
     """Set the cell texts ``im.texts`` (from :func:`cell_texts`) to the entries of
     ``im.get_array()`` (2 decimals), each white on a dark cell and black on a light one."""
     a = np.asarray(im.get_array(), float)
     colors = contrast_color(im.cmap(im.norm(a)))
     for t, v, c in zip(im.texts, a.ravel(), np.ravel(colors)):
-        t.set_text(f"{np.round(v, 2) + 0.0:.2f}")    # marks the text stale only if it changed
+        t.set_text(_cell_text(v))    # marks the text stale only if it changed
         if t.get_color() != c:
             t.set_color(c)
 
 
-def cell_texts(im, *, fontsize=None) -> list:
+def cell_texts(im, *, fontsize=None, widest: str | None = None, force: bool = False) -> list:
     """Write every entry of the image ``im`` in its cell; the texts are stored in ``im.texts``
-    (row by row) and kept up to date by :func:`update_cell_texts`."""
+    (row by row) and kept up to date by :func:`update_cell_texts`.
+
+    ``fontsize`` None: the figure context's annotation size, smaller where the cells need it
+    down to :data:`LEGIBLE_PX` (:func:`vibkit._plot_axes.annotation_size`, for the text
+    ``widest``, default the widest entry now); if even that does not fit, no texts
+    (``im.texts == []``) unless ``force`` (then at the legible size).  ``im.numbers_left_out``
+    says whether they were left out.
+    """
     a = np.asarray(im.get_array())
     k = a.shape[0]
-    fs = fontsize or ("small" if k <= 4 else "x-small" if k <= 6 else "xx-small")
+    fs = fontsize
+    if fs is None:
+        widest = widest or max((_cell_text(v) for v in np.ravel(a)), key=len, default="0.00")
+        fs = annotation_size(im, widest)
+        if fs is None and not force:
+            im.texts, im.numbers_left_out = [], True
+            return im.texts
+        fs = fs or get_context().points(LEGIBLE_PX)
+    im.numbers_left_out = False
     im.texts = [im.axes.text(j, i, "", ha="center", va="center", fontsize=fs)
                 for i in range(k) for j in range(a.shape[1])]
     update_cell_texts(im)
     return im.texts
 
 
+@drawn_in_context
 def plot_modes(modes, ax=None, *, modes_to_plot=None, marker: str = "o", legend: bool = True):
     """Plot mode shapes against the DOF number, frequencies in the legend.
 
@@ -157,19 +202,20 @@ def plot_modes(modes, ax=None, *, modes_to_plot=None, marker: str = "o", legend:
         (line,) = ax.plot(x, modes.shapes[:, r], marker=marker,
                           label=mode_label(float(modes.omega[r]), r, bool(modes.rigid[r])))
         lines.append(line)
-    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
+    ax.axhline(0.0, color="0.6", lw=scaled(0.8), zorder=0)
     ax.set_xticks(x, modes.system.dofs)
     ax.set_xlabel("degree of freedom")
     ax.set_ylabel(f"mode shape ({modes.normalization!r} normalisation)")
     from matplotlib.layout_engine import ConstrainedLayoutEngine, TightLayoutEngine
 
     if legend and isinstance(ax.figure.get_layout_engine(), (ConstrainedLayoutEngine, TightLayoutEngine)):
-        ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     elif legend:
-        ax.legend(fontsize="small", loc="best")
+        ax.legend(loc="best")
     return lines
 
 
+@drawn_in_context
 def plot_response(resp, ax=None, dofs=None):
     """Plot a time response x_i(t), one line per DOF.
 
@@ -215,10 +261,11 @@ def plot_response(resp, ax=None, dofs=None):
     lines = [ax.plot(t, x[i], label=system.dofs[i])[0] for i in rows]
     ax.set_xlabel("time t [s]")
     ax.set_ylabel(dof_quantity([system.dofs[i] for i in rows]))
-    ax.legend(fontsize="small")
+    ax.legend()
     return lines
 
 
+@drawn_in_context
 def plot_orthogonality(orth, ax=None, *, which: str = "mass", normalized: bool = True,
                        annotate: bool | None = None, colorbar: bool = True):
     """Heat map of the generalised mass XᵀMX (or stiffness XᵀKX) of a set of vectors.
@@ -234,8 +281,11 @@ def plot_orthogonality(orth, ax=None, *, which: str = "mass", normalized: bool =
         Show A_ij / sqrt(A_ii A_jj) on a fixed colour scale [-1, 1] (default), so that any
         off-diagonal colour is a loss of orthogonality; False shows the raw matrix.
     annotate : bool, optional
-        Print each entry in its cell, white on dark cells and black on light ones (default:
-        when the matrix is at most 8 x 8, for either ``which``).
+        Print each entry in its cell, white on dark cells and black on light ones.  Default:
+        where the numbers are legible in the cells (at least :data:`LEGIBLE_PX` high in the
+        figure context, :func:`cell_texts`), for either ``which``; otherwise they are left
+        out and the title says so.  True prints them at a legible size even if they do not
+        fit.
     colorbar : bool
         Add a colour bar.
 
@@ -275,15 +325,22 @@ def plot_orthogonality(orth, ax=None, *, which: str = "mass", normalized: bool =
     ax.set_xticks(ticks, [str(i + 1) for i in ticks])
     ax.set_yticks(ticks, [str(i + 1) for i in ticks])
     sym = "XᵀMX" if which == "mass" else "XᵀKX"
-    ax.set_title(f"{sym}{NORMALIZED_TITLE if normalized else ''}", fontsize="medium")
-    im.texts = []
-    if annotate if annotate is not None else k <= 8:
-        cell_texts(im)
+    title = f"{sym}{NORMALIZED_TITLE if normalized else ''}"
+    ax.set_title(title)
     if colorbar:
         ax.figure.colorbar(im, ax=ax, shrink=0.8)
+    im.texts, im.numbers_left_out = [], False
+    if annotate is not False:
+        engine = ax.figure.get_layout_engine()
+        if engine is not None and getattr(engine, "adjust_compatible", True) is False:
+            engine.execute(ax.figure)        # the cells' size where the layout puts them
+        cell_texts(im, widest="-0.00" if normalized else None, force=annotate is True)
+        if im.numbers_left_out:
+            ax.set_title(f"{title}\n({NUMBERS_LEFT_OUT})")
     return im
 
 
+@drawn_in_context
 def plot_frf(omega, H, ax=None, *, labels=None, omega_n=None, kind: str = "receptance"):
     """Magnitude of a frequency response function |H(omega)| on a log scale.
 
@@ -347,12 +404,12 @@ def plot_frf(omega, H, ax=None, *, labels=None, omega_n=None, kind: str = "recep
         lines.append(line)
     if omega_n is not None:
         for wn in np.atleast_1d(finite_array("omega_n", omega_n)):
-            ax.axvline(wn, color="0.5", ls=":", lw=0.8)
+            ax.axvline(wn, color="0.5", ls=":", lw=scaled(0.8))
     ax.set_yscale("log")
     ax.set_xlabel("ω [rad/s]")
     ax.set_ylabel(f"|H(ω)| [{_FRF_UNITS[kind]}]")
     if labels is not None:
-        ax.legend(fontsize="small")
+        ax.legend()
     return lines
 
 
@@ -366,6 +423,7 @@ class ExpansionPlot:
     expansion: Expansion
 
 
+@drawn_in_context
 def plot_expansion(modes, x, ax=None, *, n_modes: int | None = None):
     """A vector and its reconstruction from the lowest ``n_modes`` modes (expansion theorem).
 
@@ -408,9 +466,9 @@ def plot_expansion(modes, x, ax=None, *, n_modes: int | None = None):
     dof = np.arange(1, modes.system.n + 1)
     (vec,) = ax.plot(dof, np.asarray(x, float), "o-", color="k", label="x")
     (rec,) = ax.plot(dof, xk, "s--", color="C3", label=f"{k} of {modes.n} modes")
-    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
+    ax.axhline(0.0, color="0.6", lw=scaled(0.8), zorder=0)
     ax.set_xticks(dof, modes.system.dofs)
     ax.set_xlabel("degree of freedom")
     ax.set_ylabel(dof_quantity(modes.system.dofs))
-    ax.legend(fontsize="small")
+    ax.legend()
     return ExpansionPlot(vec, rec, e)
