@@ -264,3 +264,24 @@ def test_any_built_chain_draws_its_parts_and_its_deformation_scale_free(n, left,
     ax2 = draw(s, _axes(), displacement=u * 10.0 ** power)
     off2 = np.array([centre(ax2, f"mass {i}")[0] - (i + 1) for i in range(n)])
     np.testing.assert_allclose(off2, off, rtol=0, atol=TOL)
+
+
+def test_drawings_honour_the_figure_context():
+    """A lecture figure is 1.3 times the notebook one, its lines and labels larger too."""
+    import matplotlib.pyplot as plt
+
+    import vibkit.plotting as vp
+
+    s = vk.chain([1.0, 1.0], [1.0, 1.0])
+    sizes, widths, fonts = [], [], []
+    for name in ("notebook", "lecture"):
+        with vp.context(name):
+            ax = draw(s)
+        sizes.append(ax.figure.get_size_inches())
+        widths.append(next(a for a in ax.lines if a.get_gid() == "spring 0").get_linewidth())
+        fonts.append(ax.texts[0].get_fontsize())
+        plt.close(ax.figure)
+    ctx = vp.CONTEXTS
+    np.testing.assert_allclose(sizes[1], sizes[0] * ctx["lecture"].scale / ctx["notebook"].scale, rtol=1e-12)
+    assert abs(widths[1] / widths[0] - ctx["lecture"].line / ctx["notebook"].line) < 1e-12
+    assert abs(fonts[1] / fonts[0] - ctx["lecture"].font / ctx["notebook"].font) < 1e-12

@@ -40,8 +40,6 @@ Examples
 
 from __future__ import annotations
 
-import contextlib
-
 import numpy as np
 
 from . import drawing_symbols as sym
@@ -60,13 +58,18 @@ INK = "0.15"
 
 
 def figure_context(ax):
-    """The context manager artists of ``ax`` are made in (fonts, line widths): none yet."""
-    return contextlib.nullcontext()
+    """Make artists of ``ax`` inside the figure context it was made in (fonts, line widths;
+    :func:`vibkit.plotting.set_context`), or the current one for an axes vibkit did not make."""
+    from ._plot_context import using_context
+
+    return using_context(getattr(ax, "_vibkit_context", None))
 
 
 def scaled(width: float) -> float:
-    """A line width or marker size [pt] as drawn."""
-    return width
+    """A line width or marker size [pt] designed for the "notebook" context, in the current one."""
+    from ._plot_context import scaled as in_context
+
+    return in_context(width)
 MASS_COLOR = "#9ecae1"
 BODY_COLOR = "#fdd0a2"
 
