@@ -84,6 +84,7 @@ def test_system_without_drawing_animates_dof_values():
     assert _html_frames(anim.to_jshtml()) == 4
     line = next(a for a in ax.lines if a.get_gid() == "dofs")
     np.testing.assert_allclose(line.get_ydata(), np.cos(2 * np.pi * 3 / 4) * m.shapes[:, 0], rtol=0, atol=TOL)
+    assert ax.get_ylabel() == "mode shape (mass-normalised)"        # a shape has no unit of length
 
 
 def test_response_animation_frames_and_last_frame(tmp_path):

@@ -68,7 +68,7 @@ def _canvas(model, ax, n_per_member: int = 24):
     return sc, ax, own
 
 
-def _dof_plot(ax, system, values):
+def _dof_plot(ax, system, values, ylabel=None):
     """Fallback without a drawing: DOF values against the DOF index, one moving line."""
     from .drawing import scaled
 
@@ -81,7 +81,7 @@ def _dof_plot(ax, system, values):
     ax.set_xlabel("DOF")
     from ._plot_support import dof_quantity
 
-    ax.set_ylabel(dof_quantity(system.dofs))
+    ax.set_ylabel(dof_quantity(system.dofs) if ylabel is None else ylabel)
     return line
 
 
@@ -166,7 +166,7 @@ def animate_mode(modes, r, *, ax=None, frames: int = DEFAULT_FRAMES, fps: float 
 
     with figure_context(ax):
         if sc is None:
-            line = _dof_plot(ax, model, shape_of)
+            line = _dof_plot(ax, model, shape_of, f"mode shape ({modes.normalization}-normalised)")
             base = shape_of
 
             def place(c):
