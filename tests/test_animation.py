@@ -164,3 +164,14 @@ def test_a_notebook_shows_the_player():
     assert isinstance(anim, FuncAnimation)
     html = anim._repr_html_()                 # what IPython displays for the cell's value
     assert "<script" in html and _html_frames(html) == 3
+
+
+def test_renders_after_the_callers_figure_was_closed(tmp_path):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots()
+    anim = animate_mode(vk.modes(vk.chain([1.0, 1.0], [1.0, 1.0])), 0, ax=ax, frames=3)
+    plt.close(fig)                      # closing stops the timer, not the saving
+    assert _html_frames(anim.to_jshtml()) == 3
+    anim.save(tmp_path / "closed.gif", writer="pillow")
+    assert _gif_frames(tmp_path / "closed.gif") == 3
