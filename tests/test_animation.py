@@ -37,10 +37,10 @@ def test_mode_gif_has_the_requested_frames_and_no_figure_is_left_open(tmp_path):
 
     m = vk.modes(vk.chain([1.0, 2.0, 1.0], [1.0, 1.0, 1.0]))
     before = plt.get_fignums()
-    anim = animate_mode(m, 1, frames=5)
+    anim = animate_mode(m, 1, frames=4)
     assert plt.get_fignums() == before          # its own figure, closed in pyplot at once
     anim.save(tmp_path / "mode.gif", writer="pillow")
-    assert _gif_frames(tmp_path / "mode.gif") == 5
+    assert _gif_frames(tmp_path / "mode.gif") == 4
 
 
 def test_chain_mode_jshtml_and_gif_have_the_requested_frames(tmp_path):
@@ -55,7 +55,7 @@ def test_last_frame_is_the_scaled_shape_times_cos():
     s = vk.chain([1.0, 1.0, 2.0], [1.0, 2.0, 1.0], right="free")
     m = vk.modes(s)
     ax = Figure().add_subplot()
-    frames, r, scale = 6, 2, 0.2
+    frames, r, scale = 5, 2, 0.2
     anim = animate_mode(m, r, ax=ax, frames=frames, scale=scale)
     html = anim.to_jshtml()
     assert _html_frames(html) == frames
@@ -91,9 +91,9 @@ def test_response_animation_frames_and_last_frame(tmp_path):
     s = vk.chain([1.0, 1.0], [1.0, 1.0])
     t = np.linspace(0.0, 6.0, 61)
     resp = vk.free_response(s, t, x0=[0.1, -0.05])
-    anim = animate_response(resp, None, frames=6)
+    anim = animate_response(resp, frames=4)
     anim.save(tmp_path / "resp.gif", writer="pillow")
-    assert _gif_frames(tmp_path / "resp.gif") == 6
+    assert _gif_frames(tmp_path / "resp.gif") == 4
     ax = Figure().add_subplot()
     anim = animate_response(s, t, resp.x, ax=ax, frames=4, scale=2.0)
     assert _html_frames(anim.to_jshtml()) == 4

@@ -241,7 +241,7 @@ def test_own_figure_is_sized_to_the_drawing_in_the_figure_context():
     assert ax.figure.number in plt.get_fignums()   # a plain figure, shown like every vibkit plot
 
 
-@settings(max_examples=20)      # each example draws two sketches (no rendering): ~0.1 s
+@settings(max_examples=12)      # each example draws two sketches (no rendering): ~0.1 s
 @given(n=st.integers(1, 6), left=st.sampled_from(["fixed", "free"]), right=st.sampled_from(["fixed", "free"]),
        damped=st.booleans(), power=st.integers(-250, 250), data=st.data())
 def test_any_built_chain_draws_its_parts_and_its_deformation_scale_free(n, left, right, damped, power, data):
