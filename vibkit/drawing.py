@@ -55,6 +55,8 @@ DEFORM_FRACTION = 0.3
 TWIST_ANGLE = np.pi / 3
 
 INK = "0.15"
+MASS_COLOR = "#9ecae1"
+BODY_COLOR = "#fdd0a2"
 
 
 def figure_context(ax):
@@ -70,8 +72,6 @@ def scaled(width: float) -> float:
     from ._plot_context import scaled as in_context
 
     return in_context(width)
-MASS_COLOR = "#9ecae1"
-BODY_COLOR = "#fdd0a2"
 
 
 def _sub(i: int) -> str:
