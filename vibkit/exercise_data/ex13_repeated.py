@@ -23,18 +23,17 @@ never by comparing vectors.  Expected answers: :func:`vibkit.modes` (its repeate
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
 from .parts import Part, close
+from .variants import Given, cache
 
 EXERCISE = "ex13"
-GIVEN = {"m0": 10.0,                    # kg, hub
-         "k0": 6000.0,                  # N/m, hub mount
-         "m": (2.0, 3.0, 5.0),          # kg, absorbers 1-3
-         "k": (800.0, 1200.0, 2000.0),  # N/m, absorber springs (k_i / m_i = 400 1/s^2)
-         "x0": (0.0, 0.01, 0.0, 0.0)}   # m, initial displacement of the last part
+GIVEN = Given(EXERCISE, {"m0": 10.0,                    # kg, hub
+                         "k0": 6000.0,                  # N/m, hub mount
+                         "m": (2.0, 3.0, 5.0),          # kg, absorbers 1-3
+                         "k": (800.0, 1200.0, 2000.0),  # N/m, absorber springs (k_i / m_i = 400 1/s^2)
+                         "x0": (0.0, 0.01, 0.0, 0.0)})  # m, initial displacement of the last part
 
 _RTOL = 2e-3    # answers typed from 4-digit printouts pass (Y^T M Y off by ~4e-4 then)
 
@@ -273,7 +272,11 @@ PARTS = [
                       "<u, v> = u^T M v).",
                  note="Any M-orthonormal basis of this eigenspace is accepted: it is checked by "
                       "projection (Y^T M Y = I and (K - omega_a^2 M) Y = 0), not by comparing "
-                      "with one particular pair of vectors."),
+                      "with one particular pair of vectors.",
+                 hints=("Two independent choices: y1 = (0, 1, 0, -k1/k3), y2 = (0, 0, 1, -k2/k3).",
+                        "Gram-Schmidt with M: u1 = y1 / sqrt(y1^T M y1), w = y2 - (u1^T M y2) u1, "
+                        "u2 = w / sqrt(w^T M w)."),
+                 flagged=("vibkit.modes",)),
     Part(f"{EXERCISE}.why", "why any combination of the two modes of omega_a is a mode", "choice",
          expected=lambda: "a", choices=_WHY),
     Part(f"{EXERCISE}.x_rep", "the part x_rep [m] of x0 that lies in the eigenspace of omega_a",
@@ -281,5 +284,7 @@ PARTS = [
          hint="Expansion theorem restricted to the eigenspace: x_rep = Y (Y^T M x0) with "
               "Y^T M Y = I.",
          note="x_rep is the same for every M-orthonormal basis Y: it vibrates at omega_a alone "
-              "and never moves the hub."),
+              "and never moves the hub.",
+         hints=("c = Y.T @ M @ x0 are the coefficients of x0 along your two modes.",),
+         flagged=("vibkit.modes", "vibkit.expand")),
 ]
