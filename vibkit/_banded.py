@@ -48,13 +48,13 @@ SUBSET_FRACTION = 5
 
 
 def half_bandwidth(A: np.ndarray, limit: int) -> int | None:
-    """Smallest b with ``A[i, j] == 0`` exactly for ``|i - j| > b`` (A symmetric), or None if
-    that b exceeds ``limit``."""
+    """Smallest b with ``A[i, j] == 0`` exactly for ``|i - j| > b``, or None if that b
+    exceeds ``limit``."""
     total = np.count_nonzero(A)
     inside = np.count_nonzero(np.diagonal(A))
     for b in range(0, min(limit, A.shape[0] - 1) + 1):
         if b:
-            inside += 2 * np.count_nonzero(np.diagonal(A, b))
+            inside += np.count_nonzero(np.diagonal(A, b)) + np.count_nonzero(np.diagonal(A, -b))
         if inside == total:
             return b
     return None

@@ -461,14 +461,17 @@ def from_chain(chain, *, elements_per_member=8) -> FEModel:
         a.zeros.extend(p[list(kd.fixed(end))])
     n_all = len(a.names)
     Ts, masters = _constraints(n_all, a.ties, a.zeros)
-    K, M, C = ((Ts.T @ assemble(parts, n_all) @ Ts).toarray() for parts in (a.k, a.m, a.c))
-    K, M, C = (0.5 * (A + A.T) for A in (K, M, C))
+    # symmetrised while sparse (the same sums 0.5 (a_ij + a_ji) as dense, without transposing
+    # n x n arrays: 2000 beam elements spent 1.4 s there)
+    K, M, C = ((0.5 * (S + S.T)).toarray() for S in (Ts.T @ assemble(parts, n_all) @ Ts
+                                                      for parts in (a.k, a.m, a.c)))
     T = Ts.toarray()
     names = [a.names[j] for j in masters]
     # drop reduced DOFs with no mass, stiffness or damping at all (they cannot move)
     live = np.flatnonzero(np.any(K != 0, axis=1) | np.any(M != 0, axis=1) | np.any(C != 0, axis=1))
-    T, names = T[:, live], [names[j] for j in live]
-    K, M, C = (A[np.ix_(live, live)] for A in (K, M, C))
+    if live.size < len(names):
+        T, names = T[:, live], [names[j] for j in live]
+        K, M, C = (A[np.ix_(live, live)] for A in (K, M, C))
     K, M, C, T, names, condensed, static = condense_massless(K, M, C, T, names, a.k)
     N = rigid_motion_columns(chain, a.names, a.x, a.d, names)
     return FEModel(readonly(K), readonly(M), readonly(C), tuple(names), readonly(T),

@@ -40,12 +40,33 @@ def _square(name: str, value, n: int | None) -> np.ndarray:
 
 def _pow2_exponent(A: np.ndarray) -> int:
     """E with max|A| < 2**E (0 for a zero matrix): A / 2**E is exact and has entries in (-1, 1)."""
-    top = float(np.max(np.abs(A))) if A.size else 0.0
+    top = max(float(A.max()), -float(A.min())) if A.size else 0.0     # max |A|, no n x n temporary
     return int(np.frexp(top)[1]) if top > 0 else 0
 
 
-def _symmetric(name: str, A: np.ndarray) -> np.ndarray:
-    """Check symmetry entry by entry (scale-free) and return the exactly symmetric matrix."""
+def _band_width(*mats: np.ndarray) -> int | None:
+    """The common half-bandwidth of the matrices' exact non-zero pattern where it is narrow
+    (``8 b <= n``, n >= 64: finite elements numbered along a chain, lumped chains), else None.
+    Only how the checks below are computed depends on it, never their verdict or result."""
+    from ._banded import half_bandwidth
+
+    n = mats[0].shape[0]
+    if n < 64:
+        return None
+    b = 0
+    for A in mats:
+        bA = half_bandwidth(A, n // 8)
+        if bA is None:
+            return None
+        b = max(b, bA)
+    return b
+
+
+def _symmetric(name: str, A: np.ndarray, band: int | None = None) -> np.ndarray:
+    """Check symmetry entry by entry (scale-free) and return the exactly symmetric matrix;
+    ``band``: A is zero outside that half-bandwidth (only its diagonals are compared)."""
+    if band is not None:
+        return _symmetric_band(name, A, band)
     As = np.ldexp(A, -_pow2_exponent(A))          # overflow-free differences
     d = np.sqrt(np.abs(np.diag(As)))
     scale = np.maximum(np.maximum(np.abs(As), np.abs(As.T)), np.outer(d, d))
@@ -60,6 +81,35 @@ def _symmetric(name: str, A: np.ndarray) -> np.ndarray:
     return np.where(A == A.T, A, 0.5 * A + 0.5 * A.T)
 
 
+def _symmetric_band(name: str, A: np.ndarray, b: int) -> np.ndarray:
+    """:func:`_symmetric` on the diagonals ``-b .. b`` (the same test and the same result:
+    outside the band both entries of a pair are zero)."""
+    E = -_pow2_exponent(A)
+    d = np.sqrt(np.abs(np.ldexp(np.diagonal(A), E)))
+    out, bad = None, []
+    for k in range(1, b + 1):
+        up, lo = np.diagonal(A, k), np.diagonal(A, -k)
+        if np.array_equal(up, lo):
+            continue
+        us, ls = np.ldexp(up, E), np.ldexp(lo, E)
+        scale = np.maximum(np.maximum(np.abs(us), np.abs(ls)), d[:-k] * d[k:])
+        i = np.flatnonzero(np.abs(us - ls) > SYMMETRY_RTOL * scale)
+        if i.size:
+            bad.append((int(i[0]), int(i[0]) + k))          # first in row-major order: i < j
+            continue
+        if out is None:
+            out = A.copy()
+        mean = np.where(up == lo, up, 0.5 * up + 0.5 * lo)
+        r = np.arange(up.size)
+        out[r, r + k] = out[r + k, r] = mean
+    if bad:
+        i, j = min(bad)
+        raise SymmetryError(
+            f"{name} must be symmetric; {name}[{i}, {j}]={float(A[i, j])!r} but {name}[{j}, {i}]={float(A[j, i])!r}"
+        )
+    return A if out is None else out
+
+
 def _eigen_extremes(A: np.ndarray) -> tuple[float, float]:
     """Smallest and largest-magnitude eigenvalue, computed overflow-free (for messages)."""
     E = _pow2_exponent(A)
@@ -68,7 +118,7 @@ def _eigen_extremes(A: np.ndarray) -> tuple[float, float]:
         return float(np.ldexp(w[0], E)), float(np.ldexp(np.max(np.abs(w)), E))
 
 
-def _definiteness(name: str, A: np.ndarray, *, strict: bool) -> None:
+def _definiteness(name: str, A: np.ndarray, *, strict: bool, band: int | None = None) -> None:
     """Positive (semi)definiteness, decided on the unit-diagonal form (scale-free).
 
     A positive diagonal is necessary for a positive definite matrix (a non-negative one for a
@@ -103,9 +153,11 @@ def _definiteness(name: str, A: np.ndarray, *, strict: bool) -> None:
     keep = np.flatnonzero(d > 0)
     if not keep.size:
         return
-    B, _ = unit_diagonal(A[np.ix_(keep, keep)])
     tau = DEFINITE_NTOL * keep.size
-    if np.all(np.isfinite(B)):
+    if band is not None and _band_cholesky(A, keep, band, -tau if strict else tau):
+        return
+    B, _ = unit_diagonal(A[np.ix_(keep, keep)])
+    if band is None and np.all(np.isfinite(B)):
         try:
             np.linalg.cholesky(B + (-tau if strict else tau) * np.eye(keep.size))
             return
@@ -127,6 +179,27 @@ def _definiteness(name: str, A: np.ndarray, *, strict: bool) -> None:
         f"{'not above' if strict else 'below'} the rounding tolerance "
         f"{'' if strict else '-'}{tau:.2g}{witness}"
     )
+
+
+def _band_cholesky(A: np.ndarray, keep: np.ndarray, b: int, shift: float) -> bool:
+    """Whether the unit-diagonal form of ``A[keep][:, keep]`` plus ``shift I`` has a Cholesky
+    factor, computed on the band (LAPACK ``pbtrf``, ``O(n b^2)``; the dense test's ``potrf``
+    is ``O(n^3)``: 2000 beam elements took 10 s)."""
+    from scipy.linalg import LinAlgError, cholesky_banded
+
+    from ._banded import _band_take, _band_unit_diagonal, upper_band
+
+    ab = _band_take(upper_band(A, b), keep)
+    with np.errstate(over="ignore"):
+        B, _ = _band_unit_diagonal(ab)
+    if not np.all(np.isfinite(B)):
+        return False
+    B[b] += shift
+    try:
+        cholesky_banded(B, lower=False, check_finite=False)
+    except LinAlgError:
+        return False
+    return True
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -189,11 +262,12 @@ class System:
         n = M.shape[0]
         K = _square("K", self.K, n)
         C = np.zeros((n, n)) if self.C is None else _square("C", self.C, n)
-        M, K, C = (_symmetric(name, A) for name, A in (("M", M), ("K", K), ("C", C)))
-        _definiteness("M", M, strict=True)
-        _definiteness("K", K, strict=False)
+        band = _band_width(M, K, C)
+        M, K, C = (_symmetric(name, A, band) for name, A in (("M", M), ("K", K), ("C", C)))
+        _definiteness("M", M, strict=True, band=band)
+        _definiteness("K", K, strict=False, band=band)
         if np.any(C):
-            _definiteness("C", C, strict=False)
+            _definiteness("C", C, strict=False, band=band)
         if self.dofs is None:
             dofs = tuple(f"x{i + 1}" for i in range(n))
         else:
