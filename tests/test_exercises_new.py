@@ -8,10 +8,8 @@ References (none of them the MSTMM solver the part exercises):
   Gauss rule of 60 points (the module uses 40), the Rayleigh quotient K_k / M_k = omega_k^2;
 * ex10 (static two-span beam): the three-moment equation (Clapeyron) and superposition of
   the simply supported span's closed forms; FEM with Hermite elements (exact at the nodes);
-* ex11 (steady state vs modal approximation): the closed-form receptance of a cantilever with
-  a tip mass (beam functions), FEM harmonic response;
-* ex12 (transient, two damping treatments): direct time integration of the classic chain
-  (scipy DOP853, rtol 1e-11) and the exact complex-mode solution ``vk.free_response``.
+* exercises 11 and 12: tests/test_exercises_mstmm_response.py (the personal numbers of all
+  four are checked here).
 
 Every catalogued value mistake is also checked generically in tests/test_exercises.py.
 """
@@ -19,6 +17,7 @@ Every catalogued value mistake is also checked generically in tests/test_exercis
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,6 +26,9 @@ import vibkit as vk
 from vibkit import exercises as vx
 from vibkit import fem
 from vibkit import mstmm as tm
+from vibkit.exercise_data import module as _module
+from vibkit.exercise_data.student import personalise
+from vibkit.exercise_data.variants import Variant, draw, using
 
 
 def _status(fb, status, pattern=None):
@@ -169,7 +171,8 @@ def test_ex09_generalised_stiffness_against_rayleigh_and_fem():
     # FEM Phi^T K Phi of the tip-scaled modes (measured 5e-8 relative, h^4), rtol 1e-6
     assert np.allclose(Kk, Kk_fem, rtol=1e-6, atol=0)
     _status(vx.check("ex09.Kk", Kk_fem), "correct", "Rayleigh quotient")
-    _status(vx.check("ex09.Kk", _ex09_stiffness(scaled, spring=False)), "incorrect", "spring stores")
+    _status(vx.check("ex09.Kk", _ex09_stiffness(scaled, spring=False)), "incorrect",
+            "spring stores")
     _status(vx.check("ex09.Kk", _ex09_stiffness(scaled, beam=False)), "incorrect", "bending energy")
     _status(vx.check("ex09.Kk", am.omega**2), "incorrect", "Rayleigh quotients")
     _status(vx.check("ex09.Kk", Mk_fem), "incorrect", "modal masses")
@@ -296,7 +299,8 @@ def test_ex10_moment_and_deflection_mistakes():
     _status(vx.check("ex10.Y_mid", -Y_mid), "incorrect", "wrong sign")
     # part (d): mid-span taken as the extremum, x from B, a coarse grid
     _status(vx.check("ex10.largest", [L1 / 2, Y_mid[0]]), "incorrect", "not at its middle")
-    _status(vx.check("ex10.largest", [L1 - largest[0], largest[1]]), "incorrect", "not from the support B")
+    _status(vx.check("ex10.largest", [L1 - largest[0], largest[1]]), "incorrect",
+            "not from the support B")
     s = tm.static_response(_ex10_beam(), loads=_ex10_loads())
     x = np.linspace(0.0, L1, 11)
     Y = s.at(0, x)[0]
@@ -312,286 +316,69 @@ def test_ex10_parts_and_placeholders():
         assert sum(1 for _ in vx._part(pid).mistakes()) >= 2, pid
 
 
-# ======================================================================= exercise 11
-G11 = vx.given("ex11")
+# ======================================================================= personal numbers
+
+MINE = ("ex09", "ex10", "ex11", "ex12")
+NB = {"ex09": "09_augmented_eigenvectors.ipynb", "ex10": "10_continuous_beam.ipynb",
+      "ex11": "11_steady_state_modal.ipynb", "ex12": "12_transient_damping.ipynb"}
 
 
-def _ex11_closed_form(Omega=None, tip_mass=None):
-    """Tip amplitude of the cantilever with a tip mass: the cantilever's closed-form tip
-    receptance H (beam functions, lambda = L (rhoA Omega^2 / EI)^(1/4)) and Y = F / (1/H -
-    m Omega^2)."""
-    g = G11
-    W = g["Omega"] if Omega is None else Omega
-    m = g["m_tip"] if tip_mass is None else tip_mass
-    lam = g["L"] * (g["rhoA"] * W**2 / g["EI"]) ** 0.25
-    H = g["L"] ** 3 / (g["EI"] * lam**3) * (np.sin(lam) * np.cosh(lam) - np.cos(lam) * np.sinh(lam)) \
-        / (1 + np.cos(lam) * np.cosh(lam))
-    return g["F"] / (1 / H - m * W**2)
+@pytest.fixture
+def _default_data():
+    yield
+    for ex in MINE:
+        vx.given(ex)          # back to the single version
 
 
-def _ex11_E_tip(m=None, F=None, W=None, power=2, row=3):
-    g = G11
-    E = np.eye(5)
-    E[3, 0] = (g["m_tip"] if m is None else m) * (g["Omega"] if W is None else W) ** power
-    E[row, 4] = g["F"] if F is None else F
-    return E
+@pytest.mark.parametrize("ex", MINE)
+def test_variants_pass_their_own_answers_and_declare_points(ex, _default_data):
+    """A few ids per exercise (tests/test_exercises_variants.py loops over 200): reproducible
+    draws with the default's keys, vibkit's answer correct under each, points and flagged
+    calls declared, two or more recognised mistakes per part."""
+    mod = _module(ex)
+    for sid in ("s001", "s017", "s123"):
+        g = draw(mod, sid)
+        assert g == draw(mod, sid) and set(g) == set(vx.given(ex)) and g != vx.given(ex)
+        with using(Variant(ex, g, sid, graded=True)):
+            for p in mod.PARTS:
+                answer = "b" if p.kind == "choice" else p.expected()
+                assert p.check(answer).correct, (sid, p.id)
+    for p in mod.PARTS:
+        assert p.points > 0
+        n = len(p.choices) - 1 if p.kind == "choice" else sum(1 for _ in p.mistakes())
+        assert n >= 2, p.id
 
 
-def _ex11_E_beam():
-    """The beam's transfer matrix from its field equations, z' = A z with Y' = Theta,
-    Theta' = M / EI, M' = Q, Q' = rhoA Omega^2 Y: expm(A L) (scipy)."""
-    from scipy.linalg import expm
-
-    g = G11
-    A = np.zeros((5, 5))
-    A[0, 1], A[1, 2], A[2, 3], A[3, 0] = 1.0, 1 / g["EI"], 1.0, g["rhoA"] * g["Omega"] ** 2
-    return expm(A * g["L"])
-
-
-def _ex11_solve(E, row=0):
-    a, b, c = E[2, 2], E[2, 3], -E[2, 4]
-    d, e, f = E[3, 2], E[3, 3], -E[3, 4]
-    det = a * e - b * d
-    M0, Q0 = (c * e - b * f) / det, (a * f - c * d) / det
-    return E[row, 2] * M0 + E[row, 3] * Q0 + E[row, 4]
+def test_ex10_variants_against_the_three_moment_equation(_default_data):
+    for sid in [f"s{i:03d}" for i in range(20)]:
+        g = vx.given("ex10", student=sid)
+        q, EI, L1, L2 = g["q"], g["EI"], g["L1"], g["L2"]
+        MB = -q * (L1**3 + L2**3) / (8 * (L1 + L2))
+        RA, RC = q * L1 / 2 + MB / L1, q * L2 / 2 + MB / L2
+        L = np.array([L1, L2])
+        assert abs(L1 / L2 - 1) > 0.15                   # unequal spans in every variant
+        assert vx.check("ex10.reactions", [RA, q * (L1 + L2) - RA - RC, RC]).correct, sid
+        assert vx.check("ex10.M_B", MB).correct, sid
+        assert vx.check("ex10.Y_mid", -5 * q * L**4 / (384 * EI) - MB * L**2 / (16 * EI)).correct
+        # the equal-span formula is recognised as such in every variant
+        assert "EQUAL spans" in vx.check("ex10.M_B", -q * L1**2 / 8).message
 
 
-def _ex11_chain():
-    g = G11
-    return tm.Chain([tm.Beam(EI=g["EI"], rhoA=g["rhoA"], L=g["L"]), tm.LumpedMass(m=g["m_tip"])],
-                    left="clamped", right="free")
+@pytest.mark.parametrize("ex", MINE)
+def test_variant_notebooks_carry_the_data_and_no_answer(ex, _default_data):
+    import json
 
-
-def test_ex11_matrices_against_field_equations():
-    E_beam = _ex11_E_beam()
-    E_tip = _ex11_E_tip()
-    # expm of the field equations vs the library's closed-form beam functions: rounding
-    # (measured 1.8e-16 of the largest entry); the checker compares entry by entry (2e-3)
-    assert np.allclose(vx._part("ex11.E_all").expected(), E_tip @ E_beam, rtol=1e-12,
-                       atol=1e-12 * np.abs(E_beam).max())
-    _status(vx.check("ex11.E_tip", E_tip), "correct")
-    _status(vx.check("ex11.E_all", E_tip @ E_beam), "correct")
-    g = G11
-    for wrong, pattern in [(_ex11_E_tip(F=-g["F"]), r"sign of the force"),
-                           (_ex11_E_tip(power=1), "square Omega"),
-                           (_ex11_E_tip(m=-g["m_tip"]), "sign of the inertia term"),
-                           (_ex11_E_tip(F=0.0), "the force is missing"),
-                           (_ex11_E_tip(row=2), "shear Q")]:
-        _status(vx.check("ex11.E_tip", wrong), "incorrect", pattern)
-    for wrong, pattern in [(E_beam @ E_tip, "wrong order"),
-                           (_ex11_E_tip(F=0.0) @ E_beam, "load is missing"),
-                           (_ex11_E_tip(m=0.0) @ E_beam, "tip mass is missing"),
-                           (_ex11_E_tip(F=-g["F"]) @ E_beam, "sign of the force column")]:
-        _status(vx.check("ex11.E_all", wrong), "incorrect", pattern)
-
-
-def test_ex11_tip_amplitude_against_closed_form_and_fem():
-    g = G11
-    Y = _ex11_closed_form()
-    Y_tm = _ex11_solve(_ex11_E_tip() @ _ex11_E_beam())
-    # closed form vs the extended matrices: both exact; cosh(lambda) ~ 10 costs a digit
-    # (measured 3e-16); rtol 1e-10
-    assert abs(Y_tm / Y - 1) < 1e-10 and abs(vx._part("ex11.Y_tip").expected() / Y - 1) < 1e-10
-    _status(vx.check("ex11.Y_tip", Y), "correct", "Exact")
-    _status(vx.check("ex11.Y_tip", complex(Y)), "correct")               # a complex with 0j
-    # FEM harmonic response, 32 Hermite elements (h^4; measured 3.4e-8 relative), rtol 1e-6
-    chain = _ex11_chain()
-    loads = [tm.PointLoad(at=2, F=g["F"])]
-    model = fem.from_chain(chain, elements_per_member=32)
-    X = vk.harmonic_response(model.system, model.load_vector(loads), g["Omega"])
-    Y_fem = complex(model.point_displacements(X)[2, 0])
-    assert abs(Y_fem / Y - 1) < 1e-6
-    # mistakes
-    _status(vx.check("ex11.Y_tip", -Y), "incorrect", "moves against the force")
-    _status(vx.check("ex11.Y_tip", _ex11_solve(_ex11_E_tip() @ _ex11_E_beam(), row=1)),
-            "incorrect", "tip rotation")
-    _status(vx.check("ex11.Y_tip", _ex11_closed_form(tip_mass=0.0)), "incorrect", "tip mass is missing")
-    _status(vx.check("ex11.Y_tip", g["F"] * g["L"] ** 3 / (3 * g["EI"])), "incorrect", "static deflection")
-    _status(vx.check("ex11.Y_tip", _ex11_closed_form(Omega=g["Omega"] / (2 * np.pi))), "incorrect",
-            "divided it by 2 pi")
-    _status(vx.check("ex11.Y_tip", [Y, Y]), "invalid", "single number")
-
-
-def _ex11_sums(am, *, Omega=None, squared=True, power=2, scale=None, cumulative=True):
-    g = G11
-    W = g["Omega"] if Omega is None else Omega
-    Yk = np.array([v.points[-1, 0] for v in am])
-    if scale is not None:
-        Yk = Yk * scale
-    t = (Yk**2 if squared else Yk) * g["F"] / (am.omega**power - W**2)
-    return (np.cumsum(t) if cumulative else t)[:4]
-
-
-def test_ex11_modal_approximation_converges_to_the_exact_amplitude():
-    g = G11
-    Y = _ex11_closed_form()
-    am = tm.modes(_ex11_chain(), n=60)
-    Yk = np.array([v.points[-1, 0] for v in am])
-    # reference for the unit modal mass: at Omega = 0 the modal sum is the static tip
-    # flexibility, sum Y_k^2 / omega_k^2 = L^3 / 3EI (60 modes: measured 3e-11 short)
-    assert abs(np.sum(Yk**2 / am.omega**2) / (g["L"] ** 3 / (3 * g["EI"])) - 1) < 1e-8
-    # ... and at Omega the sum over 60 modes is the closed form (measured 1.4e-10)
-    assert abs(np.sum(Yk**2 * g["F"] / (am.omega**2 - g["Omega"] ** 2)) / Y - 1) < 1e-8
-    sums = _ex11_sums(am)
-    err = np.abs(sums - Y) / abs(Y)
-    assert np.all(np.diff(err) < 0) and err[0] > 0.01 and err[-1] < 2e-4
-    _status(vx.check("ex11.Y_modal", sums), "correct")
-    _status(vx.check("ex11.modal_error", err), "correct", "falls fast")
-    four = tm.modes(_ex11_chain(), n=4)
-    mx = four.normalize("max")
-    scale = np.array([mx[k].points[-1, 0] / four[k].points[-1, 0] for k in range(4)])
-    for kw, pattern in [(dict(cumulative=False), "single terms"), (dict(squared=False), "enters twice"),
-                        (dict(power=1), r"omega_k\^2 - Omega\^2"), (dict(scale=scale), "unit modal mass"),
-                        (dict(Omega=g["Omega"] / (2 * np.pi)), "divided it by 2 pi")]:
-        _status(vx.check("ex11.Y_modal", _ex11_sums(four, **kw)), "incorrect", pattern)
-    _status(vx.check("ex11.Y_modal", -sums), "incorrect", "wrong sign")
-    _status(vx.check("ex11.modal_error", np.abs(sums - Y)), "incorrect", "absolute errors")
-    _status(vx.check("ex11.modal_error", 100 * err), "incorrect", "percent")
-    _status(vx.check("ex11.modal_error", np.abs(sums - Y) / np.abs(sums)), "incorrect",
-            "relative to the exact amplitude")
-
-
-def test_ex11_parts_and_placeholders():
-    assert vx.exercise_ids("ex11") == ("ex11.E_tip", "ex11.E_all", "ex11.Y_tip", "ex11.Y_modal",
-                                       "ex11.modal_error")
-    for pid in vx.exercise_ids("ex11"):
-        _status(vx.check(pid, ...), "unanswered")
-        assert sum(1 for _ in vx._part(pid).mistakes()) >= 2, pid
-
-
-# ======================================================================= exercise 12
-G12 = vx.given("ex12")
-
-
-def _ex12_matrices(dampers=None):
-    """Classic M, K, C of the chain typed from the free-body diagrams."""
-    g = G12
-    m, k = np.array(g["masses"]), np.array(g["springs"])
-    c = np.array(g["dampers"] if dampers is None else dampers)
-
-    def chain_matrix(s):
-        A = np.diag(s + np.append(s[1:], 0.0))
-        return A - np.diag(s[1:], 1) - np.diag(s[1:], -1)
-
-    return np.diag(m), chain_matrix(k), chain_matrix(c)
-
-
-def _ex12_integrated(t):
-    """Direct time integration of M x'' + C x' + K x = 0 (scipy DOP853, rtol 1e-11)."""
-    from scipy.integrate import solve_ivp
-
-    M, K, C = _ex12_matrices()
-    Mi = np.linalg.inv(M)
-    A = np.block([[np.zeros((3, 3)), np.eye(3)], [-Mi @ K, -Mi @ C]])
-    y0 = np.array([0.0, 0.0, G12["x0"], 0.0, 0.0, 0.0])
-    sol = solve_ivp(lambda _, y: A @ y, (t[0], t[-1]), y0, method="DOP853", t_eval=t,
-                    rtol=1e-11, atol=1e-15)
-    return sol.y[2]
-
-
-def _ex12_chain(dampers=None):
-    g = G12
-    cs = g["dampers"] if dampers is None else dampers
-    return tm.Chain([e for k, c, m in zip(g["springs"], cs, g["masses"])
-                     for e in (tm.Spring(k=k, c=c), tm.LumpedMass(m=m))])
-
-
-def _ex12_run(damping, t=None, point=5, element=5):
-    t = np.linspace(0.0, G12["T"], G12["nt"]) if t is None else t
-    r = tm.transient_response(_ex12_chain(), t, initial={element: [G12["x0"]]}, n_modes=3,
-                              damping=damping)
-    return t, r.Y[point]
-
-
-def _ex12_idx(t):
-    return np.abs(t[:, None] - np.array(G12["t_samples"])).argmin(axis=0)
-
-
-def test_ex12_damping_matrix_against_classic_modes():
-    M, K, C = _ex12_matrices()
-    md = vk.modes(vk.System(M, K))             # classic unit-modal-mass modes (own signs)
-    Ckp = md.shapes.T @ C @ md.shapes
-    # the classic projection Phi^T C Phi equals the augmented <C V^k, V^p> up to the sign of
-    # each mode (checker: any signs); rounding of the eigenvectors (measured 1.8e-15), 1e-12 here
-    _status(vx.check("ex12.Ckp", Ckp), "correct", "couple")
-    D = np.diag([1.0, -1.0, 1.0])
-    _status(vx.check("ex12.Ckp", D @ Ckp @ D), "correct")
-    e = vx._part("ex12.Ckp").expected()
-    assert np.allclose(np.abs(e), np.abs(Ckp), rtol=0, atol=1e-12 * np.abs(e).max())
-    assert np.max(np.abs(e - np.diag(np.diag(e)))) > 0.1 * np.max(np.abs(e))     # full
-    # mistakes: a mass displacement for the stretch, the diagonal only, max-normalised modes
-    Cwrong = np.diag(G12["dampers"])             # each damper acting on one mass alone
-    _status(vx.check("ex12.Ckp", md.shapes.T @ Cwrong @ md.shapes), "incorrect", "its stretch")
-    _status(vx.check("ex12.Ckp", np.diag(np.diag(Ckp))), "incorrect", "only the diagonal")
-    S = md.shapes / np.abs(md.shapes).max(axis=0)
-    _status(vx.check("ex12.Ckp", S.T @ C @ S), "incorrect", "unit-modal-mass")
-    _status(vx.check("ex12.Ckp", 5.0 * np.eye(3)), "incorrect", "not proportional")
-    _status(vx.check("ex12.Ckp", Ckp[:2, :2]), "invalid", r"shape \(3, 3\)")
-
-
-def test_ex12_exact_reference_against_direct_integration():
-    t = np.linspace(0.0, G12["T"], G12["nt"])
-    x = _ex12_integrated(t)
-    M, K, C = _ex12_matrices()
-    exact = vk.free_response(vk.System(M, K, C), t, [0.0, 0.0, G12["x0"]]).x[2]
-    # DOP853 at rtol 1e-11 over 6 periods of mode 1 vs complex modes: measured 1.4e-13 m
-    # (x0 = 1e-2 m); atol 1e-10 m
-    assert np.max(np.abs(x - exact)) < 1e-10
-    # the treatments' errors against it, [diagonal, external] (measured 3.9e-4, 4.7e-5 m)
-    errs = np.array([np.max(np.abs(_ex12_run(k)[1] - x)) for k in ("diagonal", "external")])
-    _status(vx.check("ex12.errors", errs), "correct")
-    assert errs[0] > 5 * errs[1] > 0
-    idx = _ex12_idx(t)
-    for pid, kind in (("ex12.X_diag", "diagonal"), ("ex12.X_ext", "external")):
-        _status(vx.check(pid, _ex12_run(kind)[1][idx]), "correct")
-        _status(vx.check(pid, x[idx]), "incorrect", "exact response")
-    # error mistakes
-    _status(vx.check("ex12.errors", errs[::-1]), "incorrect", "swapped")
-    at = np.array([np.max(np.abs(_ex12_run(k)[1][idx] - x[idx])) for k in ("diagonal", "external")])
-    _status(vx.check("ex12.errors", at), "incorrect", "not only at the five sample")
-    undamped = np.max(np.abs(_ex12_run(None)[1] - x))
-    _status(vx.check("ex12.errors", [undamped, errs[1]]), "incorrect", "undamped response")
-    _status(vx.check("ex12.errors", errs / G12["x0"]), "incorrect", "in metres")
-
-
-def test_ex12_treatment_mistakes():
-    t = np.linspace(0.0, G12["T"], G12["nt"])
-    idx = _ex12_idx(t)
-    _status(vx.check("ex12.X_diag", _ex12_run(None)[1][idx]), "incorrect", "undamped")
-    _status(vx.check("ex12.X_diag", _ex12_run("external")[1][idx]), "incorrect", "treatment 4")
-    _status(vx.check("ex12.X_diag", _ex12_run("diagonal", point=3)[1][idx]), "incorrect", "mass 2")
-    _status(vx.check("ex12.X_diag", _ex12_run("diagonal", element=3)[1][idx]), "incorrect",
-            r"initial=\{3")
-    coarse = np.concatenate([[0.0], G12["t_samples"]])
-    _status(vx.check("ex12.X_ext", _ex12_run("external", t=coarse)[1][1:]), "incorrect",
-            "sample times only")
-    _status(vx.check("ex12.X_ext", _ex12_run("diagonal")[1][idx]), "incorrect", "treatment 1")
-    _status(vx.check("ex12.X_ext", _ex12_run(None)[1][idx]), "incorrect", "undamped")
-    _status(vx.check("ex12.X_ext", _ex12_run("external", point=3)[1][idx]), "incorrect", "mass 2")
-
-
-def test_ex12_step_dependence_of_the_two_treatments():
-    """The physics of part (e): the external treatment is first order in dt, the diagonal
-    one's error is independent of dt (reference: direct integration on each grid)."""
-    err = {}
-    for nt in (G12["nt"], 10 * (G12["nt"] - 1) + 1):
-        t = np.linspace(0.0, G12["T"], nt)
-        x = _ex12_integrated(t)
-        err[nt] = [np.max(np.abs(_ex12_run(k, t)[1] - x)) for k in ("diagonal", "external")]
-    a, b = err.values()
-    assert abs(a[0] / b[0] - 1) < 0.01            # measured 4e-5
-    assert 5 < a[1] / b[1] < 20                   # measured 10.0
-    _status(vx.check("ex12.finer", "b"), "correct", "first order")
-    for letter in "acd":
-        _status(vx.check("ex12.finer", letter), "incorrect", "no:")
-    _status(vx.check("ex12.finer", "e"), "invalid")
-
-
-def test_ex12_parts_and_placeholders():
-    assert vx.exercise_ids("ex12") == ("ex12.Ckp", "ex12.X_diag", "ex12.X_ext", "ex12.errors",
-                                       "ex12.finer")
-    for pid in vx.exercise_ids("ex12"):
-        _status(vx.check(pid, ...), "unanswered")
-        part = vx._part(pid)
-        n = len(part.choices) - 1 if part.kind == "choice" else sum(1 for _ in part.mistakes())
-        assert n >= 2, pid
+    path = Path(__file__).resolve().parents[1] / "exercises" / NB[ex]
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    out = personalise(nb, name=path.name, student="s042")
+    text = json.dumps(out)
+    g = draw(_module(ex), "s042")
+    assert "BEGIN SOLUTION" not in text and out["metadata"]["vibkit"]["student"] == "s042"
+    given = [float(v) for v in np.hstack([np.ravel(x) for x in g.values()])]
+    with using(Variant(ex, g, "s042", graded=True)):
+        for p in _module(ex).PARTS:
+            if p.kind == "choice":
+                continue
+            for v in np.atleast_1d(np.asarray(p.expected(), dtype=float)).ravel():
+                if abs(v) > 1e-9 and not float(v).is_integer() and not np.any(np.isclose(v, given)):
+                    assert f"{v:.4g}" not in text, (p.id, v)

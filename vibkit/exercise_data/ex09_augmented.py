@@ -22,16 +22,15 @@ system (Hermite beam elements, h^4 convergence) and an own Gauss rule.
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
 from .parts import Part, parallel
+from .variants import Given, cache, spread
 
 EXERCISE = "ex09"
-GIVEN = {"k": 800.0, "m": 1.5,                     # N/m, kg: spring and carriage
-         "EI": 120.0, "rhoA": 2.4, "L": 1.2,       # N m^2, kg/m, m: the beam
-         "n_modes": 3}
+GIVEN = Given(EXERCISE, {"k": 800.0, "m": 1.5,                     # N/m, kg: spring, carriage
+                         "EI": 120.0, "rhoA": 2.4, "L": 1.2,       # N m^2, kg/m, m: the beam
+                         "n_modes": 3})
 N = 3
 _NG = 40          # Gauss points on the beam for the operator slips (beta L < 6: exact)
 
@@ -166,31 +165,62 @@ def _kk_mistakes():
 PARTS = [
     Part(f"{EXERCISE}.omega", "first three natural frequencies omega [rad/s]", "frequencies",
          expected=lambda: np.asarray(_modes().omega), symbol="omega", unit="rad/s",
-         mistakes=_omega_mistakes,
+         mistakes=_omega_mistakes, elementwise=True, points=1.0,
          hint="Chain([Spring(k), LumpedMass(m), Beam(EI, rhoA, L)], left='clamped', "
               "right='free'); tm.modes(chain, n=3).omega.",
+         hints=("The spring is element 0 (from the clamp to the carriage), the carriage "
+                "element 1, the beam element 2; the right end is free.",),
          note="Mode 1 is mostly the carriage bouncing on the spring with the beam, mode 2 "
               "mostly the beam bending against the carriage."),
     Part(f"{EXERCISE}.V1", "augmented eigenvector of mode 1, [Y_m, Y_b(L/2), Y_b(L)], "
          "scaled to Y_b(L) = 1", "array", expected=lambda: _samples(tip_scaled()[0]),
-         symbol="V1", mistakes=_v1_mistakes,
+         symbol="V1", mistakes=_v1_mistakes, points=1.0,
          hint="v = am[0]; Y_m = v.body(1)[0] (the carriage), Y_b = v.body(2) (a function of "
               "x along the beam); divide by Y_b(L).",
+         hints=("Y_b takes an array of positions: Yb(np.array([L / 2, L])).",),
          note="V^1 is a number for the carriage and a function for the beam: both together "
               "are one augmented eigenvector."),
     Part(f"{EXERCISE}.Mkp", "augmented mass products <M V^k, V^p> [kg] of modes 1-3, each "
          "scaled to a unit tip deflection (3 x 3)", "array",
          expected=lambda: np.array(_products().mass), symbol="Mkp", unit="kg",
-         mistakes=_mkp_mistakes,
+         mistakes=_mkp_mistakes, points=2.0,
+         flagged=("vibkit.mstmm.augmented.orthogonality", "vibkit.mstmm.ChainModes.orthogonality"),
          hint="<M V^k, V^p> = m Y_m^k Y_m^p + int_0^L rhoA Y_b^k(x) Y_b^p(x) dx; integrate "
               "with a Gauss-Legendre rule (40 points on [0, L]).",
+         hints=("xg, wg = np.polynomial.legendre.leggauss(40); x = (xg + 1) L / 2, "
+                "w = wg L / 2; the beam's deflection at x is v.at(2, x)[0].",
+                "With Ym (3,) and Yx (3, 40): m np.outer(Ym, Ym) + (Yx * rhoA * w) @ Yx.T."),
          note="Diagonal (off-diagonals at rounding): the augmented eigenvectors are orthogonal "
               "under the augmented mass operator; the diagonal holds the modal masses M_k."),
     Part(f"{EXERCISE}.Kk", "generalised stiffnesses K_k = <K V^k, V^k> [N/m] of the same "
          "scaled modes 1-3", "array", expected=lambda: np.diag(_products().stiffness).copy(),
-         symbol="Kk", unit="N/m", mistakes=_kk_mistakes,
+         symbol="Kk", unit="N/m", mistakes=_kk_mistakes, elementwise=True, points=2.0,
+         flagged=("vibkit.mstmm.augmented.orthogonality", "vibkit.mstmm.ChainModes.orthogonality"),
          hint="<K V^k, V^k> = k (Y_m^k)^2 + int_0^L (M^k(x))^2 / EI dx, with the bending "
               "moment M = v.at(2, x)[2].",
+         hints=("The spring's stretch is Y_m - 0: the clamp does not move.",),
          note="K_k / M_k = omega_k^2: the Rayleigh quotient of an eigenvector is its "
               "eigenvalue."),
 ]
+
+
+def draw(pick):
+    """A variant: k 400-1600 N/m, m 0.8-2.5 kg, EI 60-200 N m^2, rhoA 1.5-3.5 kg/m (far from
+    1: the slip without rhoA stays wrong), L 0.9-1.5 m."""
+    return {"k": pick(400.0, 1600.0, 50.0), "m": pick(0.8, 2.5, 0.1),
+            "EI": pick(60.0, 200.0, 5.0), "rhoA": pick(1.5, 3.5, 0.1),
+            "L": pick(0.9, 1.5, 0.05), "n_modes": 3}
+
+
+def well_posed(g):
+    """Frequencies 15 % apart; the modal masses of the tip-scaled modes 5 % away from 1 (else
+    unit-mass products and omega_k^2 would pass for M_kp and K_k); the carriage moves in
+    mode 1 (|Y_m| >= 0.1 of the tip) so that its term and its point matter."""
+    M = np.diag(_products().mass)
+    if spread(_modes().omega) < 0.15:
+        return "two frequencies within 15 %"
+    if np.min(np.abs(M - 1.0)) < 0.05:
+        return "a modal mass of the tip-scaled modes within 5 % of 1"
+    if abs(_samples(tip_scaled()[0])[0]) < 0.1:
+        return "the carriage hardly moves in mode 1"
+    return None

@@ -23,17 +23,16 @@ closed forms of the simply supported span, and against FEM.
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
 from .parts import Part
+from .variants import Given, cache
 
 EXERCISE = "ex10"
-GIVEN = {"EI": 2.0e6,                   # N m^2 (both spans)
-         "q": 3000.0,                   # N/m, downward on both spans
-         "L1": 4.0, "L2": 3.0,          # m
-         "n_grid": 4001}                # samples along span 1 in part (d)
+GIVEN = Given(EXERCISE, {"EI": 2.0e6,                 # N m^2 (both spans)
+                         "q": 3000.0,                 # N/m, downward on both spans
+                         "L1": 4.0, "L2": 3.0,        # m
+                         "n_grid": 4001})             # samples along span 1 in part (d)
 
 
 def _chain():
@@ -144,34 +143,59 @@ def _largest_mistakes():
          abs(a[0] - e[0]) > 2e-3 * e[0] and abs(a[0] - e[0]) <= 0.1 * g["L1"] and
          abs(a[0] - g["L1"] / 2) > 2e-3 * g["L1"],          # mid-span: the first slip
          "nearly: x (and with it Y) is not precise enough; the minimum is flat, so sample "
-         f"finely, e.g. np.linspace(0, L1, {g['n_grid']})"),
+         "finely, np.linspace(0, L1, n_grid)"),
     ]
 
 
 PARTS = [
     Part(f"{EXERCISE}.reactions", "support reactions [R_A, R_B, R_C] [N], upward positive",
          "array", expected=_reactions, symbol="R", unit="N", mistakes=_reaction_mistakes,
+         variable="R", points=2.0,
+         hints=("The left and right ends are 'pinned'; R_A is s.reactions[0].force.",),
          hint="Chain([Beam(L1), Support(), Beam(L2)], left='pinned', right='pinned'); "
               "tm.static_response(...).reactions, each .force (upward on the beam).",
          note="R_A + R_B + R_C = q (L1 + L2): vertical equilibrium; the continuity over B "
               "makes the problem statically indeterminate (one redundant)."),
     Part(f"{EXERCISE}.M_B", "bending moment M_B [N m] over the support (sagging positive)",
          "scalar", expected=lambda: float(solution().M[1]), symbol="M_B", unit="N m",
-         mistakes=_moment_mistakes,
+         mistakes=_moment_mistakes, points=1.0,
+         hints=("Sagging positive: over a support a continuous beam hogs, so M_B < 0.",),
          hint="s.M at point 1 (the support, element 1's input); by hand: the three-moment "
               "equation M_A L1 + 2 M_B (L1 + L2) + M_C L2 = -q L1^3 / 4 - q L2^3 / 4.",
          note="Negative: the beam hogs over the support."),
     Part(f"{EXERCISE}.Y_mid", "deflections [Y(L1/2) of span 1, Y(L2/2) of span 2] [m], up "
          "positive", "array", expected=_midspan, symbol="Y_mid", unit="m",
-         mistakes=_midspan_mistakes, elementwise=True,
+         mistakes=_midspan_mistakes, elementwise=True, points=1.0,
+         hints=("x is measured from each member's input point: L2 / 2 along element 2.",),
          hint="s.at(0, L1 / 2)[0] and s.at(2, L2 / 2)[0] (element 2 is the second span).",
          note="The support moment lifts both spans: far less deflection than two simply "
               "supported spans."),
     Part(f"{EXERCISE}.largest", "largest deflection of span 1: [x, Y(x)] (x [m] from A, "
          "Y [m])", "array", expected=_largest, symbol="largest", mistakes=_largest_mistakes,
-         elementwise=True,
-         hint="Sample the deflection s.at(0, x)[0] on x = np.linspace(0, L1, 4001) and take "
-              "the minimum (np.argmin).",
+         elementwise=True, points=1.0,
+         hint="Sample the deflection s.at(0, x)[0] on x = np.linspace(0, L1, n_grid) and "
+              "take the minimum (np.argmin).",
+         hints=("The deflection is negative (downward): the largest deflection is the "
+                "minimum of Y.",),
          note="Closer to A than the middle: the hogging moment over B tilts the span's "
               "deflection curve."),
 ]
+
+
+def draw(pick):
+    """A variant: EI 1e6-5e6 N m^2, q 1-5 kN/m, L1 4-6 m, L2 = (0.5-0.8) L1 (unequal spans:
+    the equal-span formulas stay wrong; span 1 the longer one, so it sags)."""
+    L1 = pick(4.0, 6.0, 0.1)
+    return {"EI": pick(1.0e6, 5.0e6, 1.0e5), "q": pick(1000.0, 5000.0, 100.0), "L1": L1,
+            "L2": float(round(L1 * pick(0.5, 0.8, 0.01), 2)), "n_grid": 4001}
+
+
+def well_posed(g):
+    """Span 2 visibly deflects at its middle (|Y| >= 5 % of span 1's: compared entry by
+    entry) and the largest deflection of span 1 lies 5 % of L1 away from its middle."""
+    Y = _midspan()
+    if abs(Y[1]) < 0.05 * abs(Y[0]):
+        return "span 2 hardly deflects at its middle"
+    if abs(_largest()[0] - g["L1"] / 2) < 0.05 * g["L1"]:
+        return "the largest deflection of span 1 is too close to its middle"
+    return None

@@ -25,18 +25,17 @@ static flexibility sum ``sum Y_k^2 / omega_k^2 = L^3 / 3EI`` and FEM.
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
 from .parts import Part
+from .variants import Given, cache
 
 EXERCISE = "ex11"
-GIVEN = {"EI": 50.0, "rhoA": 1.2, "L": 1.0,      # N m^2, kg/m, m
-         "m_tip": 0.3,                            # kg
-         "F": 2.0,                                # N, amplitude of the tip force
-         "Omega": 40.0,                           # rad/s
-         "n_list": (1, 2, 3, 4)}                  # modes in the modal sums
+GIVEN = Given(EXERCISE, {"EI": 50.0, "rhoA": 1.2, "L": 1.0,      # N m^2, kg/m, m
+                         "m_tip": 0.3,                            # kg
+                         "F": 2.0,                                # N, tip force amplitude
+                         "Omega": 40.0,                           # rad/s
+                         "n_list": (1, 2, 3, 4)})                 # modes in the modal sums
 
 
 def _chain(tip_mass: bool = True):
@@ -75,9 +74,7 @@ def tip_amplitude(Omega=None, tip_mass=True) -> float:
 
     W = GIVEN["Omega"] if Omega is None else Omega
     h = tm.steady_state(_chain(tip_mass), W, loads=_loads(at=2 if tip_mass else 1))
-    Y = complex(h.Y[-1])
-    assert Y.imag == 0.0          # undamped: real amplitude (in phase or opposite)
-    return Y.real
+    return complex(h.Y[-1]).real      # undamped: a real amplitude (in phase or opposite)
 
 
 @cache
@@ -200,28 +197,62 @@ def _error_mistakes():
 PARTS = [
     Part(f"{EXERCISE}.E_tip", "extended transfer matrix E_tip of the tip mass with the force "
          "at Omega (5 x 5)", "array", expected=lambda: _E()[1], symbol="E_tip",
-         mistakes=_tip_mistakes, elementwise=True,
+         mistakes=_tip_mistakes, elementwise=True, points=1.0,
+         hints=("Start from np.eye(5): only row 3 (the shear Q) changes, in column 0 (the "
+                "mass) and column 4 (the force).",),
          hint="E_tip = [[U_m, f], [0, 1]]: U_m passes Y, Theta, M and adds m Omega^2 Y to Q; "
               "f = [0, 0, 0, F]."),
     Part(f"{EXERCISE}.E_all", "extended transfer matrix E_all of the whole chain at Omega "
          "(5 x 5)", "array", expected=lambda: _E()[1] @ _E()[0], symbol="E_all",
-         mistakes=_all_mistakes, elementwise=True,
+         mistakes=_all_mistakes, elementwise=True, points=1.0,
+         flagged=("vibkit.mstmm.Chain.extended_transfer_matrix",),
          hint="E_beam = the beam's extended matrix (no load on it): "
               "chain.extended_transfer_matrices(Omega, loads)[0]; E_all = E_tip @ E_beam."),
     Part(f"{EXERCISE}.Y_tip", "tip amplitude Y [m] from E_all (exact)", "scalar",
-         expected=tip_amplitude, symbol="Y_tip", unit="m", mistakes=_Y_mistakes,
+         expected=tip_amplitude, symbol="Y_tip", unit="m", mistakes=_Y_mistakes, points=2.0,
+         flagged=("vibkit.mstmm.steady_state",),
+         hints=("Cramer: with a, b, c = E[2, 2], E[2, 3], -E[2, 4] and d, e, f = E[3, 2], "
+                "E[3, 3], -E[3, 4], M_0 = (c e - b f) / (a e - b d), Q_0 = (a f - c d) / "
+                "(a e - b d).",),
          hint="z_0 = [0, 0, M_0, Q_0]: rows 2 and 3 of E_all @ [z_0; 1] vanish (free end); "
               "solve them for M_0, Q_0 and take row 0.",
          note="Exact (no modes, no truncation); tm.steady_state solves the same equations."),
     Part(f"{EXERCISE}.Y_modal", "modal approximation of the tip amplitude [m] with 1, 2, 3, "
          "4 modes", "array", expected=modal_sums, symbol="Y_modal", unit="m",
-         mistakes=_modal_mistakes, elementwise=True,
+         mistakes=_modal_mistakes, elementwise=True, points=2.0,
+         hints=("np.cumsum(terms) gives the sums of the first 1, 2, 3, 4 terms.",),
          hint="am = tm.modes(chain, n=4) (unit modal mass); Y_k = am[k].points[-1, 0]; "
               "Y_n = sum over the first n of Y_k^2 F / (omega_k^2 - Omega^2)."),
     Part(f"{EXERCISE}.modal_error", "relative error |Y_n - Y| / |Y| of the modal "
          "approximation with 1, 2, 3, 4 modes", "array", expected=modal_errors,
-         symbol="modal_error", mistakes=_error_mistakes, elementwise=True,
+         symbol="modal_error", mistakes=_error_mistakes, elementwise=True, points=1.0,
          hint="np.abs(Y_modal - Y_tip) / abs(Y_tip).",
          note="The error falls fast: a left-out mode k adds about F Y_k^2 / omega_k^2 "
               "(its static share), and omega_k^2 grows like k^4 along a beam."),
 ]
+
+
+_BETA1 = 1.875104068711961          # first root of cos(bL) cosh(bL) = -1 (cantilever)
+
+
+def draw(pick):
+    """A variant: EI 30-100 N m^2, rhoA 0.8-2 kg/m, L 0.8-1.4 m, tip mass 0.1-0.6 kg, F 1-5
+    N; Omega (to 0.1 rad/s) 1.5-3.5 times the bare cantilever's first frequency (the tip
+    mass lowers omega_1, so Omega lies above it)."""
+    g = {"EI": pick(30.0, 100.0, 5.0), "rhoA": pick(0.8, 2.0, 0.1), "L": pick(0.8, 1.4, 0.05),
+         "m_tip": pick(0.1, 0.6, 0.05), "F": pick(1.0, 5.0, 0.5), "n_list": (1, 2, 3, 4)}
+    w1 = _BETA1**2 * float(np.sqrt(g["EI"] / (g["rhoA"] * g["L"] ** 4)))
+    g["Omega"] = float(round(pick(1.5, 3.5, 0.05) * w1, 1))
+    return g
+
+
+def well_posed(g):
+    """Omega 15 % above omega_1 and 30 % below omega_2; the modal errors fall with every mode
+    added and stay 1e-7 above rounding (so the relative errors are well defined)."""
+    w = _modes(max(g["n_list"])).omega
+    if g["Omega"] < 1.15 * w[0] or g["Omega"] > w[1] / 1.3:
+        return "Omega too close to a natural frequency"
+    e = modal_errors()
+    if np.any(np.diff(e) >= 0) or e[-1] < 1e-7:
+        return "modal errors not decreasing clearly"
+    return None

@@ -28,19 +28,18 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
-from functools import cache
-
 import numpy as np
 
 from .parts import Part, close
+from .variants import Given, cache, spread
 
 EXERCISE = "ex12"
-GIVEN = {"masses": (1.0, 1.5, 1.0),            # kg
-         "springs": (400.0, 300.0, 200.0),     # N/m
-         "dampers": (1.0, 4.0, 0.0),           # N s/m, in parallel with the springs
-         "x0": 0.01,                           # m, initial displacement of mass 3
-         "T": 5.0, "nt": 2001,                 # s, samples of the time grid t
-         "t_samples": (1.0, 2.0, 3.0, 4.0, 5.0)}
+GIVEN = Given(EXERCISE, {"masses": (1.0, 1.5, 1.0),            # kg
+                         "springs": (400.0, 300.0, 200.0),     # N/m
+                         "dampers": (1.0, 4.0, 0.0),           # N s/m, parallel to the springs
+                         "x0": 0.01,                           # m, mass 3 at t = 0
+                         "T": 5.0, "nt": 2001,                 # s, samples of the time grid t
+                         "t_samples": (1.0, 2.0, 3.0, 4.0, 5.0)})
 
 
 def _chain(dampers=None):
@@ -61,8 +60,9 @@ def _sample_index(t) -> np.ndarray:
 
 
 @cache
-def _response(damping, nt=None, point=5, initial_element=5):
-    """Mass displacement (point ``point``) over the grid: the treatment's, or 'exact'."""
+def _run(damping, nt=None, initial_element=5):
+    """``(t, X at every point)`` over the grid: the treatment's response, or 'exact' (the
+    classic chain's, at the masses' points 1, 3, 5)."""
     from vibkit import mstmm as tm
 
     g = GIVEN
@@ -71,11 +71,20 @@ def _response(damping, nt=None, point=5, initial_element=5):
         import vibkit as vk
 
         sys = vk.chain(list(g["masses"]), list(g["springs"]), dampers=list(g["dampers"]))
-        return t, vk.free_response(sys, t, [0.0, 0.0, g["x0"]]).x[(point - 1) // 2]
+        x = vk.free_response(sys, t, [0.0, 0.0, g["x0"]]).x
+        X = np.zeros((7, t.size))
+        X[[1, 3, 5]] = x
+        return t, X
     d = None if damping == "none" else damping
     r = tm.transient_response(_chain(), t, initial={initial_element: [g["x0"]]}, n_modes=3,
                               damping=d)
-    return t, r.Y[point]
+    return t, np.asarray(r.Y)
+
+
+def _response(damping, nt=None, point=5, initial_element=5):
+    """Mass displacement (point ``point``) over the grid."""
+    t, X = _run(damping, nt, initial_element)
+    return t, X[point]
 
 
 def samples(damping, **kw) -> np.ndarray:
@@ -172,7 +181,6 @@ def _ext_mistakes():
                               "damping='external'"),
         (samples("none"), "undamped: pass damping='external'"),
         (samples("external", point=3), _M2),
-        (samples("exact"), _EXACT),
     ]
 
 
@@ -213,25 +221,52 @@ PARTS = [
     ModalMatrixPart(f"{EXERCISE}.Ckp", "modal damping matrix C_kp = <C V^k, V^p> [1/s] of "
                     "the unit-modal-mass modes (3 x 3)", "array",
                     expected=_damping_matrix, symbol="Ckp", unit="1/s", mistakes=_ckp_mistakes,
+                    points=2.0, flagged=("vibkit.mstmm.transient._modal_damping_matrix",),
+                    hints=("The damper of spring element 2j stretches by P[2j + 1] - P[2j]; "
+                           "the first one's input point is the wall (X = 0).",),
                     hint="am = tm.modes(chain); P[j] = X at point j of each mode; damper j sits "
                          "in spring element 2j between points 2j and 2j + 1: "
                          "C += c_j np.outer(P[2j+1] - P[2j], P[2j+1] - P[2j]).",
                     note="Full, not diagonal: these dampers couple the modal equations."),
     Part(f"{EXERCISE}.X_diag", "displacement X of mass 3 [m] at the sample times, "
          "damping='diagonal'", "array", expected=lambda: samples("diagonal"), symbol="X_diag",
-         unit="m", mistakes=_diag_mistakes,
+         unit="m", mistakes=_diag_mistakes, points=1.0,
+         hints=("Mass 3 is element 5 and sits at point 5: initial={5: [x0]}, r.Y[5][idx].",),
          hint="tm.transient_response(chain, t, initial={5: [x0]}, n_modes=3, "
               "damping='diagonal'); r.Y[5] at the sample times."),
     Part(f"{EXERCISE}.X_ext", "displacement X of mass 3 [m] at the sample times, "
          "damping='external'", "array", expected=lambda: samples("external"), symbol="X_ext",
-         unit="m", mistakes=_ext_mistakes,
-         hint="the same call with damping='external', on the fine grid t."),
+         unit="m", mistakes=_ext_mistakes, points=1.0,
+         hint="the same call with damping='external', on the fine grid t (this treatment "
+              "is close to the exact response, but not equal to it: it lags one step)."),
     Part(f"{EXERCISE}.errors", "largest error max_t |X - X_exact| of mass 3 [m] over the "
          "grid: [diagonal, external]", "array", expected=errors, symbol="errors", unit="m",
-         mistakes=_error_mistakes, elementwise=True,
+         mistakes=_error_mistakes, elementwise=True, points=1.0,
          hint="X_exact = vk.free_response(vk.chain(masses, springs, dampers=dampers), t, "
               "[0, 0, x0]).x[2] (complex modes: exact); np.max(np.abs(X - X_exact)) for each."),
     Part(f"{EXERCISE}.finer", "with a ten times finer grid (a: both errors fall tenfold, "
          "b: only the external one does, c: only the diagonal one does, d: neither changes)",
-         "choice", expected=lambda: "b", choices=_WHICH),
+         "choice", expected=lambda: "b", choices=_WHICH, points=1.0),
 ]
+
+
+def draw(pick):
+    """A variant: masses 0.8-2 kg, springs 150-500 N/m, dampers 0.5-2 and 2-6 N s/m in the
+    first two springs (not proportional to M and K), x0 5-20 mm; the grid (c dt <= 0.015
+    per mode: the external treatment in its first-order range) and the sample times fixed."""
+    return {"masses": tuple(pick(0.8, 2.0, 0.1) for _ in range(3)),
+            "springs": tuple(pick(150.0, 500.0, 10.0) for _ in range(3)),
+            "dampers": (pick(0.5, 2.0, 0.1), pick(2.0, 6.0, 0.5), 0.0),
+            "x0": pick(0.005, 0.02, 0.001), "T": 5.0, "nt": 2001,
+            "t_samples": (1.0, 2.0, 3.0, 4.0, 5.0)}
+
+
+def well_posed(g):
+    """Frequencies 15 % apart; the coupling visible (the diagonal treatment's error at
+    least three times the external one's), so part (e)'s answer shows in the numbers."""
+    if spread(_modes().omega) < 0.15:
+        return "two frequencies within 15 %"
+    e = errors()
+    if e[0] < 3 * e[1]:
+        return "the coupling too weak to tell the treatments apart"
+    return None
