@@ -47,9 +47,13 @@ _LAZY = {
     "proportionality_residual": "damping",
     # _format.py: a rounding-limited number as digits above its noise or as a bound
     "format_bound": "_format",
+    # sdof.py: magnification factor and phase lag of the single-DOF oscillator
+    "magnification": "sdof",
+    "phase_lag": "sdof",
+    "resonance_peak": "sdof",
 }
 _SUBMODULES = ("models", "symbolic", "mstmm", "fem", "plotting", "widgets", "exercises", "drawing", "animation",
-               "errors", "response", "steady_state", "damping", "builders", "modal", "system")
+               "errors", "response", "steady_state", "damping", "builders", "modal", "system", "sdof")
 
 __all__ = ["System", "Coupling", "coupling", "chain", "torsional_chain", "freight_cars",
            "modes", "Modes", "Orthogonality", "orthogonality", "expand", "dynamical_matrix",
