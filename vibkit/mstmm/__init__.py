@@ -33,6 +33,8 @@ _LAZY = {
     "deflection_line": "sampling", "DeflectionLine": "sampling",
     # transient.py
     "transient_response": "transient", "TransientResponse": "transient",
+    # body_stiffness.py: per-body symmetric parts and end terms of <K V^k, V^p>
+    "stiffness_terms": "body_stiffness", "StiffnessTerms": "body_stiffness",
 }
 
 __all__ = sorted(_LAZY)
