@@ -382,3 +382,58 @@ def test_variant_notebooks_carry_the_data_and_no_answer(ex, _default_data):
             for v in np.atleast_1d(np.asarray(p.expected(), dtype=float)).ravel():
                 if abs(v) > 1e-9 and not float(v).is_integer() and not np.any(np.isclose(v, given)):
                     assert f"{v:.4g}" not in text, (p.id, v)
+
+
+# ======================================================================= batch grading
+_GRADE_EDITS = {
+    ("ex10", "mistake"): [(r"M_B = float\(s\.M\[1\]\)", "M_B = -q * L1**2 / 8")],
+    ("ex11", "flagged"): [(r"Y_tip = E_all\[0, 2\] \* M0 \+ E_all\[0, 3\] \* Q0 \+ E_all\[0, 4\]",
+                           "Y_tip = complex(tm.steady_state(chain, Omega, loads=loads).Y[-1]).real")],
+}
+
+
+def _submission(folder, ex, sid, edits=()):
+    """The solved notebook as student ``sid`` hands it in: the variant's data, no hidden
+    tests, no outputs (what the grader re-runs)."""
+    import json
+
+    src = Path(__file__).resolve().parents[1] / "exercises" / NB[ex]
+    nb = json.loads(src.read_text(encoding="utf-8"))
+    g = draw(_module(ex), sid)
+    applied = dict.fromkeys((old for old, _ in edits), 0)
+    for cell in nb["cells"]:
+        s = "".join(cell["source"])
+        s = re.sub(r"### BEGIN HIDDEN TESTS.*?### END HIDDEN TESTS\n?", "", s, flags=re.S)
+        s = s.replace(f'vx.given("{ex}")', f'vx.given("{ex}", student="{sid}", data={g!r})')
+        for old, new in edits:
+            s, n = re.subn(old, new, s)
+            applied[old] += n
+        cell["source"] = s
+        if cell["cell_type"] == "code":
+            cell["outputs"], cell["execution_count"] = [], None
+    assert all(n == 1 for n in applied.values()), applied      # each edit applies once
+    path = folder / sid / NB[ex]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(nb), encoding="utf-8")
+    return path
+
+
+@pytest.mark.slow
+def test_graded_end_to_end(tmp_path, _default_data):
+    """vibkit's grader on real submissions (one kernel each): the solved notebooks with each
+    student's variant get full points; a typical mistake loses its part only; a part computed
+    with its flagged call keeps its points and is flagged."""
+    from vibkit.exercise_data.grading import grade_notebook
+
+    for ex in MINE:
+        r = grade_notebook(_submission(tmp_path, ex, "s001"), "s001", timeout=300)
+        assert not r.reasons, r.reasons
+        assert all(p.points == p.max_points and not p.flags for p in r.parts.values()), ex
+    r = grade_notebook(_submission(tmp_path, "ex10", "s002", _GRADE_EDITS["ex10", "mistake"]),
+                       "s002", timeout=300)
+    assert [k for k, p in r.parts.items() if p.points < p.max_points] == ["ex10.M_B"]
+    assert "EQUAL spans" in r.parts["ex10.M_B"].feedback.message
+    r = grade_notebook(_submission(tmp_path, "ex11", "s003", _GRADE_EDITS["ex11", "flagged"]),
+                       "s003", timeout=300)
+    y = r.parts["ex11.Y_tip"]
+    assert y.points == y.max_points and "vibkit.mstmm.steady_state" in " ".join(y.flags)
