@@ -51,9 +51,11 @@ _LAZY = {
     "magnification": "sdof",
     "phase_lag": "sdof",
     "resonance_peak": "sdof",
+    # modal_assurance.py: modal assurance criterion
+    "mac": "modal_assurance",
 }
 _SUBMODULES = ("models", "symbolic", "mstmm", "fem", "plotting", "widgets", "exercises", "drawing", "animation",
-               "errors", "response", "steady_state", "damping", "builders", "modal", "system", "sdof")
+               "errors", "response", "steady_state", "damping", "builders", "modal", "system", "sdof", "modal_assurance")
 
 __all__ = ["System", "Coupling", "coupling", "chain", "torsional_chain", "freight_cars",
            "modes", "Modes", "Orthogonality", "orthogonality", "expand", "dynamical_matrix",
