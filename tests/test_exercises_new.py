@@ -388,7 +388,8 @@ def test_variant_notebooks_carry_the_data_and_no_answer(ex, _default_data):
 _GRADE_EDITS = {
     ("ex10", "mistake"): [(r"M_B = float\(s\.M\[1\]\)", "M_B = -q * L1**2 / 8")],
     ("ex11", "flagged"): [(r"Y_tip = E_all\[0, 2\] \* M0 \+ E_all\[0, 3\] \* Q0 \+ E_all\[0, 4\]",
-                           "Y_tip = complex(tm.steady_state(chain, Omega, loads=loads).Y[-1]).real")],
+                           "Y_tip = complex(tm.steady_state(chain, Omega, loads=loads)"
+                           ".Y[-1]).real")],
 }
 
 
