@@ -95,7 +95,7 @@ def test_ex09_frequencies_against_fem():
     # reference: FEM, 32 Hermite elements, error ~h^4 from above (measured <= 3.4e-7 on mode
     # 3; 16 elements give 5.5e-6, so the order is 16 per halving); rtol 1e-5: 30x headroom
     assert np.all(w_fem >= am.omega) and np.allclose(w_fem, am.omega, rtol=1e-5, atol=0)
-    _status(vx.check("ex09.omega", w_fem), "correct", "carriage bouncing")
+    _status(vx.check("ex09.omega", w_fem), "correct", "none is missed")
     _status(vx.check("ex09.omega", w_fem.round(3)), "correct")              # typed from a printout
     _status(vx.check("ex09.omega", w_fem / (2 * np.pi)), "incorrect", "Hz")
     _status(vx.check("ex09.omega", w_fem**2), "incorrect", r"omega\^2")

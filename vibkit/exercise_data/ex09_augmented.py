@@ -170,8 +170,8 @@ PARTS = [
               "right='free'); tm.modes(chain, n=3).omega.",
          hints=("The spring is element 0 (from the clamp to the carriage), the carriage "
                 "element 1, the beam element 2; the right end is free.",),
-         note="Mode 1 is mostly the carriage bouncing on the spring with the beam, mode 2 "
-              "mostly the beam bending against the carriage."),
+         note="Every mode moves the carriage and bends the beam together; tm.modes brackets "
+              "each root by the exact frequency count, so none is missed."),
     Part(f"{EXERCISE}.V1", "augmented eigenvector of mode 1, [Y_m, Y_b(L/2), Y_b(L)], "
          "scaled to Y_b(L) = 1", "array", expected=lambda: _samples(tip_scaled()[0]),
          symbol="V1", mistakes=_v1_mistakes, points=1.0,
