@@ -35,7 +35,7 @@ from ..errors import ParameterError
 from .loads import amplitude_samples
 
 __all__ = ["PERIOD_FRACTION", "QUAD_RTOL", "MAX_EVALUATIONS", "expm_stack", "foh_matrices", "impulse_response",
-           "duhamel_increments", "integrate", "compose_steps"]
+           "duhamel_increments", "integrate", "integrate_coupled", "compose_steps"]
 
 #: Longest initial quadrature segment, as a fraction of the shortest modal period.
 PERIOD_FRACTION = 1 / 8
@@ -358,3 +358,41 @@ def compose_steps(A, g, x0):
         a00[:, d:], a01[:, d:], a10[:, d:], a11[:, d:] = m00, m01, m10, m11
         d *= 2
     return np.stack([b0[:, 1:], b1[:, 1:]], -1)
+
+
+def integrate_coupled(omega, C, f, t, x0, v0):
+    """Modal coordinates of ``q'' + C q' + diag(omega^2) q = f`` with the full damping matrix
+    ``C`` (n, n): exact for ``f`` (n, nt) linear between the output times.
+
+    The first-order-hold transition of the coupled state ``x = [q, q']``: with
+    ``A = [[0, I], [-Omega^2, -C]]``, ``B = [0, I]``, the ``expm`` of
+    ``[[A h, B h, 0], [0, 0, I], [0, 0, 0]]`` holds ``Phi = e^{A h}``,
+    ``G0 = int_0^h e^{A s} ds B`` and ``G1 = int_0^h e^{A (h - s)} B s/h ds``, and
+    ``x_{i+1} = Phi x_i + G0 f_i + G1 (f_{i+1} - f_i)``.  One ``expm`` per distinct step.
+    """
+    from scipy.linalg import expm
+
+    omega = np.asarray(omega, float)
+    n, nt = f.shape
+    q = np.zeros((n, nt))
+    qd = np.zeros((n, nt))
+    q[:, 0], qd[:, 0] = x0, v0
+    if nt == 1:
+        return q, qd
+    A = np.zeros((4 * n, 4 * n))
+    A[:n, n:2 * n] = np.eye(n)
+    A[n:2 * n, :n] = -np.diag(omega**2)
+    A[n:2 * n, n:2 * n] = -np.asarray(C, float)
+    A[n:2 * n, 2 * n:3 * n] = np.eye(n)
+    steps = {}
+    x = np.concatenate([q[:, 0], qd[:, 0]])
+    for i, h in enumerate(np.diff(t)):
+        if h not in steps:
+            E = A * h
+            E[2 * n:3 * n, 3 * n:] = np.eye(n)            # the slope block is not scaled by h
+            E = expm(E)
+            steps[h] = (E[:2 * n, :2 * n], E[:2 * n, 2 * n:3 * n], E[:2 * n, 3 * n:])
+        Phi, G0, G1 = steps[h]
+        x = Phi @ x + G0 @ f[:, i] + G1 @ (f[:, i + 1] - f[:, i])
+        q[:, i + 1], qd[:, i + 1] = x[:n], x[n:]
+    return q, qd

@@ -19,7 +19,7 @@ impulse response and the load integrated by adaptive Gauss-Kronrod quadrature be
 output times (a pulse that is zero at every output time still acts).  The only errors are
 modal truncation and the quadrature (relative ``~1e-12``).
 
-Damping (the chapter's four treatments), ``damping=``:
+Damping (the chapter's five treatments), ``damping=``:
 
 ``None``
     undamped.
@@ -39,6 +39,17 @@ Damping (the chapter's four treatments), ``damping=``:
     the full ``C_kp`` coupling kept as an external force evaluated with the modal velocities
     of the previous step, ``f_k -= sum_p C_kp q_p'(t_{i})`` held over ``[t_i, t_{i+1}]``
     (explicit: accurate when ``max c * dt`` is small).
+``{"kind": "operator", "members": {j: c}, "coupling": ...}`` (optional ``"strain_rate": {j: b}``)
+    the damping linear operator (:mod:`vibkit.mstmm.damping_operator`): the lumped dampers
+    plus distributed viscous damping ``c`` [N s/m^2] along members ``j`` (a number or a
+    callable ``c(x)``) and Kelvin-Voigt strain-rate damping ``b`` [s], projected on the modes:
+    ``C_kp = <C V^k, V^p>`` (:func:`~vibkit.mstmm.damping_operator.damping_matrix`).
+    ``"coupling"`` says how the modal equations take it: ``"full"`` keeps the whole matrix and
+    integrates the coupled equations exactly (loads given as numbers; the first-order-hold
+    ``expm`` of the ``2n``-state system, :func:`~vibkit.mstmm.modal_integration.integrate_coupled`),
+    ``"diagonal"`` keeps ``C_kk`` (exact when ``C`` is diagonal, e.g. ``c = a rhoA`` on a
+    beam), ``"external"`` as the ``"external"`` kind.  ``"members"`` may be ``{}`` (the lumped
+    dampers only).
 
 A missing or unknown key, or an unknown ``kind``, raises (the message names the key and the
 keys expected); nothing defaults silently.
@@ -66,11 +77,14 @@ from ..errors import ModelError, NotFiniteError, OptionError, ParameterError, Sh
 from .kinds import NamedStates
 from .chain import check_chain
 from .members import to_local
-from .modal_integration import duhamel_increments, integrate
+from .damping_operator import check_member_damping, damping_matrix
+from .modal_integration import duhamel_increments, integrate, integrate_coupled
 
-__all__ = ["DAMPING_KINDS", "TransientResponse", "transient_response"]
+__all__ = ["DAMPING_KINDS", "COUPLINGS", "TransientResponse", "transient_response"]
 
-DAMPING_KINDS = ("none", "diagonal", "rayleigh", "modal", "external")
+DAMPING_KINDS = ("none", "diagonal", "rayleigh", "modal", "external", "operator")
+#: How the modal equations take the damping operator's matrix (``damping["coupling"]``).
+COUPLINGS = ("full", "diagonal", "external")
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -88,6 +102,8 @@ class TransientResponse(NamedStates):
         Modal coordinates and velocities (unit-modal-mass vectors).
     damping : str
         The damping treatment used.
+    damping_matrix : ndarray (n_modes, n_modes) or None
+        ``C_kp = <C V^k, V^p>`` of the ``"operator"`` kind (None for the other kinds).
     states : ndarray, shape (n_points, s, nt)
         State at every connection point over time (``[Y, Theta, M, Q]`` transverse), also by
         name: ``r.X``, ``r.Theta``, ``r.Qy``, ... (``chain.state_names``), ``(n_points, nt)``.
@@ -100,6 +116,7 @@ class TransientResponse(NamedStates):
     qdot: np.ndarray
     damping: str
     states: np.ndarray
+    damping_matrix: np.ndarray | None = None
 
     @property
     def Y(self) -> np.ndarray:
@@ -134,7 +151,8 @@ class TransientResponse(NamedStates):
 
 # -- damping ----------------------------------------------------------------------------
 _DAMPING_KEYS = {"none": (), "diagonal": (), "external": (), "rayleigh": ("alpha", "beta"),
-                 "modal": ("zeta",)}
+                 "modal": ("zeta",), "operator": ("members", "coupling")}
+_OPTIONAL_KEYS = {"operator": ("strain_rate",)}
 
 
 def _damping_spec(damping):
@@ -150,15 +168,21 @@ def _damping_spec(damping):
     kind = option("damping['kind']", damping["kind"], DAMPING_KINDS)
     expected = _DAMPING_KEYS[kind]
     shown = ", ".join(["'kind'"] + [repr(k) for k in expected])
-    extra = sorted(set(damping) - {"kind"} - set(expected), key=str)
+    optional = _OPTIONAL_KEYS.get(kind, ())
+    shown_all = shown + "".join(f", optional {k!r}" for k in optional)
+    extra = sorted(set(damping) - {"kind"} - set(expected) - set(optional), key=str)
     if extra:
-        raise OptionError(f"damping kind {kind!r} takes the keys {shown}; got unknown key(s) "
+        raise OptionError(f"damping kind {kind!r} takes the keys {shown_all}; got unknown key(s) "
                           f"{', '.join(map(repr, extra))}")
     missing = [k for k in expected if k not in damping]
     if missing:
         raise ParameterError(f"damping kind {kind!r} needs the keys {shown}; missing "
                              f"{', '.join(map(repr, missing))} (give 0.0 explicitly for a term "
                              f"you do not want)" if kind == "rayleigh" else
+                             f"damping kind {kind!r} needs the keys {shown}; missing "
+                             f"{', '.join(map(repr, missing))} ('members': {{member index: c}}, "
+                             f"possibly {{}}; 'coupling': one of {', '.join(map(repr, COUPLINGS))})"
+                             if kind == "operator" else
                              f"damping kind {kind!r} needs the keys {shown}; missing "
                              f"{', '.join(map(repr, missing))} (one damping ratio per mode, or "
                              f"one for all)")
@@ -180,29 +204,15 @@ def _damping_spec(damping):
             raise ParameterError(f"damping['zeta'] must be a number or a 1-D sequence of finite "
                                  f"ratios >= 0; got {zeta!r}")
         return kind, {"zeta": z}
+    if kind == "operator":
+        return kind, {"members": damping["members"], "strain_rate": damping.get("strain_rate"),
+                      "coupling": option("damping['coupling']", damping["coupling"], COUPLINGS)}
     return kind, {}
 
 
-def _damper_rows(v):
-    """Rows (c, values) with <C u, v> = sum c * u_row * v_row: every spring row with ``c > 0``
-    (:meth:`~vibkit.mstmm.base.Element.springs`), on ``d_O - d_I`` of its component or, to
-    ground, on ``d_I``."""
-    P, kind = v.points, v.chain.kind
-    c, vals = [], []
-    for j, e in enumerate(v.chain.elements):
-        for comp, _, cc, ground in e.springs(kind):
-            if cc > 0:
-                c.append(cc)
-                vals.append(P[j, comp] if ground else P[j + 1, comp] - P[j, comp])
-    return np.array(c), np.array(vals)
-
-
 def _modal_damping_matrix(vecs):
-    rows = [_damper_rows(v) for v in vecs]
-    if rows[0][0].size == 0:
-        return np.zeros((len(vecs), len(vecs)))
-    X = np.stack([r[1] for r in rows], 1)
-    return X.T @ (rows[0][0][:, None] * X)
+    """``C_kp`` of the lumped dampers (:func:`~vibkit.mstmm.damping_operator.damping_matrix`)."""
+    return damping_matrix(vecs)
 
 
 # -- projections --------------------------------------------------------------------------
@@ -383,7 +393,9 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
     damping : None, str or dict
         See the module docstring: None, ``"diagonal"``, ``"external"``,
         ``{"kind": "rayleigh", "alpha": a, "beta": b}`` (both required),
-        ``{"kind": "modal", "zeta": z}`` (``z`` a ratio such as 0.05, not a percentage).
+        ``{"kind": "modal", "zeta": z}`` (``z`` a ratio such as 0.05, not a percentage),
+        ``{"kind": "operator", "members": {j: c}, "coupling": "full"}`` (distributed damping
+        along members plus the lumped dampers; optional ``"strain_rate": {j: b}``).
     breakpoints : sequence of float, optional
         Times [s] where a callable load jumps or a short pulse starts or ends.  The load is
         evaluated at least every 1/75 of the shortest modal period (15 Gauss-Kronrod nodes
@@ -429,6 +441,9 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
     t = time_grid("t", t)
     n_modes = positive_int("n_modes", n_modes)
     kind, par = _damping_spec(damping)
+    if kind == "operator":           # checked before any mode is computed
+        check_member_damping(chain, par["members"], "damping['members']")
+        check_member_damping(chain, par["strain_rate"], "damping['strain_rate']")
     initial = _check_field(chain, initial, "initial")
     initial_velocity = _check_field(chain, initial_velocity, "initial_velocity")
     from .loads import check_loads, real_amplitudes
@@ -476,8 +491,23 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
         cdamp = 2 * np.broadcast_to(par["zeta"], omega.shape) * omega
     elif kind == "external":
         Cext = _modal_damping_matrix(vecs)
-    inc = duhamel_increments(omega, cdamp, terms, t, bps) if terms else None
-    q, qd = integrate(omega, cdamp, f, t, x0, v0, Cext, inc)
+    Cop = None
+    if kind == "operator":
+        Cop = damping_matrix(vecs, members=par["members"], strain_rate=par["strain_rate"])
+        if par["coupling"] == "diagonal":
+            cdamp = np.diag(Cop).copy()
+        elif par["coupling"] == "external":
+            Cext = Cop
+        elif terms:
+            raise OptionError(
+                "damping coupling 'full' integrates the coupled modal equations for loads given as "
+                f"numbers; {terms[0][2]} is a callable of t: use coupling 'diagonal' or 'external' "
+                "for callable loads")
+    if kind == "operator" and par["coupling"] == "full":
+        q, qd = integrate_coupled(omega, Cop, f, t, x0, v0)
+    else:
+        inc = duhamel_increments(omega, cdamp, terms, t, bps) if terms else None
+        q, qd = integrate(omega, cdamp, f, t, x0, v0, Cext, inc)
     states = np.moveaxis(points, 0, -1) @ q                      # (n_points, s, nt)
     return TransientResponse(chain, readonly(t), am, readonly(q), readonly(qd), kind,
-                             readonly(states))
+                             readonly(states), None if Cop is None else readonly(Cop))
