@@ -21,6 +21,7 @@ entry), and reject at least two typical mistakes with the matching hint.
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -406,3 +407,78 @@ def test_ex15_proportional_damping_needs_equal_ratios_or_J_equal_m_l1_l2():
                 c2=base["c2"] + a1 * g["l1"] / g["l2"])              # + alpha M at J = m l1 l2
     assert vk.is_proportional(vk.models.rigid_bar(**conj))
     assert not vk.is_proportional(vk.models.rigid_bar(**dict(conj, J=g["J"])))
+
+
+# ================================================================ grading the new exercises
+def _submission(path, sid, edits=()):
+    """The solved notebook as student ``sid`` hands it in: the student's variant data (where
+    the exercise has personal numbers), hidden tests and outputs removed, ``edits`` applied."""
+    import json
+
+    from vibkit.exercise_data import module
+    from vibkit.exercise_data.variants import draw
+
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    applied = [0] * len(edits)
+    for cell in nb["cells"]:
+        src = "".join(cell["source"])
+        src = re.sub(r"### BEGIN HIDDEN TESTS.*?### END HIDDEN TESTS\n?", "", src, flags=re.S)
+        m = re.search(r'vx\.given\("(ex\d\d)"\)', src)
+        if m and hasattr(module(m.group(1)), "draw"):
+            g = draw(module(m.group(1)), sid)
+            src = src.replace(m.group(0), f'vx.given("{m.group(1)}", student="{sid}", data={g!r})')
+        for i, (old, new) in enumerate(edits):
+            src, count = re.subn(old, new, src)
+            applied[i] += count
+        cell["source"] = src
+        if cell["cell_type"] == "code":
+            cell["outputs"], cell["execution_count"] = [], None
+    assert all(applied), f"an edit matched nothing: {edits}"
+    return json.dumps(nb)
+
+
+@pytest.mark.slow
+def test_new_exercises_graded_end_to_end(tmp_path):
+    """vibkit-exercises grade on scripted submissions of exercises 13 and 15: right answers
+    get every point on the student's own variant; a recognised slip loses its part and the
+    feedback page names it; an answer taken from the function the part asks to derive keeps
+    its points and is flagged (with what is derived from it alone)."""
+    import csv
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[1] / "exercises"
+    ex13, ex15 = root / "13_repeated_eigenvalues.ipynb", root / "15_damped_rigid_bar.ipynb"
+    subs = tmp_path / "subs"
+    files = {
+        "s01": {ex13.name: _submission(ex13, "s01"), ex15.name: _submission(ex15, "s01")},
+        "s02": {ex15.name: _submission(ex15, "s02", edits=[
+            (r"zeta = -s\.real / np\.abs\(s\)", "zeta = -s.real / s.imag"),
+            (r"roots = np\.linalg\.eigvals\(A\)", "roots = vk.complex_modes(vk.System(M_cg, K_cg, C_cg)).s")])},
+        "s03": {ex13.name: _submission(ex13, "s03", edits=[
+            (r"x_rep = Y @ \(Y\.T @ M @ x0\)", "x_rep = Y @ (Y.T @ x0)"),
+            (r"Y = np\.column_stack\(\[u1, w2 / np\.sqrt\(w2 @ M @ w2\)\]\)",
+             "Y = modes.shapes[:, modes.clusters[0]]")])},
+    }
+    for sid, nbs in files.items():
+        (subs / sid).mkdir(parents=True)
+        for name, text in nbs.items():
+            (subs / sid / name).write_text(text, encoding="utf-8")
+    out = tmp_path / "grades.csv"
+    # in a child process, as a lecturer runs it (the kernel clients' sockets stay out of
+    # this test's warning filters)
+    run = subprocess.run([sys.executable, "-m", "vibkit.exercises", "grade", str(subs), "-o", str(out),
+                          "--timeout", "120", "--quiet"], capture_output=True, text=True, timeout=900)
+    assert run.returncode == 0, run.stderr
+    with out.open(encoding="utf-8") as f:
+        rows = {r["student"]: r for r in csv.DictReader(f)}
+    p13, p15 = vx.exercise_ids("ex13"), vx.exercise_ids("ex15")
+    assert all(float(rows["s01"][p]) == 1 for p in (*p13, *p15)) and rows["s01"]["flagged"] == ""
+    assert [float(rows["s02"][p]) for p in p15] == [1, 1, 1, 1, 0]        # zeta: -Re s / Im s
+    assert "ex15.s" in rows["s02"]["flagged"] and "ex15.C_cg" not in rows["s02"]["flagged"]
+    assert [float(rows["s03"][p]) for p in p13] == [1, 1, 1, 1, 0]        # x_rep without M
+    assert "ex13.Y" in rows["s03"]["flagged"]
+    page = (tmp_path / "grades_feedback" / "s03.html").read_text(encoding="utf-8")
+    assert "you left out M" in page and "computed with vibkit.modes" in page
+    page = (tmp_path / "grades_feedback" / "s02.html").read_text(encoding="utf-8")
+    assert "-Re s / Im s = zeta / sqrt(1 - zeta^2)" in page
