@@ -73,9 +73,12 @@ def _xtkx_mistakes():
 PARTS = [
     Part(f"{EXERCISE}.omega", "natural frequencies omega [rad/s], ascending", "frequencies",
          expected=lambda: _modes().omega, symbol="omega", unit="rad/s", mistakes=_omega_mistakes,
+         points=2.0,
          hint="Solve det(K - omega^2 M) = 0 for omega^2 (e.g. scipy.linalg.eigh(K, M)), then take "
               "square roots.",
-         note="omega_1 is the fundamental frequency; all three are distinct.",
+         note="omega_1 is the fundamental frequency; all three are distinct. The lecture's values: "
+              "omega = 0.44504, 1.24698, 1.80194 sqrt(k/m) (exact roots to 5-6 digits; tables "
+              "that round differently, e.g. 1.8025, are within the 0.2 % tolerance).",
          flagged=("vibkit.modes",)),
     Part(f"{EXERCISE}.X_first", "modal matrix X (modes as columns, first component 1)", "modes",
          expected=lambda: _modes("first").shapes, symbol="X", normalization="first",

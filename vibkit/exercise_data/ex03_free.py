@@ -199,7 +199,8 @@ PARTS = [
          expected=lambda: _amp_phase("a")[0], symbol="A", unit="m", mistakes=_a_mistakes,
          hint="Write x(0) = sum_i A_i cos(phi_i) X_i and v(0) = sum_i A_i omega_i sin(phi_i) X_i "
               "and solve; with v(0) = 0 all phi_i = 0 and X A = x(0).",
-         note="A_1 + A_2 + A_3 = x10 because every mode has first component 1.",
+         note="A_1 + A_2 + A_3 = x10 because every mode has first component 1; the lecture's "
+              "A = (0.1076, 0.5431, 0.3493) x10.",
          flagged=("vibkit.modal_constants",)),
     Part(f"{EXERCISE}.phi", "phase angles phi_i [rad] for case (a)", "array",
          expected=lambda: _amp_phase("a")[1], symbol="phi", unit="rad", periodic=True,

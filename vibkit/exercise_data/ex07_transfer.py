@@ -171,11 +171,12 @@ def _count() -> int:
 
 def draw(pick):
     """A variant: m1 1-3 kg, m2 0.5-2 kg, k1 500-2000 N/m, k2 250-1000 N/m, trial omega 5-15
-    rad/s; cantilever EI 1e4-4e4 N m^2, rhoA 5-10 kg/m, L 1-2 m; omega_star (to 10 rad/s)
+    rad/s; cantilever EI 1e4-4e4 N m^2, rhoA 5-10 kg/m, L 1.2-2 m (L^2 far from 1: the
+    slip that drops L^2 stays wrong); omega_star (to 10 rad/s)
     between two of its first four frequencies, 25 % clear of both."""
     g = {"m1": pick(1.0, 3.0, 0.1), "m2": pick(0.5, 2.0, 0.1), "k1": pick(500.0, 2000.0, 50.0),
          "k2": pick(250.0, 1000.0, 50.0), "omega": pick(5.0, 15.0, 0.5),
-         "EI": pick(1.0e4, 4.0e4, 1.0e3), "rhoA": pick(5.0, 10.0, 0.1), "L": pick(1.0, 2.0, 0.05)}
+         "EI": pick(1.0e4, 4.0e4, 1.0e3), "rhoA": pick(5.0, 10.0, 0.1), "L": pick(1.2, 2.0, 0.05)}
     scale = float(np.sqrt(g["EI"] / (g["rhoA"] * g["L"] ** 4)))
     r = pick.choice((0, 1, 2))
     bl = (*BETA_L, 10.995540734875467)            # the fourth root of cos(bL) cosh(bL) = -1

@@ -17,6 +17,7 @@ and is flagged for the lecturer.
 from __future__ import annotations
 
 import ast
+import asyncio
 import csv
 import html
 import json
@@ -220,18 +221,22 @@ def _answer(d):
 
 
 # ---------------------------------------------------------------- running the notebook
-def _kernel_manager():
-    """A kernel manager whose ``python3`` kernel is this interpreter."""
+def _kernel_manager_class():
+    """nbclient's (async) kernel manager, with ``python3`` meaning this interpreter."""
     import ipykernel.kernelspec
     from jupyter_client.kernelspec import KernelSpecManager
-    from jupyter_client.manager import KernelManager
+    from jupyter_client.manager import AsyncKernelManager   # nbclient's timeouts need the async one
 
     class ThisPython(KernelSpecManager):
         def get_kernel_spec(self, kernel_name):
             return self.kernel_spec_class(resource_dir=ipykernel.kernelspec.RESOURCES,
                                           **ipykernel.kernelspec.get_kernel_dict())
 
-    return KernelManager(kernel_name="python3", kernel_spec_manager=ThisPython())
+    class ThisPythonKernelManager(AsyncKernelManager):
+        def _kernel_spec_manager_default(self):
+            return ThisPython(data_dir=self.data_dir)
+
+    return ThisPythonKernelManager
 
 
 def _run(nb, parts, timeout: float, workdir: Path):
@@ -243,21 +248,25 @@ def _run(nb, parts, timeout: float, workdir: Path):
     flagged = sorted({n for p in parts for n in p.flagged} | {_REGISTRY_CALL})
     spec = {"parts": _candidates(nb, parts)}
     cells = [c for c in nb.cells if c.get("cell_type") == "code"]
+    # the probe also makes SIGINT interrupt the kernel, which it does not when the grader was
+    # started with SIGINT ignored (a background job): the time limit relies on it
     probe = nbformat.v4.new_code_cell(
+        "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
         f"import vibkit.exercise_data.probe as __vibkit_probe\n__vibkit_probe.install({flagged!r})")
     last = nbformat.v4.new_code_cell(f"__vibkit_probe.harvest(globals(), {spec!r})")
     run = nbformat.v4.new_notebook(cells=[probe, *cells, last], metadata=nb.get("metadata", {}))
-    client = NotebookClient(run, km=_kernel_manager(), allow_errors=True, interrupt_on_timeout=True,
+    client = NotebookClient(run, kernel_manager_class=_kernel_manager_class(), kernel_name="python3",
+                            allow_errors=True, interrupt_on_timeout=True,
+                            error_on_timeout={"ename": "TimeoutError", "evalue": "time limit",
+                                              "traceback": []},
                             timeout=int(timeout), startup_timeout=60,
                             resources={"metadata": {"path": str(workdir)}})
     client.log = logging.getLogger("vibkit.grading.nbclient")
     client.log.setLevel(logging.CRITICAL)
     reasons = []
-    try:
-        _execute(client, run, timeout, reasons)
-    finally:
-        if client.km is not None and client.km.has_kernel:
-            client.km.shutdown_kernel(now=True)
+    # in an event loop of its own (closed after), whichever thread grades this notebook;
+    # nbclient shuts the kernel down when its setup_kernel block ends
+    asyncio.run(_execute(client, run, timeout, reasons))
     for out in run.cells[-1].get("outputs", []):
         for line in str(out.get("text", "")).splitlines():
             if line.startswith(MARK):
@@ -269,9 +278,9 @@ def _run(nb, parts, timeout: float, workdir: Path):
     return None, reasons
 
 
-def _execute(client, run, timeout: float, reasons: list) -> None:
-    deadline = time.monotonic() + timeout
-    with client.setup_kernel():
+async def _execute(client, run, timeout: float, reasons: list) -> None:
+    async with client.async_setup_kernel():
+        deadline = time.monotonic() + timeout        # the kernel's start-up is not counted
         for i, cell in enumerate(run.cells[:-1]):
             left = deadline - time.monotonic()
             if left <= 0:
@@ -279,7 +288,7 @@ def _execute(client, run, timeout: float, reasons: list) -> None:
                 break
             client.timeout = max(1, int(np.ceil(left)))
             t0 = time.monotonic()
-            client.execute_cell(cell, i)
+            await client.async_execute_cell(cell, i)
             if time.monotonic() - t0 >= left - 0.05:
                 reasons.append(f"code cell {i} ran into the time limit of {timeout:g} s (an endless "
                                "loop?) and was interrupted; the cells after it were not run")
@@ -289,7 +298,7 @@ def _execute(client, run, timeout: float, reasons: list) -> None:
                     reasons.append(f"code cell {i} failed: {out.get('ename')}: "
                                    f"{str(out.get('evalue'))[:200]}")
         client.timeout = int(_HARVEST_TIMEOUT)
-        client.execute_cell(run.cells[-1], len(run.cells) - 1)
+        await client.async_execute_cell(run.cells[-1], len(run.cells) - 1)
 
 
 def _diff(found: dict, expected: dict) -> str:

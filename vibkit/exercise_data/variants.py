@@ -236,8 +236,28 @@ def data_of(module) -> dict:
     return dict(g.default) if isinstance(g, Given) else normalise(g)
 
 
+def _mistake_near_answer(module) -> str | None:
+    """A reason if a catalogued mistake (a value) comes within 10x a part's tolerance of the
+    right answer under the active data: the draw would not tell the two apart."""
+    import dataclasses
+
+    import numpy as np
+
+    for part in module.PARTS:
+        if part.kind in ("choice", "flags"):
+            continue
+        wide = dataclasses.replace(part, rtol=10 * part.rtol)
+        e = np.asarray(part.expected())
+        for wrong, hint in part.mistakes():
+            if not callable(wrong) and wide._matches(wrong, e):
+                return f"{part.id}: the mistake {hint[:60]!r}... is within 10x the tolerance"
+    return None
+
+
 def draw(module, student: str) -> dict:
-    """The given data of ``student``'s variant of the exercise in ``module``."""
+    """The given data of ``student``'s variant of the exercise in ``module``: the first draw
+    that ``well_posed`` accepts and where no catalogued mistake (a value) comes within 10x a
+    part's tolerance of the right answer."""
     check_student_id(student)
     default = data_of(module)
     fn = getattr(module, "draw", None)
@@ -253,10 +273,8 @@ def draw(module, student: str) -> dict:
             raise ModelError(f"{module.__name__}.draw() must return the keys {sorted(default)}; "
                              f"got {sorted(data)}")
         check = getattr(module, "well_posed", None)
-        if check is None:
-            return data
         with using(Variant(module.EXERCISE, data, student, graded=True)):
-            reason = check(data)
+            reason = (check(data) if check is not None else None) or _mistake_near_answer(module)
         if not reason:
             return data
         reasons.append(reason)
