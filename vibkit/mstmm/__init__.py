@@ -35,6 +35,9 @@ _LAZY = {
     "transient_response": "transient", "TransientResponse": "transient",
     # body_stiffness.py: per-body symmetric parts and end terms of <K V^k, V^p>
     "stiffness_terms": "body_stiffness", "StiffnessTerms": "body_stiffness",
+    # damping_operator.py / modal_harmonic.py: C_kp of the damping operator, modal steady state
+    "damping_matrix": "damping_operator", "modal_steady_state": "modal_harmonic",
+    "ModalSteadyState": "modal_harmonic",
 }
 
 __all__ = sorted(_LAZY)
