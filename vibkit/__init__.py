@@ -53,9 +53,14 @@ _LAZY = {
     "resonance_peak": "sdof",
     # modal_assurance.py: modal assurance criterion
     "mac": "modal_assurance",
+    # frf_geometry.py: FRF phase (Bode) and modal circles (Nyquist)
+    "frf_phase": "frf_geometry",
+    "modal_circles": "frf_geometry",
+    "ModalCircle": "frf_geometry",
 }
 _SUBMODULES = ("models", "symbolic", "mstmm", "fem", "plotting", "widgets", "exercises", "drawing", "animation",
-               "errors", "response", "steady_state", "damping", "builders", "modal", "system", "sdof", "modal_assurance")
+               "errors", "response", "steady_state", "damping", "builders", "modal", "system", "sdof", "modal_assurance",
+               "frf_geometry", "plotting_frf")
 
 __all__ = ["System", "Coupling", "coupling", "chain", "torsional_chain", "freight_cars",
            "modes", "Modes", "Orthogonality", "orthogonality", "expand", "dynamical_matrix",

@@ -1,0 +1,232 @@
+"""FRF phase (vk.frf_phase), modal circles (vk.modal_circles) and the plots of
+vibkit.plotting_frf: magnification, Bode, Nyquist, MAC heat map."""
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+import vibkit as vk
+import vibkit.plotting as vp
+from vibkit.errors import OptionError, ParameterError, ShapeError
+from vibkit.plotting_frf import plot_bode, plot_mac, plot_magnification, plot_nyquist
+
+
+def _chain(beta=1e-3):
+    s = vk.chain([1.0, 2.0, 1.5], [3.0, 1.0, 2.0])
+    return s.with_damping(beta * np.asarray(s.K))           # stiffness-proportional, c_r = beta w_r²
+
+
+W = np.linspace(0.0, 3.0, 3001)
+
+
+# -- frf_phase -------------------------------------------------------------------------------
+@pytest.mark.parametrize("system", [_chain(), _chain(0.05),
+                                    vk.chain([1.0, 1.0], [1.0, 1.0], dampers=[0.3, 0.0])],
+                         ids=["light", "heavy", "non-proportional"])
+def test_phase_is_the_phase_of_harmonic_response(system):
+    """Reference: angle(X_i) of vk.harmonic_response for a unit force at j (the same physics
+    solved per DOF); compared modulo 360°, tolerance 1e-9° (both are rounding of the same
+    complex solve; measured 1.1e-13°, both BLAS thread settings)."""
+    for i in range(system.n):
+        for j in range(system.n):
+            F = np.zeros(system.n)
+            F[j] = 1.0
+            X = vk.harmonic_response(system, F, W[1:])[i]
+            ph = vk.frf_phase(vk.frf(system, W[1:])[i, j])
+            d = np.mod(ph - np.degrees(np.angle(X)) + 180.0, 360.0) - 180.0
+            assert np.max(np.abs(d)) < 1e-9
+            assert np.max(np.abs(np.diff(ph))) < 180.0           # continuous: unwrapped
+
+
+def test_phase_of_a_transfer_without_zeros_falls_by_180_per_mode():
+    """Reference: H_13 of a fixed-free 3-mass chain (force at the tip, response at the first
+    mass) has no zeros (a chain transmits through every spring), so each pole turns its phase
+    by -180°: 0° at omega = 0, -90° - 180°(r - 1) at omega_r (to O(zeta)), -540° far above
+    (each pole short of it by about beta omega rad with stiffness-proportional damping, 0.6° at
+    omega = 10: the three within 3°).
+    The driving-point H_11 alternates poles and zeros and stays in [-180°, 0°]."""
+    s = _chain()
+    w = np.linspace(0.0, 10.0, 20001)
+    H = vk.frf(s, w)
+    ph = vk.frf_phase(H[0, 2])
+    assert ph[0] == 0.0 and abs(ph[-1] + 540.0) < 3.0
+    wr = vk.modes(s).omega
+    at = vk.frf_phase(vk.frf(s, np.sort(np.r_[w, wr]))[0, 2])[np.searchsorted(np.sort(np.r_[w, wr]), wr)]
+    np.testing.assert_allclose(at, [-90.0, -270.0, -450.0], atol=0.5)   # zeta_r <= 1e-3: ~0.1°
+    d = vk.frf_phase(H[0, 0])
+    assert d.min() > -180.0 and d.max() <= 1e-9
+
+
+def test_phase_of_undamped_frf_is_0_or_minus_180():
+    """Undamped: H real; negative values count as -180° (the lightly damped limit)."""
+    s = vk.chain([1.0], [1.0])
+    ph = vk.frf_phase(vk.frf(s, [0.5, 2.0, 3.0])[0, 0])
+    assert list(ph) == [0.0, -180.0, -180.0]
+    assert vk.frf_phase([1.0 + 0j, -1.0 + 0j], deg=False)[1] == -np.pi
+
+
+def test_phase_bad_input():
+    with pytest.raises(ParameterError, match="H must be non-zero"):
+        vk.frf_phase([1.0, 0.0, 1.0j])
+    with pytest.raises(ShapeError, match="non-empty frequency axis"):
+        vk.frf_phase([])
+    with pytest.raises(ShapeError, match="non-empty frequency axis"):
+        vk.frf_phase(1.0)
+    with pytest.raises(ParameterError, match="deg must be True or False"):
+        vk.frf_phase([1.0], deg=1)
+
+
+# -- modal circles ---------------------------------------------------------------------------
+def _fitted_circle(h):
+    """Least-squares (Kasa) circle through the points h: centre, radius (an independent fit)."""
+    x, y = h.real, h.imag
+    (a, b, c), *_ = np.linalg.lstsq(np.c_[2 * x, 2 * y, np.ones_like(x)], x * x + y * y, rcond=None)
+    return complex(a, b), float(np.sqrt(c + a * a + b * b))
+
+
+@pytest.mark.parametrize("beta", [1e-3, 1e-4])
+@pytest.mark.parametrize("i, j", [(0, 0), (0, 2), (1, 2)])
+def test_nyquist_curve_near_resonance_is_the_modal_circle(beta, i, j):
+    """Reference: a circle fitted to vk.frf samples across each half-power band against
+    D = |X_ir X_jr| / (c_r omega_r).  Tolerance, the modal approximation's error: the
+    receptance circle is distorted by O(zeta_r) relative, and the other modes' contribution R
+    moves by dR = sum_s |X_is X_js| 2 omega_r (2 zeta_r omega_r) / (omega_s² - omega_r²)² across
+    the band; bound zeta_r + dR / D (measured at most 0.27 of it for the diameter, 0.5 for
+    the centre: zeta_r / 2 D), and both errors fall with beta (O(zeta))."""
+    s = _chain(beta)
+    m = vk.modes(s)
+    X = m.shapes
+    circles = vk.modal_circles(s, i, j)
+    assert [c.mode for c in circles] == [0, 1, 2]
+    for c in circles:
+        wr = c.omega
+        assert wr == m.omega[c.mode] and c.zeta == pytest.approx(beta * wr / 2, rel=1e-12)
+        assert c.diameter == pytest.approx(abs(X[i, c.mode] * X[j, c.mode]) / (beta * wr**3), rel=1e-12)
+        lo, hi = c.half_power
+        h = vk.frf(s, np.linspace(lo, hi, 201))[i, j]
+        centre, radius = _fitted_circle(h)
+        dR = sum(abs(X[i, q] * X[j, q]) * 2 * wr * 2 * c.zeta * wr / (m.omega[q] ** 2 - wr**2) ** 2
+                 for q in range(3) if q != c.mode)
+        bound = c.zeta + dR / c.diameter
+        assert abs(2 * radius / c.diameter - 1) <= bound
+        assert abs(centre - c.center) <= bound * c.diameter
+        assert c.resonance == vk.frf(s, wr)[i, j]
+        assert abs(abs(c.resonance - c.center) - c.radius) <= 1e-12 * c.diameter   # on the circle
+
+
+def test_modal_circles_single_dof_closed_form():
+    """Reference: H = 1 / (k - m w² + i c w) is -i / (c w_n) at w_n: a circle of diameter
+    1 / (c w_n) centred at -i / (2 c w_n) (no other modes: R = 0).  Tolerance 1e-12 absolute:
+    the computed w_n carries a rounding (eps w_n), which moves Re H at resonance by
+    |H|² 2 m w_n² eps = 4.4e-14 (measured exactly that)."""
+    (c,) = vk.modal_circles(vk.chain([2.0], [8.0], dampers=[0.1]), 0, 0)
+    assert c.omega == pytest.approx(2.0, rel=1e-15) and c.diameter == pytest.approx(5.0, rel=1e-15)
+    assert abs(c.center - (-2.5j)) < 1e-12 and abs(c.resonance + 5j) < 1e-12
+
+
+def test_modal_circles_bad_input():
+    with pytest.raises(ParameterError, match="system must be damped"):
+        vk.modal_circles(vk.chain([1.0], [1.0]), 0, 0)
+    with pytest.raises(ParameterError, match="dof"):
+        vk.modal_circles(_chain(), 0, 7)
+    with pytest.raises(ParameterError, match="system must be a vibkit System"):
+        vk.modal_circles(np.eye(2), 0, 0)
+    # a free-free system: the rigid mode has no circle
+    s = vk.freight_cars([1.0, 1.0], [1.0], dampers=[0.01])
+    assert [c.mode for c in vk.modal_circles(s, 0, 1)] == [1]
+
+
+# -- plots -----------------------------------------------------------------------------------
+def test_plot_magnification_marks_the_peaks():
+    """The drawn curves are vk.magnification / vk.phase_lag; the peaks are r = sqrt(1 - 2 zeta²)
+    for the zetas below 1/sqrt(2) only; zeta = 0 leaves out exactly the point r = 1."""
+    zetas = [0.0, 0.05, 0.3, 0.8]
+    p = plot_magnification(zetas)
+    r = p.magnitude[0].get_xdata()
+    y0 = p.magnitude[0].get_ydata()
+    assert np.isnan(y0[r == 1.0]).all() and np.isnan(y0).sum() == 1
+    np.testing.assert_array_equal(p.magnitude[2].get_ydata(), vk.magnification(r, 0.3))
+    np.testing.assert_array_equal(p.phase[3].get_ydata(), vk.phase_lag(r, 0.8, deg=True))
+    rp, hp = vk.resonance_peak(np.array([0.05, 0.3]))
+    np.testing.assert_array_equal(p.peaks.get_xdata(), rp)
+    np.testing.assert_array_equal(p.peaks.get_ydata(), hp)
+    assert p.axes[0].get_ylim() == (0.0, 6.0)
+    with pytest.raises(ParameterError, match="zeta must be >= 0"):
+        plot_magnification([0.1, -0.1])
+    with pytest.raises(ParameterError, match="axes must be a pair"):
+        plot_magnification([0.1], axes=Figure().add_subplot())
+
+
+def test_plot_bode_phase_and_db():
+    s = _chain(0.01)
+    H = vk.frf(s, W[1:])
+    b = plot_bode(W[1:], [H[0, 0], H[0, 2]], db=True, labels=["H11", "H13"], omega_n=vk.modes(s).omega)
+    np.testing.assert_array_equal(b.phase[1].get_ydata(), vk.frf_phase(H[0, 2]))
+    np.testing.assert_allclose(b.magnitude[0].get_ydata(), 20 * np.log10(np.abs(H[0, 0])), rtol=1e-15)
+    assert "dB" in b.axes[0].get_ylabel() and b.axes[1].get_ylabel() == "phase [°]"
+    ticks = b.axes[1].get_yticks()
+    assert np.all(np.mod(ticks, 90) == 0)
+    fig = Figure()
+    ax = fig.subplots(2, 1)
+    b = plot_bode(W[1:], H[1, 1], axes=tuple(ax), kind="mobility")
+    assert b.axes[0].get_yscale() == "log" and "m/(N s)" in b.axes[0].get_ylabel()
+    with pytest.raises(ShapeError, match="H must have shape"):
+        plot_bode(W, H[0, 0])
+    with pytest.raises(ParameterError, match="strictly increasing"):
+        plot_bode(W[::-1], np.ones(W.size))
+    with pytest.raises(OptionError, match="kind"):
+        plot_bode(W[1:], H[0, 0], kind="inertance")
+
+
+def test_plot_nyquist_circles_and_marks():
+    s = _chain(1e-3)
+    circles = vk.modal_circles(s, 0, 0)
+    w = np.linspace(0.05, 3.0, 20001)
+    H = vk.frf(s, w)[0, 0]
+    p = plot_nyquist(w, H, circles=circles)
+    np.testing.assert_array_equal(p.line.get_xdata(), H.real)
+    np.testing.assert_array_equal(p.line.get_ydata(), H.imag)
+    assert [c.get_radius() for c in p.circles] == [c.radius for c in circles]
+    at = [f for c in circles for f in (c.half_power[0], c.omega, c.half_power[1])]
+    near = np.unique(np.abs(w[None, :] - np.array(at)[:, None]).argmin(axis=1))
+    assert [t.get_text() for t in p.mark_texts] == [f"ω = {w[k]:.3g}" for k in near]
+    np.testing.assert_array_equal(p.marks.get_xdata(), H.real[near])
+    assert p.line.axes.get_aspect() == 1.0
+    q = plot_nyquist(w, H, Figure().add_subplot(), marks=[1.0, 2.0])
+    assert [t.get_text() for t in q.mark_texts] == ["ω = 1", "ω = 2"]
+    with pytest.raises(ParameterError, match="circles must be ModalCircle"):
+        plot_nyquist(w, H, circles=[1.0])
+    with pytest.raises(ShapeError, match="one FRF"):
+        plot_nyquist(w, np.ones((2, w.size)))
+
+
+def test_plot_mac_annotations_legible_or_left_out():
+    """Numbers are written where they fit at the legible size in the figure context
+    (vibkit.plotting.cell_texts); a 60 x 60 MAC in a small axes leaves them out and says so."""
+    A = vk.mac(vk.modes(vk.chain([1.0, 2.0, 3.0], [1.0, 1.0, 1.0])))
+    im = plot_mac(A)
+    assert len(im.texts) == 9 and not im.numbers_left_out
+    assert im.texts[0].get_text() == "1.00"
+    np.testing.assert_array_equal(im.get_array(), A)
+    assert im.get_clim() == (0.0, 1.0)
+    big = plot_mac(np.eye(60), Figure(figsize=(3, 3)).add_subplot())
+    assert big.texts == [] and big.numbers_left_out and "numbers left out" in big.axes.get_title()
+    with pytest.raises(ShapeError, match="values must be a non-empty"):
+        plot_mac(np.ones(3))
+
+
+def test_figures_honour_the_figure_context():
+    """vibkit.plotting.context sets size, dpi and tick fonts of every new figure (the
+    "lecture" values of the figure-context documentation: scale 1.3, tick 12 pt)."""
+    with vp.context("lecture"):
+        p = plot_magnification([0.1])
+        b = plot_bode(W[1:], vk.frf(_chain(), W[1:])[0, 0])
+        im = plot_mac(np.eye(2))
+    for fig in (p.axes[0].figure, b.axes[0].figure):
+        assert fig.get_size_inches() == pytest.approx([6.4 * 1.3, 5.2 * 1.3])
+    for fig in (p.axes[0].figure, b.axes[0].figure, im.axes.figure):
+        fig.canvas.draw()
+        assert fig.axes[-1].yaxis.get_ticklabels()[0].get_fontsize() == 12.0
+        assert fig.dpi == 100.0
+    plt.close("all")

@@ -1,0 +1,379 @@
+"""Plots of the single-DOF magnification factor, of FRF phase (Bode) and Nyquist curves, of
+the MAC and of lumped-to-continuous convergence.  matplotlib is imported inside the functions.
+
+As in :mod:`vibkit.plotting`: every function takes ``ax=None`` (or ``axes=None``; a fresh
+figure in the figure context, :func:`vibkit.plotting.set_context`, when None), draws into the
+given axes only, never calls ``plt.show()`` and returns the artists it drew.
+
+* :func:`plot_magnification`: |X| / X_st and the phase lag against r for several zeta, each
+  peak ``r = sqrt(1 - 2 zeta²)`` marked (:mod:`vibkit.sdof`);
+* :func:`plot_bode`: |H| (log or dB) over the phase in degrees (:func:`vibkit.frf_phase`);
+* :func:`plot_nyquist`: Re H against Im H, frequencies marked along the curve, modal circles
+  (:func:`vibkit.modal_circles`) dashed;
+* :func:`plot_mac`: a MAC matrix (:func:`vibkit.mac`) as an annotated heat map;
+* :func:`plot_convergence`: relative frequency error against n, log-log, with the closed-form
+  rate (:mod:`vibkit.convergence`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._checks import finite_array
+from ._plot_axes import axes_or_new as _axes
+from ._plot_context import drawn_in_context, scaled, subplots
+from .errors import ParameterError, ShapeError
+
+__all__ = ["plot_magnification", "MagnificationPlot", "plot_bode", "BodePlot", "plot_nyquist",
+           "NyquistPlot", "plot_mac"]
+
+_UNITS = {"receptance": "m/N", "mobility": "m/(N s)", "accelerance": "m/(N s²)"}
+
+
+def _two_axes(axes, size):
+    if axes is None:
+        return tuple(subplots(2, 1, sharex=True, size=size)[1])
+    from matplotlib.axes import Axes
+
+    if (not isinstance(axes, (tuple, list)) or len(axes) != 2
+            or not all(isinstance(a, Axes) for a in axes)):
+        raise ParameterError(f"axes must be a pair of matplotlib Axes (magnitude, phase) or None; got {axes!r}")
+    return tuple(axes)
+
+
+def _phase_ticks(ax, lo: float, hi: float) -> None:
+    """Ticks every 90° (every 180° or more for a wide range) on the phase axis."""
+    span = max(hi - lo, 90.0)
+    step = 90.0 * max(1, int(np.ceil(span / 90.0 / 6)))
+    ax.set_yticks(np.arange(np.floor(lo / step) * step, hi + step, step))
+
+
+@dataclass(frozen=True)
+class MagnificationPlot:
+    """Artists of :func:`plot_magnification`: one magnitude and one phase line per zeta, the
+    peak markers (one Line2D holding every r_peak, height) and the two axes."""
+
+    magnitude: list
+    phase: list
+    peaks: object
+    axes: tuple
+
+
+@drawn_in_context
+def plot_magnification(zetas=(0.0, 0.1, 0.2, 0.3, 0.5, 1.0), r=None, axes=None, *, ymax: float = 6.0):
+    """Magnification factor |X| / X_st (top) and phase lag in degrees (bottom) against r.
+
+    Parameters
+    ----------
+    zetas : sequence of float
+        Damping ratios >= 0, one curve each.
+    r : array_like, optional
+        Frequency ratios >= 0 (default 0 .. 3, 601 points).  For zeta = 0 the point r = 1
+        exactly is left out of the curve (no steady state there).
+    axes : pair of matplotlib Axes, optional
+        (magnitude, phase); a new two-panel figure when None.
+    ymax : float
+        Top of the magnitude axis (the undamped curve is unbounded).
+
+    Returns
+    -------
+    MagnificationPlot
+        ``peaks.get_xdata()`` are r_peak = sqrt(1 - 2 zeta²) of every 0 < zeta < 1/sqrt(2),
+        ``peaks.get_ydata()`` the heights 1 / (2 zeta sqrt(1 - zeta²)).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from vibkit.plotting_frf import plot_magnification
+    >>> p = plot_magnification([0.1, 0.3, 1.0])
+    >>> print(p.peaks.get_xdata().round(4), p.peaks.get_ydata().round(4))
+    [0.9899 0.9055] [5.0252 1.7471]
+    >>> plt.close("all")
+    """
+    from .sdof import magnification, phase_lag, resonance_peak
+
+    z = np.atleast_1d(finite_array("zetas", zetas))
+    if z.ndim != 1 or z.size == 0:
+        raise ShapeError(f"zetas must be a non-empty 1-D sequence; got shape {np.shape(zetas)}")
+    rr = np.linspace(0.0, 3.0, 601) if r is None else np.atleast_1d(finite_array("r", r))
+    if rr.ndim != 1:
+        raise ShapeError(f"r must be 1-D; got shape {rr.shape}")
+    from ._checks import scalar
+
+    ymax = scalar("ymax", ymax, positive=True)
+    magnification(rr[rr != 1.0], z[:, None])            # checks the values, names bad ones
+    ax_m, ax_p = _two_axes(axes, (6.4, 5.2))
+    mags, phases = [], []
+    for zeta in z:
+        keep = rr != 1.0 if zeta == 0 else np.ones(rr.size, bool)
+        ym = np.full(rr.size, np.nan)
+        yp = np.full(rr.size, np.nan)      # a gap in the drawn line at the undamped resonance
+        ym[keep] = magnification(rr[keep], zeta)
+        yp[keep] = phase_lag(rr[keep], zeta, deg=True)
+        label = f"ζ = {zeta:g}"
+        (lm,) = ax_m.plot(rr, ym, label=label)
+        (lp,) = ax_p.plot(rr, yp, color=lm.get_color(), label=label)
+        mags.append(lm)
+        phases.append(lp)
+    has_peak = (z > 0) & (z < np.sqrt(0.5))
+    if np.any(has_peak):
+        rp, hp = resonance_peak(z[has_peak])
+    else:
+        rp = hp = np.array([])
+    (peaks,) = ax_m.plot(rp, hp, ls="none", marker="o", ms=scaled(5.0), color="k", zorder=3,
+                         label="peak r = √(1 − 2ζ²)")
+    ax_m.set_ylim(0.0, ymax)
+    ax_m.set_xlim(float(rr.min()), float(rr.max()))
+    ax_m.set_ylabel("|X| / X_st")
+    ax_m.legend(ncols=2)
+    ax_p.set_ylim(0.0, 180.0)
+    ax_p.set_yticks([0, 45, 90, 135, 180])
+    ax_p.set_ylabel("phase lag φ [°]")
+    ax_p.set_xlabel("frequency ratio r = Ω / ωn")
+    for ax in (ax_m, ax_p):
+        ax.axvline(1.0, color="0.6", ls=":", lw=scaled(0.8))
+    return MagnificationPlot(magnitude=mags, phase=phases, peaks=peaks, axes=(ax_m, ax_p))
+
+
+def _frf_data(omega, H):
+    w = finite_array("omega", omega)
+    if w.ndim != 1 or w.size < 2:
+        raise ShapeError(f"omega must be a 1-D array of at least 2 frequencies; got shape {w.shape}")
+    if np.any(w < 0):
+        raise ParameterError(f"omega must be >= 0 rad/s; omega[{int(np.argmax(w < 0))}]={float(w[w < 0][0])!r}")
+    if np.any(np.diff(w) <= 0):
+        raise ParameterError("omega must be strictly increasing (the phase is unwrapped along it)")
+    Hc = finite_array("H", H, dtype=complex)
+    Hc = Hc[None, :] if Hc.ndim == 1 else Hc
+    if Hc.ndim != 2 or Hc.shape[-1] != w.size:
+        raise ShapeError(f"H must have shape ({w.size},) or (k, {w.size}) to match omega; got shape {np.shape(H)}")
+    return w, Hc
+
+
+@dataclass(frozen=True)
+class BodePlot:
+    """Artists of :func:`plot_bode`: magnitude and phase lines (one per row of H), the axes."""
+
+    magnitude: list
+    phase: list
+    axes: tuple
+
+
+@drawn_in_context
+def plot_bode(omega, H, axes=None, *, db: bool = False, labels=None, omega_n=None, kind: str = "receptance"):
+    """Bode plot: |H| (log scale, or 20 log10 |H| in dB) above its phase in degrees.
+
+    Parameters
+    ----------
+    omega : array_like, shape (nw,)
+        Increasing frequencies >= 0 [rad/s].
+    H : array_like, complex, shape (nw,) or (k, nw)
+        One FRF per row (e.g. ``vk.frf(s, w)[i, j]``).
+    axes : pair of matplotlib Axes, optional
+    db : bool
+        Magnitude in dB re 1 (unit of ``kind``) instead of a log axis.
+    labels : sequence of str, optional
+    omega_n : array_like, optional
+        Natural frequencies to mark with dotted lines.
+    kind : {"receptance", "mobility", "accelerance"}
+        The unit of the magnitude label.
+
+    Returns
+    -------
+    BodePlot
+        ``phase[i].get_ydata()`` is :func:`vibkit.frf_phase` of row i (degrees, unwrapped).
+
+    Examples
+    --------
+    >>> import numpy as np, matplotlib.pyplot as plt, vibkit as vk
+    >>> from vibkit.plotting_frf import plot_bode
+    >>> w = np.linspace(0.0, 3.0, 301)
+    >>> b = plot_bode(w, vk.frf(vk.chain([1.0], [1.0], dampers=[0.1]), w)[0, 0], db=True)
+    >>> print(b.phase[0].get_ydata()[[0, 100, 300]].round(2))
+    [   0.    -90.   -177.85]
+    >>> plt.close("all")
+    """
+    from ._checks import option
+    from .frf_geometry import frf_phase
+
+    option("kind", kind, tuple(_UNITS))
+    if not isinstance(db, (bool, np.bool_)):
+        raise ParameterError(f"db must be True or False; got {db!r}")
+    w, Hc = _frf_data(omega, H)
+    if labels is not None and len(labels) != Hc.shape[0]:
+        raise ShapeError(f"labels must have {Hc.shape[0]} entries (one per row of H); got {len(labels)}")
+    ph = frf_phase(Hc)
+    ax_m, ax_p = _two_axes(axes, (6.4, 5.2))
+    mags, phases = [], []
+    for k, row in enumerate(Hc):
+        label = None if labels is None else labels[k]
+        a = np.abs(row)
+        y = 20 * np.log10(a) if db else a
+        (lm,) = ax_m.plot(w, y, label=label)
+        (lp,) = ax_p.plot(w, ph[k], color=lm.get_color(), label=label)
+        mags.append(lm)
+        phases.append(lp)
+    if db:
+        ax_m.set_ylabel(f"|H| [dB re 1 {_UNITS[kind]}]")
+    else:
+        ax_m.set_yscale("log")
+        ax_m.set_ylabel(f"|H| [{_UNITS[kind]}]")
+    ax_p.set_ylabel("phase [°]")
+    ax_p.set_xlabel("ω [rad/s]")
+    _phase_ticks(ax_p, float(ph.min()), float(ph.max()))
+    if omega_n is not None:
+        for wn in np.atleast_1d(finite_array("omega_n", omega_n)):
+            for ax in (ax_m, ax_p):
+                ax.axvline(wn, color="0.5", ls=":", lw=scaled(0.8))
+    if labels is not None:
+        ax_m.legend()
+    return BodePlot(magnitude=mags, phase=phases, axes=(ax_m, ax_p))
+
+
+@dataclass(frozen=True)
+class NyquistPlot:
+    """Artists of :func:`plot_nyquist`: the curve, the frequency marks (one Line2D) and their
+    texts, the modal circles (matplotlib patches) and the ModalCircle data they draw."""
+
+    line: object
+    marks: object
+    mark_texts: list
+    circles: list
+    modal_circles: list
+
+
+@drawn_in_context
+def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "receptance"):
+    """Nyquist plot of one FRF: Im H against Re H, equal scales, frequencies marked.
+
+    Parameters
+    ----------
+    omega : array_like, shape (nw,)
+        Increasing frequencies >= 0 [rad/s].
+    H : array_like, complex, shape (nw,)
+    ax : matplotlib Axes, optional
+    marks : int or array_like, optional
+        Frequencies [rad/s] to mark (each at the nearest sample), or how many samples to mark
+        evenly; default: the natural frequency and half-power points of each circle, or 6
+        evenly spaced samples without circles.
+    circles : list of vibkit.ModalCircle, optional
+        Drawn dashed with their centres (from :func:`vibkit.modal_circles` of the same H_ij).
+    kind : {"receptance", "mobility", "accelerance"}
+        The unit of the axis labels.
+
+    Returns
+    -------
+    NyquistPlot
+
+    Examples
+    --------
+    >>> import numpy as np, matplotlib.pyplot as plt, vibkit as vk
+    >>> from vibkit.plotting_frf import plot_nyquist
+    >>> s = vk.chain([1.0], [4.0], dampers=[0.04])
+    >>> w = np.linspace(1.5, 2.5, 801)
+    >>> p = plot_nyquist(w, vk.frf(s, w)[0, 0], circles=vk.modal_circles(s, 0, 0))
+    >>> print(p.circles[0].get_radius(), [t.get_text() for t in p.mark_texts])
+    6.25 ['ω = 1.98', 'ω = 2', 'ω = 2.02']
+    >>> plt.close("all")
+    """
+    from matplotlib.patches import Circle
+
+    from ._checks import option
+    from .frf_geometry import ModalCircle
+
+    option("kind", kind, tuple(_UNITS))
+    w, Hc = _frf_data(omega, H)
+    if Hc.shape[0] != 1:
+        raise ShapeError(f"H must be one FRF of shape ({w.size},); got shape {np.shape(H)}")
+    h = Hc[0]
+    circles = [] if circles is None else list(circles)
+    for c in circles:
+        if not isinstance(c, ModalCircle):
+            raise ParameterError(f"circles must be ModalCircle objects (vk.modal_circles); got {type(c).__name__}")
+    if marks is None:
+        at = [f for c in circles for f in (c.half_power[0], c.omega, c.half_power[1])] if circles else 6
+    else:
+        at = marks
+    if isinstance(at, (int, np.integer)) and not isinstance(at, bool):
+        if at < 0:
+            raise ParameterError(f"marks must be >= 0 when it is a count; got {at}")
+        idx = np.unique(np.linspace(0, w.size - 1, int(at)).round().astype(int)) if at else np.array([], int)
+    else:
+        f = np.atleast_1d(finite_array("marks", at))
+        idx = np.unique(np.abs(w[None, :] - f[:, None]).argmin(axis=1))
+    ax = _axes(ax)
+    (line,) = ax.plot(h.real, h.imag)
+    (dots,) = ax.plot(h.real[idx], h.imag[idx], ls="none", marker="o", ms=scaled(4.0), color=line.get_color())
+    texts = [ax.annotate(f"ω = {w[k]:.3g}", (h.real[k], h.imag[k]), textcoords="offset points",
+                         xytext=(6, 4), fontsize="small") for k in idx]
+    patches = []
+    for c in circles:
+        p = Circle((c.center.real, c.center.imag), c.radius, fill=False, ls="--", lw=scaled(1.0), color="0.4")
+        ax.add_patch(p)
+        ax.plot([c.center.real], [c.center.imag], marker="+", color="0.4", ms=scaled(6.0))
+        patches.append(p)
+    unit = _UNITS[kind]
+    ax.set_xlabel(f"Re H [{unit}]")
+    ax.set_ylabel(f"Im H [{unit}]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.axhline(0.0, color="0.7", lw=scaled(0.6))
+    ax.axvline(0.0, color="0.7", lw=scaled(0.6))
+    return NyquistPlot(line=line, marks=dots, mark_texts=texts, circles=patches, modal_circles=circles)
+
+
+@drawn_in_context
+def plot_mac(values, ax=None, *, annotate: bool | None = None, colorbar: bool = True,
+             xlabel: str = "mode of B", ylabel: str = "mode of A"):
+    """Heat map of a MAC matrix (:func:`vibkit.mac`) on the fixed scale [0, 1].
+
+    Parameters
+    ----------
+    values : array_like, shape (p, q)
+        MAC values.
+    ax : matplotlib Axes, optional
+    annotate : bool, optional
+        Print each value in its cell (2 decimals, white on dark cells, black on light ones);
+        default: where legible in the figure context (as
+        :func:`vibkit.plotting.plot_orthogonality`), else left out and the title says so.
+    colorbar : bool
+    xlabel, ylabel : str
+
+    Returns
+    -------
+    matplotlib.image.AxesImage
+        ``im.get_array()`` is the matrix; the cell texts are in ``im.texts``.
+
+    Examples
+    --------
+    >>> import numpy as np, matplotlib.pyplot as plt, vibkit as vk
+    >>> from vibkit.plotting_frf import plot_mac
+    >>> im = plot_mac(vk.mac(np.eye(3), [[1.0, 1.0, 0], [0, 1.0, 0], [0, 0, 1.0]]))
+    >>> print([t.get_text() for t in im.texts[:3]])
+    ['1.00', '0.50', '0.00']
+    >>> plt.close("all")
+    """
+    from .plotting import NUMBERS_LEFT_OUT, cell_texts
+
+    A = finite_array("values", values)
+    if A.ndim != 2 or A.size == 0:
+        raise ShapeError(f"values must be a non-empty (p, q) matrix; got shape {A.shape}")
+    ax = _axes(ax)
+    im = ax.imshow(A, cmap="viridis", vmin=0.0, vmax=1.0)
+    ax.set_xticks(np.arange(A.shape[1]), [str(i + 1) for i in range(A.shape[1])])
+    ax.set_yticks(np.arange(A.shape[0]), [str(i + 1) for i in range(A.shape[0])])
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title("MAC")
+    if colorbar:
+        ax.figure.colorbar(im, ax=ax, shrink=0.8)
+    im.texts, im.numbers_left_out = [], False
+    if annotate is not False:
+        engine = ax.figure.get_layout_engine()
+        if engine is not None and getattr(engine, "adjust_compatible", True) is False:
+            engine.execute(ax.figure)        # the cells' size where the layout puts them
+        cell_texts(im, widest="0.00", force=annotate is True)
+        if im.numbers_left_out:
+            ax.set_title(f"MAC\n({NUMBERS_LEFT_OUT})")
+    return im
