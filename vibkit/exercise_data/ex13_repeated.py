@@ -32,7 +32,7 @@ EXERCISE = "ex13"
 GIVEN = Given(EXERCISE, {"m0": 10.0,                    # kg, hub
                          "k0": 6000.0,                  # N/m, hub mount
                          "m": (2.0, 3.0, 5.0),          # kg, absorbers 1-3
-                         "k": (800.0, 1200.0, 2000.0),  # N/m, absorber springs (k_i / m_i = 400 1/s^2)
+                         "k": (800.0, 1200.0, 2000.0),  # N/m, absorber springs (k_i/m_i = 400/s^2)
                          "x0": (0.0, 0.01, 0.0, 0.0)})  # m, initial displacement of the last part
 
 _RTOL = 2e-3    # answers typed from 4-digit printouts pass (Y^T M Y off by ~4e-4 then)

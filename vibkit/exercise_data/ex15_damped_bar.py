@@ -194,10 +194,11 @@ def draw(pick):
 
 
 def well_posed(g):
-    """Coupled at G in K and C (|k2 l2 - k1 l1|, |c2 l2 - c1 l1| >= 15 % of the larger term),
-    m and J, l1 and l2, J and m l1 l2, and the two frequencies 15 % apart, both modes underdamped (zeta <
-    0.7), clearly non-proportional (the proportional approximation of s off by >= 3 % of |s|,
-    c1/k1 and c2/k2 30 % apart), and every catalogued mistake 10x the tolerance away."""
+    """Coupled at G in K and C (|k2 l2 - k1 l1|, |c2 l2 - c1 l1| >= 15 % of the larger term);
+    m and J, l1 and l2, J and m l1 l2, and the two frequencies 15 % apart; both modes
+    underdamped (zeta < 0.7); clearly non-proportional (the proportional approximation of s
+    off by >= 3 % of |s|, c1/k1 and c2/k2 30 % apart); every catalogued mistake 12x the
+    tolerance away."""
     for a, b in ((g["k1"] * g["l1"], g["k2"] * g["l2"]), (g["c1"] * g["l1"], g["c2"] * g["l2"])):
         if abs(a - b) < 0.15 * max(a, b):
             return "k1 l1 and k2 l2, or c1 l1 and c2 l2, within 15 %"
