@@ -139,6 +139,24 @@ def test_full_coupling_on_an_uneven_time_grid_equals_the_even_one():
     assert np.abs(r2.Y[1][keep] - r1.Y[1]).max() < 1e-12 * np.abs(r1.Y[1]).max()
 
 
+def test_coupled_integration_with_a_diagonal_matrix_equals_the_decoupled_one():
+    """integrate_coupled with C diagonal vs the decoupled exact steps of integrate (20 modes,
+    omega 0 .. 3e4 rad/s, h = 0.1 s: omega h up to 3e3), loads linear between samples; 1e-10
+    of the largest value (both expm to rounding; measured 3e-13)."""
+    from vibkit.mstmm.modal_integration import integrate, integrate_coupled
+
+    omega = np.concatenate([[0.0], np.geomspace(1.0, 3e4, 19)])
+    c = 0.02 * omega + 0.1
+    t = np.linspace(0.0, 2.0, 21)
+    rng = np.random.default_rng(0)
+    f = rng.standard_normal((20, 1)) + np.linspace(0.0, 1.0, 21)[None] * rng.standard_normal((20, 1))
+    x0, v0 = rng.standard_normal(20), rng.standard_normal(20)
+    q1, d1 = integrate(omega, c, f, t, x0, v0)
+    q2, d2 = integrate_coupled(omega, np.diag(c), f, t, x0, v0)
+    assert np.abs(q1 - q2).max() < 1e-10 * np.abs(q1).max()
+    assert np.abs(d1 - d2).max() < 1e-10 * np.abs(d1).max()
+
+
 def _quad_reference(vecs, chain, members, strain=None):
     n = len(vecs)
     C = np.zeros((n, n))

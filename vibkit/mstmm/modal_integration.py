@@ -368,7 +368,8 @@ def integrate_coupled(omega, C, f, t, x0, v0):
     ``A = [[0, I], [-Omega^2, -C]]``, ``B = [0, I]``, the ``expm`` of
     ``[[A h, B h, 0], [0, 0, I], [0, 0, 0]]`` holds ``Phi = e^{A h}``,
     ``G0 = int_0^h e^{A s} ds B`` and ``G1 = int_0^h e^{A (h - s)} B s/h ds``, and
-    ``x_{i+1} = Phi x_i + G0 f_i + G1 (f_{i+1} - f_i)``.  One ``expm`` per distinct step.
+    ``x_{i+1} = Phi x_i + G0 f_i + G1 (f_{i+1} - f_i)``.  One ``expm`` per distinct step,
+    in the balanced coordinates of :func:`foh_matrices` (``q`` times ``max(omega, 1/h)``).
     """
     from scipy.linalg import expm
 
@@ -379,18 +380,23 @@ def integrate_coupled(omega, C, f, t, x0, v0):
     q[:, 0], qd[:, 0] = x0, v0
     if nt == 1:
         return q, qd
-    A = np.zeros((4 * n, 4 * n))
-    A[:n, n:2 * n] = np.eye(n)
-    A[n:2 * n, :n] = -np.diag(omega**2)
-    A[n:2 * n, n:2 * n] = -np.asarray(C, float)
-    A[n:2 * n, 2 * n:3 * n] = np.eye(n)
+    C = np.asarray(C, float)
     steps = {}
     x = np.concatenate([q[:, 0], qd[:, 0]])
     for i, h in enumerate(np.diff(t)):
         if h not in steps:
-            E = A * h
-            E[2 * n:3 * n, 3 * n:] = np.eye(n)            # the slope block is not scaled by h
+            # balanced as foh_matrices: q scaled by d = max(omega, 1/h), so no entry holds
+            # omega^2 h (every entry at most max(omega h, |C| h, 1))
+            d = np.maximum(omega, 1.0 / h)
+            E = np.zeros((4 * n, 4 * n))
+            E[:n, n:2 * n] = np.diag(d * h)
+            E[n:2 * n, :n] = -np.diag(omega**2 * h / d)
+            E[n:2 * n, n:2 * n] = -C * h
+            E[n:2 * n, 2 * n:3 * n] = h * np.eye(n)
+            E[2 * n:3 * n, 3 * n:] = np.eye(n)            # the slope block: f_{i+1} - f_i
             E = expm(E)
+            E[:n] /= d[:, None]                           # back: q = q_hat / d
+            E[:, :n] *= d[None, :]
             steps[h] = (E[:2 * n, :2 * n], E[:2 * n, 2 * n:3 * n], E[:2 * n, 3 * n:])
         Phi, G0, G1 = steps[h]
         x = Phi @ x + G0 @ f[:, i] + G1 @ (f[:, i + 1] - f[:, i])

@@ -446,10 +446,15 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
         check_member_damping(chain, par["strain_rate"], "damping['strain_rate']")
     initial = _check_field(chain, initial, "initial")
     initial_velocity = _check_field(chain, initial_velocity, "initial_velocity")
-    from .loads import check_loads, real_amplitudes
+    from .loads import check_loads, is_time_dependent, real_amplitudes
 
     loads = check_loads(chain, loads)
     real_amplitudes(loads, "transient_response")
+    if kind == "operator" and par["coupling"] == "full" and is_time_dependent(loads):
+        raise OptionError(
+            "damping coupling 'full' integrates the coupled modal equations for loads given as "
+            "numbers; a load amplitude is a callable of t: use coupling 'diagonal' or 'external' "
+            "for callable loads")
     bps = _breakpoints(breakpoints, t)
     if any(e.is_member for e in chain.elements):
         am = _modes(chain, n=n_modes)      # infinitely many modes: n_modes is always available
@@ -498,11 +503,6 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
             cdamp = np.diag(Cop).copy()
         elif par["coupling"] == "external":
             Cext = Cop
-        elif terms:
-            raise OptionError(
-                "damping coupling 'full' integrates the coupled modal equations for loads given as "
-                f"numbers; {terms[0][2]} is a callable of t: use coupling 'diagonal' or 'external' "
-                "for callable loads")
     if kind == "operator" and par["coupling"] == "full":
         q, qd = integrate_coupled(omega, Cop, f, t, x0, v0)
     else:
