@@ -326,3 +326,20 @@ def test_ipympl_canvases_have_no_figure_header():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["False", "True", "False"]
+
+
+@pytest.mark.parametrize("name", ["lecture", "print"])
+@pytest.mark.parametrize("index", range(9))
+def test_incremental_frames_equal_a_complete_draw_in_every_context(name, index):
+    """The explorers' incremental frames (tests/test_widgets_frames.py, notebook context)
+    are those a complete draw paints also at the lecture's and print's sizes, pixel for pixel."""
+    from test_widgets_frames import MOVES, _control, _frame
+
+    make, moves = MOVES[index]
+    with vp.context(name):
+        ex = make()
+    for control, value in moves:
+        _control(ex, control).value = value
+        composed = _frame(ex)
+        ex.redraw(full=True)
+        np.testing.assert_array_equal(composed, _frame(ex), err_msg=f"after {control} = {value!r}")

@@ -246,9 +246,12 @@ class Explorer(widgets.VBox):
 
     def _margin_texts(self) -> tuple:
         """What decides the margins: the axes, their titles and labels, and the length of
-        their widest (y) or outermost (x) tick labels at the current limits."""
+        their widest (y) or outermost (x) tick labels at the current limits, on the axes'
+        box as a draw makes it (an equal aspect applied)."""
         key = []
         for ax in self.figure.axes:
+            if ax.get_aspect() != "auto":
+                ax.apply_aspect()     # the ticks a draw shows depend on the box it draws
             key += [id(ax), ax.get_visible(), ax.get_title(), ax.get_xlabel(), ax.get_ylabel()]
             for axis, outer in ((ax.xaxis, True), (ax.yaxis, False)):
                 locs = np.asarray(axis.get_majorticklocs(), float)
