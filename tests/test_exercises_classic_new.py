@@ -482,3 +482,38 @@ def test_new_exercises_graded_end_to_end(tmp_path):
     assert "you left out M" in page and "computed with vibkit.modes" in page
     page = (tmp_path / "grades_feedback" / "s02.html").read_text(encoding="utf-8")
     assert "-Re s / Im s = zeta / sqrt(1 - zeta^2)" in page
+
+
+@pytest.mark.parametrize("name", ["13_repeated_eigenvalues.ipynb", "14_expansion_theorem.ipynb",
+                                  "15_damped_rigid_bar.ipynb"])
+def test_new_student_notebooks_state_no_answer(name):
+    """The student version (graded variant where the exercise has personal numbers, else the
+    single version) carries no solution and no expected answer of its data, each number that
+    is not whole at 4 significant digits searched for; the self-study version carries the worked
+    solution of every part."""
+    import json
+
+    from vibkit.exercise_data import module
+    from vibkit.exercise_data.student import personalise
+    from vibkit.exercise_data.variants import Variant, draw, using
+
+    path = Path(__file__).resolve().parents[1] / "exercises" / name
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    ex = "ex" + name[:2]
+    varied = hasattr(module(ex), "draw")
+    out = personalise(nb, name=name, student="s042" if varied else None)
+    text = json.dumps(out)
+    assert "BEGIN SOLUTION" not in text and "HIDDEN TESTS" not in text
+    g = draw(module(ex), "s042") if varied else vx.given(ex)
+    with using(Variant(ex, g, "s042", graded=varied)):
+        for pid in vx.exercise_ids(ex):
+            p = vx._part(pid)
+            if p.kind in ("choice", "flags"):
+                continue
+            for v in np.atleast_1d(np.asarray(p.expected(), dtype=complex)).ravel():
+                for x in (v.real, v.imag):
+                    digits = f"{x:.4g}"
+                    if abs(x) > 1e-9 and "." in digits:      # whole numbers occur everywhere
+                        assert digits not in text, (pid, x)
+    study = json.dumps(personalise(nb, name=name, self_study=True))
+    assert "BEGIN SOLUTION" not in study and "vx.self_study(" in study
