@@ -10,7 +10,7 @@ and against ``orthogonality().stiffness``.
 Tolerances: relative to ``scale = max omega_k^2 M_k``: 1e-10 for identities of the states
 (null vectors exact to ~eps / relative gap, 16-point Gauss exact for the pieces; measured
 <= 1e-15 with OPENBLAS_NUM_THREADS=1 and default, identical), 1e-9 against the closed form
-(mpmath shape at 40 digits, the vectors at 1e-10 of their size; measured 2e-13).  An
+(mpmath shape at 40 digits, the vectors at 1e-10 of their size; measured 1.1e-16).  An
 unsymmetric body is one whose end terms differ from their transpose by at least 1e-3 of the
 scale (measured >= 0.017 on every body of the chains below).
 """
@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from mpmath import cos, cosh, diff, findroot, mp, mpf, pi, quad, sin, sinh
 
 from vibkit import mstmm as tm
@@ -153,3 +155,34 @@ def test_bad_input():
         tm.stiffness_terms(m[0])
     with pytest.raises(ModelError, match="same chain"):
         tm.stiffness_terms([m[0], other[0]])
+    assert "asymmetry of the end terms per element (Beam:" in repr(tm.stiffness_terms(m))
+
+
+_ELEMENT = st.sampled_from(["beam", "mass", "spring", "rot", "ground", "rigid"])
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.lists(st.tuples(_ELEMENT, st.floats(0.3, 3.0), st.floats(0.3, 3.0)), min_size=1, max_size=5),
+       st.sampled_from(["clamped", "pinned", "free", "sliding"]),
+       st.sampled_from(["clamped", "pinned", "free", "sliding"]))
+def test_random_chains_split_and_cancel(spec, left, right):
+    """Random transverse chains (any ends, rigid-body modes included): every element's
+    S_j + B_j equals omega_k^2 <M V^k, V^p>_j, springs' end terms are -S_j, and the sum over
+    the chain is symmetric and omega_k^2 delta_kp (1e-10 of the scale; property of any chain)."""
+    make = {"beam": lambda a, b: tm.Beam(EI=a, rhoA=b, L=0.5 * a),
+            "mass": lambda a, b: tm.LumpedMass(m=a, J=0.01 * b),
+            "spring": lambda a, b: tm.Spring(k=10 * a),
+            "rot": lambda a, b: tm.RotationalSpring(k=10 * a),
+            "ground": lambda a, b: tm.GroundSpring(k=10 * a),
+            "rigid": lambda a, b: tm.RigidBody(m=a, J=0.05 * b, L=0.3 * b)}
+    c = tm.Chain([make[k](a, b) for k, a, b in spec] + [tm.Beam(EI=1.0, rhoA=1.0, L=1.0)],
+                 left=left, right=right)
+    m = tm.modes(c, n=5)
+    s = tm.stiffness_terms(m)
+    assert np.abs(s.body - s.inertia).max() < 1e-10 * s.scale
+    for j, e in enumerate(c.elements):
+        if type(e).__name__ not in _BODIES:
+            assert np.abs(s.boundary[j] + s.elastic[j]).max() < 1e-10 * s.scale
+    assert s.asymmetry(s.total) < 1e-10
+    assert np.abs(s.total - np.diag(np.asarray(m.omega) ** 2)).max() < 1e-10 * s.scale
+    assert np.abs(s.ends).max() < 1e-10 * s.scale
