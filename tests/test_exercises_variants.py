@@ -35,7 +35,6 @@ from vibkit.exercise_data.variants import Picker, Variant, draw, spread, using
 EX_DIR = Path(__file__).resolve().parents[1] / "exercises"
 IDS = [f"s{i:03d}" for i in range(200)]
 VARIED = [ex for ex in exercises() if hasattr(module(ex), "draw")]
-SLOW = {"ex07"}        # MSTMM roots per id: ~0.25 s each
 
 
 @pytest.fixture(autouse=True)
@@ -51,14 +50,24 @@ def test_the_first_seven_exercises_have_personal_numbers():
     assert {"ex01", "ex02", "ex03", "ex04", "ex05", "ex06", "ex07"} <= set(VARIED)
 
 
-@pytest.mark.parametrize("ex", [pytest.param(e, marks=pytest.mark.slow) if e in SLOW else e
-                                for e in VARIED])
+@pytest.mark.parametrize("ex", VARIED)
 def test_variants_are_well_posed_and_keep_the_mistakes_apart(ex):
+    """25 ids per exercise here; all 200 in the slow test below."""
+    _variants_apart(ex, IDS[:25])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("ex", VARIED)
+def test_variants_of_200_ids(ex):
+    _variants_apart(ex, IDS)
+
+
+def _variants_apart(ex, ids):
     mod = module(ex)
     default = vx.given(ex)
     parts = [p for p in registry().values() if p.exercise == ex]
     seen = set()
-    for sid in IDS:
+    for sid in ids:
         g = draw(mod, sid)
         assert g == draw(mod, sid) and set(g) == set(default)
         seen.add(json.dumps(g, sort_keys=True))
@@ -88,7 +97,7 @@ def test_variants_are_well_posed_and_keep_the_mistakes_apart(ex):
                 if p.kind == "frequencies":
                     w = np.asarray(e)[np.asarray(e) > 0]
                     assert spread(w) >= 0.05, (sid, p.id, w)
-    assert len(seen) >= 190          # 200 ids, (almost) all different data
+    assert len(seen) >= 0.95 * len(ids)          # (almost) all different data
 
 
 def test_variants_against_closed_forms():
