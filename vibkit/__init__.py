@@ -57,10 +57,14 @@ _LAZY = {
     "frf_phase": "frf_geometry",
     "modal_circles": "frf_geometry",
     "ModalCircle": "frf_geometry",
+    # convergence.py: lumped string and beam models against the continuous ones
+    "string_convergence": "convergence",
+    "beam_convergence": "convergence",
+    "Convergence": "convergence",
 }
 _SUBMODULES = ("models", "symbolic", "mstmm", "fem", "plotting", "widgets", "exercises", "drawing", "animation",
                "errors", "response", "steady_state", "damping", "builders", "modal", "system", "sdof", "modal_assurance",
-               "frf_geometry", "plotting_frf")
+               "frf_geometry", "plotting_frf", "convergence")
 
 __all__ = ["System", "Coupling", "coupling", "chain", "torsional_chain", "freight_cars",
            "modes", "Modes", "Orthogonality", "orthogonality", "expand", "dynamical_matrix",

@@ -27,7 +27,7 @@ from ._plot_context import drawn_in_context, scaled, subplots
 from .errors import ParameterError, ShapeError
 
 __all__ = ["plot_magnification", "MagnificationPlot", "plot_bode", "BodePlot", "plot_nyquist",
-           "NyquistPlot", "plot_mac"]
+           "NyquistPlot", "plot_mac", "plot_convergence", "ConvergencePlot"]
 
 _UNITS = {"receptance": "m/N", "mobility": "m/(N s)", "accelerance": "m/(N s²)"}
 
@@ -377,3 +377,59 @@ def plot_mac(values, ax=None, *, annotate: bool | None = None, colorbar: bool = 
         if im.numbers_left_out:
             ax.set_title(f"MAC\n({NUMBERS_LEFT_OUT})")
     return im
+
+
+@dataclass(frozen=True)
+class ConvergencePlot:
+    """Artists of :func:`plot_convergence`: per mode the |relative error| line (markers at
+    the computed n) and the dashed leading-order line |C_j| / (n + 1)**rate."""
+
+    errors: list
+    predicted: list
+
+
+@drawn_in_context
+def plot_convergence(conv, ax=None):
+    """Relative frequency error of the n-mass model against n, log-log, one line per mode,
+    with the closed-form leading term dashed (slope -2 for the string, -4 for the beam).
+
+    Parameters
+    ----------
+    conv : vibkit.Convergence
+        From :func:`vibkit.string_convergence` or :func:`vibkit.beam_convergence`.
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    ConvergencePlot
+        ``errors[j].get_ydata()`` is ``abs(conv.error[:, j])``.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt, vibkit as vk
+    >>> from vibkit.plotting_frf import plot_convergence
+    >>> p = plot_convergence(vk.string_convergence([4, 8, 16, 32], k=2))
+    >>> print(p.errors[0].axes.get_title())
+    string: |ω_j(n) / ω_j − 1| ~ (n + 1)^-2
+    >>> plt.close("all")
+    """
+    from .convergence import Convergence
+
+    if not isinstance(conv, Convergence):
+        raise ParameterError(f"conv must be a vibkit Convergence (vk.string_convergence, "
+                             f"vk.beam_convergence); got {type(conv).__name__}")
+    ax = _axes(ax)
+    n = conv.ns
+    errors, predicted = [], []
+    for j in range(conv.k):
+        (le,) = ax.plot(n, np.abs(conv.error[:, j]), marker="o", ms=scaled(4.0), label=f"mode {j + 1}")
+        (lp,) = ax.plot(n, np.abs(conv.predicted[:, j]), ls="--", lw=scaled(1.0), color=le.get_color())
+        errors.append(le)
+        predicted.append(lp)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("number of masses n")
+    ax.set_ylabel("relative frequency error")
+    ax.set_title(f"{conv.model}: |ω_j(n) / ω_j − 1| ~ (n + 1)^-{conv.rate}")
+    ax.legend(title=f"dashed: leading term, slope −{conv.rate}")
+    return ConvergencePlot(errors=errors, predicted=predicted)
