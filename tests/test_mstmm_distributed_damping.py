@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from mpmath import cos, cosh, findroot, mp, pi
 from scipy.integrate import quad
 from scipy.linalg import expm
@@ -258,3 +260,26 @@ def test_bad_damping_operator_input():
     r = tm.transient_response(ch, t, loads=[tm.PointLoad(at=1, F=lambda s: 1.0)], n_modes=2,
                               damping=_operator({0: 1.0}, "diagonal"))
     assert r.damping == "operator" and r.damping_matrix.shape == (2, 2)
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.lists(st.tuples(st.sampled_from(["beam", "spring", "rot", "ground"]), st.floats(0.3, 3.0),
+                          st.floats(0.3, 3.0)), min_size=1, max_size=4),
+       st.sampled_from(["clamped", "pinned", "free", "sliding"]),
+       st.sampled_from(["clamped", "pinned", "free", "sliding"]), st.floats(0.01, 10.0))
+def test_mass_proportional_distribution_decouples_on_any_chain_of_members(spec, left, right, a):
+    """Chains whose mass is all in their beams (springs between and to ground, any ends):
+    c_j = a rhoA_j on every beam gives C = a I exactly (1e-12 a: the modes are M-orthonormal,
+    16-point Gauss exact); the damping matrix is symmetric positive semi-definite whatever c."""
+    make = {"beam": lambda p, q: tm.Beam(EI=p, rhoA=q, L=0.5 * p),
+            "spring": lambda p, q: tm.Spring(k=10 * p),
+            "rot": lambda p, q: tm.RotationalSpring(k=10 * p),
+            "ground": lambda p, q: tm.GroundSpring(k=10 * p)}
+    els = [make[k](p, q) for k, p, q in spec] + [tm.Beam(EI=1.0, rhoA=1.0, L=1.0)]
+    c = tm.Chain(els, left=left, right=right)
+    m = tm.modes(c, n=5)
+    beams = {j: a * e.rhoA for j, e in enumerate(els) if e.is_member}
+    assert np.abs(damping_matrix(m, members=beams) - a * np.eye(5)).max() < 1e-12 * a
+    C = damping_matrix(m, members={j: (lambda x, j=j: 0.1 * j + x) for j in beams}, strain_rate={0: 1e-3}
+                       if els[0].is_member else None)
+    assert np.array_equal(C, C.T) and np.linalg.eigvalsh(C).min() > -1e-12 * np.abs(C).max()

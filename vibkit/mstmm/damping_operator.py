@@ -24,9 +24,10 @@ Integrating by parts as for ``K`` (:mod:`vibkit.mstmm.body_stiffness`), its prod
         + \sum_{\rm members} b \int \frac{F^k F^p}{S}\,dx
 
 (``F`` the moment ``M`` or force ``N``, ``S`` = ``EI``, ``EA``, ``GJ``), symmetric, but not
-diagonal unless ``C`` is a combination of ``M`` and ``K``.  Uniform ``c = a rhoA`` on every
-member, no lumped mass or damper, and a common ``b`` give ``C_kp = (a + b omega_k^2)
-delta_kp`` (unit modal mass): ``zeta_k = a / (2 omega_k) + b omega_k / 2`` exactly.
+diagonal unless ``C`` is a combination of ``M`` and ``K``: ``c = a rho`` on every member of a
+chain whose mass is all in its members gives ``C = a I`` (unit modal mass), a common ``b`` on
+every member of a chain whose stiffness is all in its members ``C = b diag(omega_k^2)``, so
+``zeta_k = a / (2 omega_k) + b omega_k / 2`` exactly.
 
 The integrals use the Gauss-Legendre points of the modes' layout (16 per piece of
 ``lambda <= 5``): exact to rounding for constant ``c``; for a callable ``c(x)`` the rule
