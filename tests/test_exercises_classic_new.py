@@ -157,6 +157,35 @@ def test_ex13_basis_mistakes():
     _status(vx.check("ex13.Y", np.hstack([Y, Y[:, :1]])), "invalid", r"shape \(4, 2\); yours has shape \(4, 3\)")
 
 
+@pytest.mark.parametrize("scale", [1e-250, 1e-8, 10.0, 1e7, 1e250])
+def test_ex13_basis_diagnosis_is_scale_free(scale):
+    """Directions are decided on columns scaled to a largest entry of 1, so the diagnosis of a
+    basis does not change with its size (no overflow, no underflow), and only the
+    normalisation hint depends on the size."""
+    M, _, _, Y = _ex13_reference()
+    g = vx.given("ex13")
+    k = np.array(g["k"])
+    pair = np.column_stack([[0.0, 1.0, 0.0, -k[0] / k[2]], [0.0, 0.0, 1.0, -k[1] / k[2]]])
+    _status(vx.check("ex13.Y", scale * Y), "incorrect", "not of unit modal mass")
+    _status(vx.check("ex13.Y", scale * pair), "incorrect", "neither M-orthogonal")
+    _status(vx.check("ex13.Y", scale * np.column_stack([Y[:, 0], Y[:, 0]])), "incorrect",
+            "multiples of the same vector")
+    _status(vx.check("ex13.Y", scale * np.column_stack([Y[:, 0], np.ones(4)])), "incorrect",
+            "not in the eigenspace")
+    _status(vx.check("ex13.Y", scale * np.ones(4)), "incorrect", "hand in two vectors")
+
+
+@settings(max_examples=60, deadline=None)
+@given(shape=st.sampled_from([(4, 2), (4,), (2, 4), (4, 3)]),
+       exponent=st.integers(-300, 300), seed=st.integers(0, 2**16))
+def test_ex13_basis_check_never_raises(shape, exponent, seed):
+    """Any finite array of any size gets a Feedback (filterwarnings=error turns an overflow
+    into a failure here)."""
+    a = np.random.default_rng(seed).standard_normal(shape) * 10.0**exponent
+    fb = vx.check("ex13.Y", a)
+    assert fb.status in ("incorrect", "invalid")
+
+
 def test_ex13_other_parts_mistakes():
     M, K, w2, Y = _ex13_reference()
     g = vx.given("ex13")

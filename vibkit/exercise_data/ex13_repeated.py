@@ -86,12 +86,19 @@ def _mnorm(v) -> np.ndarray:
     return np.sqrt(np.abs(np.einsum("ir,ij,jr->r", v, _mass(), v)))
 
 
+def _directions(Y) -> np.ndarray:
+    """Each column divided by its largest |entry| (zero columns stay zero): the decisions
+    about directions then hold for answers of any size (no overflow or underflow)."""
+    Y = np.asarray(Y, float).reshape(_mass().shape[0], -1)
+    big = np.max(np.abs(Y), axis=0)
+    return Y / np.where(big > 0, big, 1.0)
+
+
 def _in_space(Y) -> np.ndarray:
     """Per column: lies in the eigenspace (M-norm of (I - P) y within _RTOL of that of y)."""
-    Y = np.asarray(Y, float).reshape(_mass().shape[0], -1)
-    r = Y - _projector() @ Y
-    n = _mnorm(Y)
-    return (n > 0) & (_mnorm(r) <= _RTOL * np.where(n > 0, n, 1.0))
+    U = _directions(Y)
+    n = _mnorm(U)
+    return (n > 0) & (_mnorm(U - _projector() @ U) <= _RTOL * np.where(n > 0, n, 1.0))
 
 
 def _gram(Y, W=None) -> np.ndarray:
@@ -110,31 +117,39 @@ class SubspacePart(Part):
     """
 
     def _equal(self, a, e) -> bool:
-        return (a.shape == np.shape(e) and bool(np.all(_in_space(a)))
-                and _orthonormal(a))
+        with np.errstate(over="ignore", invalid="ignore"):   # huge entries: just not a basis
+            return (a.shape == np.shape(e) and bool(np.all(_in_space(a)))
+                    and _orthonormal(a))
 
 
 def _classify(a) -> str:
     """Which of the recognised slips a (4, 2)-ish answer is (mutually exclusive keys)."""
+    with np.errstate(over="ignore", invalid="ignore"):     # huge entries: no recognised slip
+        return _classify_finite(a)
+
+
+def _classify_finite(a) -> str:
     if a.shape == (2, 4):
         return "rows" if bool(np.all(_in_space(a.T))) and _orthonormal(a.T) else ""
     if a.shape == (4,):
-        return "one" if bool(_in_space(a)[0]) else ""
+        return "one" if bool(_in_space(a)[0]) else "one_outside"
     if a.shape != (4, 2):
         return ""
-    n = _mnorm(a)
-    if np.any(n == 0):
+    if not np.all(np.any(a != 0, axis=0)):
         return "zero"
+    U = _directions(a)
+    n = _mnorm(U)
     inside = _in_space(a)
     if not np.all(inside):
-        X = np.array(_modes().shapes)
+        X = np.array(_modes().shapes)           # unit modal mass
         others = [r for r in range(4) if r not in set(_cluster().tolist())]
         for c in np.flatnonzero(~inside):
-            if any(abs(a[:, c] @ _mass() @ X[:, r]) >= (1 - _RTOL) * n[c] for r in others):
+            if any(abs(U[:, c] @ _mass() @ X[:, r]) >= (1 - _RTOL) * n[c] for r in others):
                 return "other"
         return "outside"
+    Gu = _gram(U)
+    cos = abs(Gu[0, 1]) / np.sqrt(Gu[0, 0] * Gu[1, 1])
     G = _gram(a)
-    cos = abs(G[0, 1]) / np.sqrt(G[0, 0] * G[1, 1])
     if cos >= 1 - _RTOL:
         return "parallel"
     if _orthonormal(a):
@@ -151,6 +166,8 @@ _Y_HINTS = {
     "rows": "the basis vectors go in columns (Y[:, 0] and Y[:, 1]); yours are in rows: use Y.T",
     "one": "that is one mode of the repeated frequency; its eigenspace is two-dimensional: hand "
            "in two independent M-orthonormal vectors as the columns of a (4, 2) array",
+    "one_outside": "hand in two vectors, the columns of a (4, 2) array; and this one is not a "
+                   "mode of omega_a either: such a mode has x0 = 0 and k1 x1 + k2 x2 + k3 x3 = 0",
     "zero": "a zero column is not a mode; each column needs a non-zero entry",
     "other": "a column is the mode of another natural frequency (one that moves the hub); the "
              "modes of the repeated frequency omega_a leave the hub at rest, x0 = 0",
