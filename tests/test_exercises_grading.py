@@ -147,6 +147,23 @@ def test_answers_cross_the_kernel_boundary_as_plain_data():
     res = types.SimpleNamespace(omega=np.array([1.0, 2.0]), shapes=np.eye(2))
     assert np.array_equal(_answer(plain(res)).omega, [1.0, 2.0])
     assert vx.check("ex01.K", _answer(plain(lambda: 1))).status == "invalid"
+    # model objects (an MSTMM chain) travel pickled, and come back only as vibkit classes
+    import base64
+    import os
+    import pickle
+
+    from vibkit import mstmm as tm
+
+    chain = tm.Chain([tm.Spring(k=10.0), tm.LumpedMass(m=1.0)], left="clamped", right="free")
+    back = _answer(json.loads(json.dumps(plain(chain))))
+    assert np.allclose(tm.modes(back).omega, tm.modes(chain).omega, rtol=1e-14)
+
+    class Evil:
+        def __reduce__(self):
+            return (os.system, ("echo owned",))
+
+    evil = {"t": "pickle", "v": base64.b64encode(pickle.dumps(Evil())).decode()}
+    assert type(_answer(evil)).__name__ == "unreadable UnpicklingError"
 
 
 def test_renamed_answers_and_flag_attribution_by_reading_the_notebook():
@@ -162,3 +179,38 @@ def test_renamed_answers_and_flag_attribution_by_reading_the_notebook():
     t = _tainted(cells, {cells[0]["source"]})
     assert {"res", "w", "omega"} <= t and "X" not in t      # a computation of one's own is not
     assert _tainted(cells, {"some other cell"}) is None
+
+
+def _solved_variant(path: Path, sid: str) -> dict:
+    """A solved notebook handed in by ``sid``: its own data, solutions kept, hidden tests
+    (which assert the default data's textbook values) removed."""
+    from vibkit.exercise_data.student import notebook_exercise
+
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    ex = notebook_exercise(nb)
+    g = draw(module(ex), sid)
+    for cell in nb["cells"]:
+        src = "".join(cell["source"])
+        src = re.sub(r"### BEGIN HIDDEN TESTS.*?### END HIDDEN TESTS\n?", "", src, flags=re.S)
+        cell["source"] = src.replace(f'vx.given("{ex}")', f'vx.given("{ex}", student="{sid}", data={g!r})')
+    return nb
+
+
+@pytest.mark.slow
+def test_every_solved_exercise_scores_full_marks_without_flags(tmp_path):
+    """The intended solutions of exercises 01-08, each on a student's own numbers: every part
+    gets its points, no part is flagged (no declared flagged call is what the solution does),
+    nothing is reported."""
+    from vibkit.exercise_data.grading import grade
+
+    subs = tmp_path / "subs"
+    paths = sorted((SRC.parent).glob("0[1-8]_*.ipynb"))
+    for path in paths:
+        (subs / "s123").mkdir(parents=True, exist_ok=True)
+        (subs / "s123" / path.name).write_text(json.dumps(_solved_variant(path, "s123")), encoding="utf-8")
+    (result,) = grade(subs, timeout=120, jobs=2, progress=None)
+    assert len(result.notebooks) == len(paths)
+    for nb in result.notebooks:
+        assert nb.reasons == [], (nb.path, nb.reasons)
+        for pid, pr in nb.parts.items():
+            assert pr.points == pr.max_points == registry()[pid].points and not pr.flags, (pid, pr)

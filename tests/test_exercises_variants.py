@@ -234,3 +234,26 @@ def test_self_study_hints_and_solution():
     selfstudy.reset()
     with pytest.raises(OptionError, match="self-study version"):
         vx.solution("ex02.omega")
+
+
+def test_command_line_writes_one_set_per_student_and_a_self_study_set(tmp_path, capsys):
+    roster = tmp_path / "roster.csv"
+    roster.write_text("student\nanna\nben\n", encoding="utf-8")
+    srcs = [str(EX_DIR / "01_chain_matrices.ipynb"), str(EX_DIR / "02_eigenproblem.ipynb")]
+    assert vx.main(["student", *srcs, "-o", str(tmp_path / "out"), "--roster", str(roster)]) == 0
+    assert "wrote 4 notebooks for 2 students" in capsys.readouterr().out
+    data = {}
+    for sid in ("anna", "ben"):
+        text = (tmp_path / "out" / sid / "02_eigenproblem.ipynb").read_text(encoding="utf-8")
+        assert f'student=\\"{sid}\\"' in text and "BEGIN SOLUTION" not in text
+        data[sid] = re.search(r"data=(\{[^}]*\})", text).group(1)
+    assert data["anna"] != data["ben"]
+    # without a roster: today's single version, no student, no solutions
+    assert vx.main(["student", srcs[1], "-o", str(tmp_path / "one")]) == 0
+    one = json.loads((tmp_path / "one" / "02_eigenproblem.ipynb").read_text(encoding="utf-8"))
+    assert one["metadata"]["vibkit"]["version"] == "single" and "student=" not in json.dumps(one)
+    assert vx.main(["student", srcs[1], "-o", str(tmp_path / "self"), "--self-study"]) == 0
+    assert "vx.self_study(" in (tmp_path / "self" / "02_eigenproblem.ipynb").read_text(encoding="utf-8")
+    assert vx.main(["student", srcs[1], "-o", str(tmp_path / "x"), "--self-study", "--roster",
+                    str(roster)]) == 1
+    assert "exclude each other" in capsys.readouterr().err

@@ -18,10 +18,13 @@ from __future__ import annotations
 
 import ast
 import asyncio
+import base64
 import csv
 import html
+import io
 import json
 import logging
+import pickle
 import re
 import sys
 import time
@@ -198,6 +201,29 @@ def _text(cell) -> str:
     return "".join(src) if isinstance(src, list) else str(src)
 
 
+#: what a pickled answer may reconstruct: vibkit's classes, numpy arrays, plain values
+_SAFE = {("numpy", "ndarray"), ("numpy", "dtype"), ("numpy.core.multiarray", "_reconstruct"),
+         ("numpy._core.multiarray", "_reconstruct"), ("numpy.core.multiarray", "scalar"),
+         ("numpy._core.multiarray", "scalar"), ("numpy._core.numeric", "_frombuffer"),
+         ("numpy.core.numeric", "_frombuffer"), ("copyreg", "_reconstructor"),
+         ("fractions", "Fraction"), ("builtins", "complex"), ("builtins", "object"),
+         ("builtins", "set"), ("builtins", "frozenset"), ("builtins", "slice")}
+
+
+class _Restricted(pickle.Unpickler):
+    """Unpickles only vibkit classes and the few numpy/builtin helpers in :data:`_SAFE`: a
+    submission cannot make the grader call anything else."""
+
+    def find_class(self, mod, name):
+        if (mod, name) in _SAFE:
+            return super().find_class(mod, name)
+        if mod.startswith("vibkit.") and "." not in name:
+            obj = super().find_class(mod, name)
+            if isinstance(obj, type):
+                return obj
+        raise pickle.UnpicklingError(f"{mod}.{name} is not allowed in an answer")
+
+
 def _answer(d):
     """The plain data of :func:`.probe.plain` back as something ``Part.check`` reads."""
     t = d.get("t")
@@ -213,6 +239,11 @@ def _answer(d):
         return arr.reshape(d["shape"])
     if t == "modal":
         return types.SimpleNamespace(omega=_answer(d["omega"]), shapes=_answer(d["shapes"]))
+    if t == "pickle":
+        try:
+            return _Restricted(io.BytesIO(base64.b64decode(d["v"]))).load()
+        except Exception as exc:     # noqa: BLE001 - anything else is an unreadable answer
+            return type(f"unreadable {type(exc).__name__}", (), {})()
     if t == "symbols":
         import sympy as sp
 

@@ -96,6 +96,14 @@ def plain(value, depth: int = 0):
                 "shapes": plain(value.shapes, depth + 1)}
     if type(value).__name__ == "System":
         return {"t": "other", "type": "System"}
+    if _is_model(value):            # MSTMM elements and chains: pickled (read back restricted)
+        import base64
+        import pickle
+
+        try:
+            return {"t": "pickle", "v": base64.b64encode(pickle.dumps(value)).decode("ascii")}
+        except Exception:                          # noqa: BLE001 - not picklable: unreadable
+            return {"t": "other", "type": type(value).__name__}
     if (type(value).__module__ or "").startswith("sympy") and getattr(value, "free_symbols", None):
         return {"t": "symbols", "v": sorted(str(s) for s in value.free_symbols)}
     try:
@@ -110,6 +118,13 @@ def plain(value, depth: int = 0):
                 "im": arr.imag.ravel().tolist(), "complex": bool(np.iscomplexobj(value))}
     except (TypeError, ValueError, OverflowError):
         return {"t": "other", "type": type(value).__name__}
+
+
+def _is_model(value) -> bool:
+    """A vibkit model object, or a list/tuple of them (an answer made of elements)."""
+    if isinstance(value, (list, tuple)):
+        return bool(value) and all(_is_model(v) for v in value)
+    return (type(value).__module__ or "").startswith("vibkit.") and not callable(value)
 
 
 def harvest(namespace: dict, spec: dict) -> None:
