@@ -413,7 +413,9 @@ def transient_response(chain, t, *, initial=None, initial_velocity=None, loads=N
     TimeGridError
         ``t`` not 1-D strictly increasing.
     OptionError, ParameterError
-        Unknown damping kind or keys, negative ratios, bad fields, loads or ``n_modes``; a
+        Unknown damping kind, keys or coupling, negative ratios or damping coefficients,
+        a ``damping['members']`` key that is not a member, a callable load with coupling
+        ``"full"``; bad fields, loads or ``n_modes``; a
         complex load amplitude; a field key naming an element without mass (a spring); a
         callable load or field that raises (re-raised as ParameterError naming it).
     ShapeError, NotFiniteError
