@@ -61,10 +61,13 @@ _LAZY = {
     "string_convergence": "convergence",
     "beam_convergence": "convergence",
     "Convergence": "convergence",
+    # definiteness.py: free motion stable, rigid or divergent from the definiteness of K
+    "stability": "definiteness",
+    "Stability": "definiteness",
 }
 _SUBMODULES = ("models", "symbolic", "mstmm", "fem", "plotting", "widgets", "exercises", "drawing", "animation",
                "errors", "response", "steady_state", "damping", "builders", "modal", "system", "sdof", "modal_assurance",
-               "frf_geometry", "plotting_frf", "convergence")
+               "frf_geometry", "plotting_frf", "convergence", "definiteness")
 
 __all__ = ["System", "Coupling", "coupling", "chain", "torsional_chain", "freight_cars",
            "modes", "Modes", "Orthogonality", "orthogonality", "expand", "dynamical_matrix",
