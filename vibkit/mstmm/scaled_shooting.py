@@ -73,14 +73,13 @@ def banded_slogdet(Ab: np.ndarray, l: int, u: int):
     ab = np.zeros((nw, (2 * l + u + 1) * N))
     ab[:, dst] = Ab.reshape(nw, -1)[:, src]
     ab = ab.reshape(nw, 2 * l + u + 1, N)
-    r = np.arange(N)
     (gbtrf,) = get_lapack_funcs(("gbtrf",), (ab,))
     diag = np.empty((nw, N))
-    swaps = np.empty(nw, int)
+    piv = np.empty((nw, N), np.int32)
     for i in range(nw):
-        lu, piv, _ = gbtrf(ab[i], l, u, overwrite_ab=True)
+        lu, piv[i], _ = gbtrf(ab[i], l, u, overwrite_ab=True)
         diag[i] = lu[l + u]
-        swaps[i] = np.count_nonzero(piv != r)
+    swaps = np.count_nonzero(piv != np.arange(N, dtype=np.int32), axis=1)   # one call, not nw
     zero = np.any(diag == 0.0, axis=1)
     sgn = np.where(swaps % 2, -1.0, 1.0) * np.prod(np.sign(diag), axis=1)
     with np.errstate(divide="ignore"):
