@@ -144,6 +144,7 @@ def test_plot_convergence_lines_and_slope():
     assert ax.get_xscale() == ax.get_yscale() == "log"
     np.testing.assert_array_equal(p.errors[1].get_ydata(), np.abs(c.error[:, 1]))
     np.testing.assert_array_equal(p.predicted[0].get_ydata(), np.abs(c.predicted[:, 0]))
-    assert "-4" in ax.get_title()
+    assert ax.get_title() == "beam: |ω_j(n) / ω_j − 1| ~ (n + 1)⁻⁴"
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["4", "8", "16", "32"]
     with pytest.raises(ParameterError, match="conv must be a vibkit Convergence"):
         plot_convergence(c.error)

@@ -37,7 +37,7 @@ import numpy as np
 from ._checks import positive_int, readonly, scalar
 from .errors import ParameterError, ShapeError
 
-__all__ = ["Convergence", "string_convergence", "beam_convergence", "MAX_MASSES"]
+__all__ = ["Convergence", "string_convergence", "beam_convergence", "beam_flexibility", "MAX_MASSES"]
 
 #: Largest number of masses accepted (the beam's flexibility matrix is dense: O(n³) work).
 MAX_MASSES = 4096

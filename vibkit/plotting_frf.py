@@ -128,7 +128,7 @@ def plot_magnification(zetas=(0.0, 0.1, 0.2, 0.3, 0.5, 1.0), r=None, axes=None, 
     ax_m.set_xlim(float(rr.min()), float(rr.max()))
     ax_m.set_ylabel("|X| / X_st")
     ax_m.legend(ncols=2)
-    ax_p.set_ylim(0.0, 180.0)
+    ax_p.set_ylim(-5.0, 185.0)          # the undamped 0° and 180° stay in view
     ax_p.set_yticks([0, 45, 90, 135, 180])
     ax_p.set_ylabel("phase lag φ [°]")
     ax_p.set_xlabel("frequency ratio r = Ω / ωn")
@@ -410,7 +410,7 @@ def plot_convergence(conv, ax=None):
     >>> from vibkit.plotting_frf import plot_convergence
     >>> p = plot_convergence(vk.string_convergence([4, 8, 16, 32], k=2))
     >>> print(p.errors[0].axes.get_title())
-    string: |ω_j(n) / ω_j − 1| ~ (n + 1)^-2
+    string: |ω_j(n) / ω_j − 1| ~ (n + 1)⁻²
     >>> plt.close("all")
     """
     from .convergence import Convergence
@@ -423,13 +423,20 @@ def plot_convergence(conv, ax=None):
     errors, predicted = [], []
     for j in range(conv.k):
         (le,) = ax.plot(n, np.abs(conv.error[:, j]), marker="o", ms=scaled(4.0), label=f"mode {j + 1}")
-        (lp,) = ax.plot(n, np.abs(conv.predicted[:, j]), ls="--", lw=scaled(1.0), color=le.get_color())
+        (lp,) = ax.plot(n, np.abs(conv.predicted[:, j]), ls="--", lw=scaled(1.0), color="0.15", zorder=3,
+                        label=f"leading term, slope −{conv.rate}" if j == 0 else None)
         errors.append(le)
         predicted.append(lp)
+    from matplotlib.ticker import FixedLocator, NullLocator
+
     ax.set_xscale("log")
     ax.set_yscale("log")
+    ax.xaxis.set_major_locator(FixedLocator(n))          # the computed n, as plain numbers
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.set_xticks(n, [str(v) for v in n])
     ax.set_xlabel("number of masses n")
     ax.set_ylabel("relative frequency error")
-    ax.set_title(f"{conv.model}: |ω_j(n) / ω_j − 1| ~ (n + 1)^-{conv.rate}")
-    ax.legend(title=f"dashed: leading term, slope −{conv.rate}")
+    sup = str(conv.rate).translate(str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹"))
+    ax.set_title(f"{conv.model}: |ω_j(n) / ω_j − 1| ~ (n + 1)⁻{sup}")
+    ax.legend()
     return ConvergencePlot(errors=errors, predicted=predicted)
