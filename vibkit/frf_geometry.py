@@ -10,7 +10,7 @@ mass-normalised modes X_r and modal damping c_r = X_rᵀ C X_r,
 (R_ij: the other modes, nearly constant across the half-power band).  The mobility term
 ``i omega X_ir X_jr / (...)`` traces an exact circle of diameter ``|X_ir X_jr| / c_r``; the
 receptance is that divided by ``i omega``, a circle of diameter ``|X_ir X_jr| / (c_r omega_r)``
-to a relative O(zeta_r) across the band, passing through R_ij at its top and through
+to a relative O(zeta_r) across the band, through R_ij and, diametrically opposite, through
 ``R_ij - i X_ir X_jr / (c_r omega_r)`` at omega = omega_r.
 """
 
@@ -107,7 +107,8 @@ class ModalCircle:
 
     @property
     def half_power(self) -> tuple[float, float]:
-        """omega_r (1 -+ zeta_r): the band over which the curve covers the circle's lower half."""
+        """omega_r (1 -+ zeta_r): the band over which the curve covers the half of the circle
+        around the resonance point (the phase of the mode's term turns from -45° to -135°)."""
         return (self.omega * (1.0 - self.zeta), self.omega * (1.0 + self.zeta))
 
 
