@@ -18,14 +18,24 @@ torsional (s = 2), ``z = [Theta_x, Mx]``
     twist [rad] and ``Mx = -GJ Theta_x'`` [N m], the torque the upstream part exerts on the
     downstream part.
 
-With these signs every rule has the same form in the three kinds (``Q`` stands for ``Q``,
-``Qx`` or ``Mx``; ``k* = k + i omega c`` is the complex stiffness of a spring with damper)::
+``Q``, ``Qx`` and ``Mx`` are each the action of the upstream part on the downstream part, so
+their rules have the same form in the three kinds (``Q`` stands for ``Q``, ``Qx`` or ``Mx``,
+``Y`` for ``Y``, ``X`` or ``Theta_x``; ``k* = k + i omega c`` is the complex stiffness of a
+spring with damper)::
 
-    point mass m (or disk J):      Q_O = Q_I + m omega^2 Y        (M_O = M_I - J omega^2 Theta)
+    point mass m:                  Q_O = Q_I + m omega^2 Y
+    disk J (torsional):            Mx_O = Mx_I + J omega^2 Theta_x
     spring k (in the chain):       Y_O = Y_I - Q / k*
     ground spring k (to ground):   Q_O = Q_I - k* Y
-    rotational spring k (transv.): Theta_O = Theta_I + M / k*
-    external point force F (+y):   Q_O = Q_I + F,   point moment C (ccw):  M_O = M_I - C
+    external point force F (+y):   Q_O = Q_I + F
+
+The bending moment ``M`` of the transverse kind is *minus* the upstream part's moment (so that
+``M = EI Y''``), so the rules for ``M`` carry the opposite sign: the rotary inertia ``J`` of a
+``LumpedMass`` (``J Theta'' = M_O - M_I``), a rotational spring and a point moment give::
+
+    rotary inertia J (transverse): M_O = M_I - J omega^2 Theta    (a Disk adds +J omega^2)
+    rotational spring k (transv.): Theta_O = Theta_I + M / k*     (a torsional spring: - Mx / k*)
+    point moment C (ccw):          M_O = M_I - C
 
 Euler-Bernoulli beam (``z' = A z``: ``Y' = Theta``, ``Theta' = M/EI``, ``M' = Q``,
 ``Q' = rhoA omega^2 Y + q``), with ``beta^4 = rhoA omega^2 / EI`` and ``lambda = beta l``::
