@@ -15,6 +15,14 @@ backend shows a PNG image widget that is refreshed after every change.
   mass and tip spring).
 * :func:`mstmm_response_explorer`: such a chain released from its static deflection, by modal
   superposition of n augmented eigenvectors.
+* :func:`explore`: sliders for the parameters of your own model function (a System or a
+  Chain), in the explorer that fits it.
+
+Your own model: :func:`modes_explorer` and :func:`orthogonality_explorer` take a
+:class:`vibkit.System` (``system=``, or as their first argument), :func:`expansion_explorer`
+and :func:`response_explorer` take one as ``system``; the MSTMM explorers take a Chain as
+``chain=``.  Those that take a callable (``system=`` / ``chain=`` with ``params``) rebuild
+it from one control per parameter (:class:`Param`: a slider; :class:`Choice`: a dropdown).
 
 Every explorer exposes its controls and artists as attributes (set ``ex.mode.value = 2``
 and read ``ex.shape_line.get_ydata()``), so it can be tested without a browser.
@@ -27,7 +35,9 @@ and read ``ex.shape_line.get_ydata()``), so it can be tested without a browser.
 
 from __future__ import annotations
 
+from ._model_source import Choice, Param
 from .expansion import ExpansionExplorer, expansion_explorer
+from .explore import explore
 from .modes import ModesExplorer, chain_system, modes_explorer
 from .orthogonality import OrthogonalityExplorer, orthogonality_explorer
 from .mstmm import MstmmExplorer, mstmm_explorer
@@ -37,4 +47,4 @@ from .response import ResponseExplorer, response_explorer
 __all__ = ["ModesExplorer", "modes_explorer", "chain_system", "OrthogonalityExplorer",
            "orthogonality_explorer", "ExpansionExplorer", "expansion_explorer", "ResponseExplorer",
            "response_explorer", "MstmmExplorer", "mstmm_explorer", "MstmmResponseExplorer",
-           "mstmm_response_explorer"]
+           "mstmm_response_explorer", "explore", "Param", "Choice"]

@@ -45,7 +45,10 @@ import numpy as np
 from .._plot_context import get_context, hide_ipympl_chrome, ipympl_backend, style_axes, using_context
 from ._frames import Frames
 
-__all__ = ["Explorer", "new_figure", "stems"]
+__all__ = ["Explorer", "new_figure", "stems", "index_ticks", "NAMED_TICKS_MAX"]
+
+#: Largest number of DOFs (or modes) labelled one tick each; more get a few integer ticks.
+NAMED_TICKS_MAX = 12
 
 
 def new_figure(figsize=(8.0, 4.0), ctx=None):
@@ -93,6 +96,21 @@ def _canvas_png(canvas) -> bytes:
     Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1).save(
         buf, "png", compress_level=1)
     return buf.getvalue()
+
+
+def index_ticks(axis, n: int, names=None) -> None:
+    """Ticks of ``axis`` (``ax.xaxis`` / ``ax.yaxis``) at the indices 1..n: one per index
+    (labelled with ``names`` if given) up to :data:`NAMED_TICKS_MAX`, else a few integer
+    ticks chosen by matplotlib (labels that would overlap are left out)."""
+    from matplotlib.ticker import FixedFormatter, FixedLocator, MaxNLocator, ScalarFormatter
+
+    idx = np.arange(1, n + 1)
+    if n <= NAMED_TICKS_MAX:
+        axis.set_major_locator(FixedLocator(idx))
+        axis.set_major_formatter(FixedFormatter([str(v) for v in (idx if names is None else names)]))
+    else:
+        axis.set_major_locator(MaxNLocator(nbins=8, integer=True, min_n_ticks=2))
+        axis.set_major_formatter(ScalarFormatter())
 
 
 def stems(x, y, base: float = 0.0):

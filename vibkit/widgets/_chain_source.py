@@ -4,8 +4,9 @@
 
 * a :class:`vibkit.mstmm.Chain` is shown as it is (no model sliders);
 * a callable ``chain(**params)`` returning a Chain gets one slider per parameter, ranges
-  from ``params = {"k": (0.1, 10.0), ...}`` (or ``(lo, hi, initial)``, or a :class:`Param`),
-  and is called again with the slider values whenever one moves.
+  from ``params = {"k": (0.1, 10.0), ...}`` (or ``(lo, hi, initial)``, a :class:`Param` or a
+  :class:`Choice`: :mod:`._model_source`), and is called again with the slider values
+  whenever one moves.
 
 :class:`ShapeAxes` draws deflections of one chain on one axes: a 1-D chain as displacement
 against the axial position; a planar chain as its deformed structure (global ``X, Y``
@@ -15,19 +16,15 @@ equal aspect.  Both update their artists in place (``set_data``).
 
 from __future__ import annotations
 
-import inspect
-from dataclasses import dataclass
-from numbers import Real
-
-import ipywidgets as widgets
 import numpy as np
 
 from .._checks import positive_int
 from .._plot_context import scaled
 from ..errors import ModelError, ParameterError
 from ..plotting import PLANAR_SCALE_FRACTION
+from ._model_source import Choice, ModelSource, Param, call_text
 
-__all__ = ["Param", "ChainSource", "ShapeAxes", "UNITS", "planar_size", "mode_budget",
+__all__ = ["Param", "Choice", "ChainSource", "ShapeAxes", "UNITS", "planar_size", "mode_budget",
            "initial_modes", "html_escape", "error_text", "error_html"]
 
 #: Units of the state components of every chain kind (:mod:`vibkit.mstmm.kinds`).
@@ -35,30 +32,7 @@ UNITS = {"X": "m", "Y": "m", "Theta": "rad", "Theta_x": "rad", "M": "N m", "Mx":
          "Q": "N", "Qx": "N", "Qy": "N"}
 
 
-@dataclass(frozen=True)
-class Param:
-    """Slider of one parameter of a chain callable: range ``[lo, hi]``, initial ``value``
-    (default: the callable's default, else the midpoint), ``step`` (default (hi - lo) / 100)
-    and ``description`` (default: the parameter's name)."""
-
-    lo: float
-    hi: float
-    value: float | None = None
-    step: float | None = None
-    description: str | None = None
-
-
-def _number(name: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, Real) or not np.isfinite(value):
-        raise ParameterError(f"{name} must be a finite real number; got {value!r}")
-    return float(value)
-
-
-def _call_text(values: dict) -> str:
-    return "chain(" + ", ".join(f"{k}={v:g}" for k, v in values.items()) + ")"
-
-
-class ChainSource:
+class ChainSource(ModelSource):
     """The chain of an explorer: fixed, or rebuilt by ``chain(**values)`` from its sliders.
 
     Parameters
@@ -66,12 +40,13 @@ class ChainSource:
     chain : Chain or callable
     params : dict, optional
         Required with a callable, refused with a Chain: ``name -> (lo, hi)``,
-        ``(lo, hi, initial)`` or :class:`Param`.
+        ``(lo, hi, initial)``, :class:`Param` or :class:`Choice` (see
+        :mod:`._model_source`).
 
     Attributes
     ----------
     sliders : dict
-        Parameter name -> :class:`ipywidgets.FloatSlider` (empty for a fixed chain).
+        Parameter name -> control (empty for a fixed chain).
     chain : Chain
         The chain built at construction (``build()`` makes the current one).
     kind : str
@@ -84,99 +59,20 @@ class ChainSource:
         not accept, ranges, initial values), or the callable raising or returning no Chain.
     """
 
+    what = "chain"
+    type_text = "vibkit.mstmm.Chain"
+
     def __init__(self, chain, params=None):
         from ..mstmm.chain import Chain
 
-        self._call = None
-        self.sliders = {}
-        if isinstance(chain, Chain):
-            if params is not None:
-                raise ParameterError("params gives slider ranges for the arguments of a chain "
-                                     "callable; chain is a fixed Chain, so params must be None; "
-                                     f"got {params!r}")
-            self.chain = chain
-        elif callable(chain):
-            self._call = chain
-            specs = self._specs(chain, params)
-            style = {"description_width": "initial"}
-            for name, p in specs.items():
-                self.sliders[name] = widgets.FloatSlider(
-                    value=p.value, min=p.lo, max=p.hi, step=p.step, description=p.description,
-                    readout_format=".3g", continuous_update=True, style=style)
-            self.chain = self._build(self.values())
-        else:
-            raise ParameterError("chain must be a vibkit.mstmm.Chain, or a callable chain(**params) "
-                                 f"returning one with params giving the slider ranges; got "
-                                 f"{type(chain).__name__}")
+        self.model_type = Chain
+        super().__init__(chain, params)
         self.kind = self.chain.kind
 
     @property
-    def fixed(self) -> bool:
-        """True for a fixed Chain (no model sliders)."""
-        return self._call is None
-
-    @staticmethod
-    def _specs(call, params) -> dict:
-        if not isinstance(params, dict) or not params:
-            raise ParameterError("params must be a non-empty dict name -> (lo, hi) giving the slider "
-                                 f"range of each argument of the chain callable; got {params!r}")
-        try:
-            sig = inspect.signature(call)
-        except (TypeError, ValueError):          # a builtin without a signature: call and see
-            sig = None
-        specs = {}
-        for name, spec in params.items():
-            if not isinstance(name, str) or not name.isidentifier():
-                raise ParameterError(f"params keys must be argument names of the chain callable; "
-                                     f"got {name!r}")
-            label = f"params[{name!r}]"
-            if isinstance(spec, Param):
-                p = spec
-            elif isinstance(spec, (tuple, list)) and len(spec) in (2, 3):
-                p = Param(*spec)
-            else:
-                raise ParameterError(f"{label} must be (lo, hi), (lo, hi, initial) or a Param; got {spec!r}")
-            lo, hi = _number(f"{label} lo", p.lo), _number(f"{label} hi", p.hi)
-            if not lo < hi:
-                raise ParameterError(f"{label} must have lo < hi; got lo={lo:g}, hi={hi:g}")
-            value = p.value
-            if value is None and sig is not None and name in sig.parameters:
-                default = sig.parameters[name].default
-                value = default if isinstance(default, Real) and not isinstance(default, bool) else None
-            value = 0.5 * (lo + hi) if value is None else _number(f"{label} initial", value)
-            if not lo <= value <= hi:
-                raise ParameterError(f"{name} must be in [{lo:g}, {hi:g}]; got {value:g}")
-            step = (hi - lo) / 100 if p.step is None else _number(f"{label} step", p.step)
-            if not 0 < step <= hi - lo:
-                raise ParameterError(f"{label} step must be in (0, hi - lo]; got {step:g}")
-            specs[name] = Param(lo, hi, value, step, p.description or name)
-        if sig is not None:
-            try:
-                sig.bind(**{name: p.value for name, p in specs.items()})
-            except TypeError as exc:
-                raise ParameterError(f"params must name exactly the arguments the chain callable "
-                                     f"needs; chain{sig} refuses {sorted(specs)}: {exc}") from None
-        return specs
-
-    def values(self) -> dict:
-        """Current slider values, by parameter name."""
-        return {name: float(s.value) for name, s in self.sliders.items()}
-
-    def key(self) -> tuple:
-        """What decides the chain: the slider values (empty for a fixed chain)."""
-        return tuple(s.value for s in self.sliders.values())
-
-    def _build(self, values):
-        from ..mstmm.chain import Chain
-
-        try:
-            chain = self._call(**values)
-        except Exception as exc:      # the user's callable: report it by name, chained
-            raise ParameterError(f"{_call_text(values)} raised {type(exc).__name__}: {exc}") from exc
-        if not isinstance(chain, Chain):
-            raise ParameterError(f"{_call_text(values)} must return a vibkit.mstmm.Chain; got "
-                                 f"{type(chain).__name__}")
-        return chain
+    def chain(self):
+        """The chain built at construction."""
+        return self.model
 
     def build_for(self, n_modes: int) -> tuple:
         """``(chain, n)``: :meth:`build` and how many of ``n_modes`` it can show (all of a
@@ -194,7 +90,7 @@ class ChainSource:
         values = self.values()
         chain = self._build(values)
         if chain.kind != self.kind:
-            raise ModelError(f"{_call_text(values)} returned a {chain.kind} chain; the explorer "
+            raise ModelError(f"{call_text('chain', values)} returned a {chain.kind} chain; the explorer "
                              f"shows {self.kind} chains (the kind of the first chain built)")
         return chain
 
@@ -234,10 +130,11 @@ def error_text(exc) -> str:
     return f"{type(exc).__name__}: {exc}"
 
 
-def error_html(what: str, error: str) -> str:
-    """Readout line of a refused update: ``these values give no <what> to show: <error>``."""
+def error_html(what: str, error: str, model: str = "chain") -> str:
+    """Readout line of a refused update: ``these values give no <what> to show: <error>``
+    (the figure keeps the last valid ``model``)."""
     return (f"<b style='color:#b00'>these values give no {what} to show</b>: {html_escape(error)} "
-            "(the figure shows the last valid chain)")
+            f"(the figure shows the last valid {model})")
 
 
 def _bbox(xy):

@@ -17,7 +17,7 @@ from ..errors import ParameterError, ShapeError
 from ..modal import modes, truncated_expansion
 from ..plotting import dof_quantity
 from ..system import System
-from ._base import Explorer, stems
+from ._base import Explorer, index_ticks, stems
 
 __all__ = ["ExpansionExplorer", "expansion_explorer", "shape_vector", "VECTORS"]
 
@@ -103,14 +103,14 @@ class ExpansionExplorer(Explorer):
         (self.vector_line,) = ax_x.plot(dof, np.zeros(system.n), "o-", color="k", label="x")
         (self.reconstruction_line,) = ax_x.plot(dof, np.zeros(system.n), "s--", color="C3",
                                                 label="sum of k modes")
-        ax_x.set_xticks(dof, system.dofs)
+        index_ticks(ax_x.xaxis, system.n, system.dofs)
         ax_x.legend(loc="best")
         self._quantity = dof_quantity(system.dofs)
         (self.coef_kept,) = ax_c.plot([], [], "-", color="C3", lw=scaled(5), solid_capstyle="butt", label="kept")
         (self.coef_dropped,) = ax_c.plot([], [], "-", color="0.7", lw=scaled(5), solid_capstyle="butt",
                                          label="dropped")
         ax_c.set_xlim(0.4, system.n + 0.6)
-        ax_c.set_xticks(dof)
+        index_ticks(ax_c.xaxis, system.n)
         ax_c.set_xlabel("mode r")
         ax_c.set_title("|c_r| √M_r (share of x)")
         ax_c.legend(loc="upper right")

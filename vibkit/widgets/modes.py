@@ -1,8 +1,9 @@
-"""Mode explorer: natural frequencies and animated mode shapes of lumped chains.
+"""Mode explorer: natural frequencies and animated mode shapes of lumped chains or your system.
 
 The computation is :func:`chain_system` (sliders -> :class:`vibkit.System` through the
-builders) followed by :func:`vibkit.modes`; the widget only maps controls to those arguments
-and updates its artists.
+builders), or your own :class:`vibkit.System` (fixed, or rebuilt by your function from its
+sliders), followed by :func:`vibkit.modes`; the widget only maps controls to those
+arguments and updates its artists.
 """
 
 from __future__ import annotations
@@ -13,11 +14,18 @@ import numpy as np
 from .._checks import option, positive_int, scalar
 from .._plot_context import scaled
 from ..builders import chain, freight_cars, torsional_chain
-from ..errors import ParameterError
+from ..errors import ParameterError, VibkitError
 from ..modal import modes
-from ._base import Explorer, stems
+from ._base import Explorer, index_ticks, stems
+from ._chain_source import error_html, error_text
+from ._model_source import SystemSource
 
 __all__ = ["ModesExplorer", "modes_explorer", "chain_system", "KINDS"]
+
+#: Label under the moving DOFs of a user's system (no chain layout is known).
+USER_MOTION_LABEL = "each DOF moving about its place: i + 0.35 X_i cos ωt"
+#: The chain arguments, with their defaults (left out when a system is given).
+_CHAIN_DEFAULTS = {"n": 3, "mass": 1.0, "stiffness": 1.0, "left": "fixed", "right": "free"}
 
 #: System types offered by the explorer.
 KINDS = ("chain", "torsional", "freight")
@@ -92,19 +100,48 @@ class ModesExplorer(Explorer):
     ``freq_marker`` (all natural frequencies, the selected one marked).
     State: ``system`` and ``modes`` (the :func:`vibkit.modes` result shown).
 
+    Your system (``system=``): a :class:`vibkit.System` (any: builders, :mod:`vibkit.fem`,
+    your matrices; damping is ignored, the modes are those of K X = omega² M X), or a
+    callable ``system(**params)`` returning one, with one control per parameter in
+    ``parameters`` (ranges from ``params``, see :func:`vibkit.widgets.explore`).  Then the
+    chain controls (``kind``, ``n``, ``mass``, ``stiffness``, ``left``, ``right``) are None,
+    the DOFs are drawn each about its own place (no springs, no walls), and ``error`` says
+    why the last control values gave no system or no modes (the figure keeps the last valid
+    one), else None.
+
     Notes
     -----
     Mode r solves K X_r = omega_r^2 M X_r; the animation shows x(t) = X_r cos(omega_r t),
     with the phase omega_r t stepped by the Play control.
     """
 
-    def __init__(self, kind="chain", n=3, mass=1.0, stiffness=1.0, *, left="fixed",
-                 right="free", max_n=10):
+    def __init__(self, kind="chain", n=None, mass=None, stiffness=None, *, left=None,
+                 right=None, max_n=10, system=None, params=None):
+        given = {k: v for k, v in (("n", n), ("mass", mass), ("stiffness", stiffness),
+                                   ("left", left), ("right", right)) if v is not None}
+        if not isinstance(kind, str) and system is None:      # modes_explorer(my_system)
+            kind, system = None, kind
+        self.error = None
+        if system is not None:
+            if kind not in (None, "chain") or given:
+                extra = sorted(given) + (["kind"] if kind not in (None, "chain") else [])
+                raise ParameterError(f"{', '.join(extra)} describe the built-in uniform chain; with "
+                                     f"system=... leave them out (got {', '.join(extra)})")
+            self.source = SystemSource(system, params)
+            self._init_user()
+            return
+        if params is not None:
+            raise ParameterError(f"params gives slider ranges for the arguments of a system callable; "
+                                 f"no system was given, so params must be None; got {params!r}")
+        self.source = None
+        c = {**_CHAIN_DEFAULTS, **given}
+        n, mass, stiffness, left, right = c["n"], c["mass"], c["stiffness"], c["left"], c["right"]
         max_n = positive_int("max_n", max_n)
         chain_system(kind, n, mass, stiffness, left=left, right=right)  # validate first
         if n > max_n:
             raise ParameterError(f"n must be <= max_n={max_n}; got {n}")
         style = {"description_width": "initial"}
+        self.parameters = {}
         self.kind = widgets.Dropdown(options=[(_LABELS[k][0], k) for k in KINDS], value=kind,
                                      description="system", style=style)
         self.n = widgets.IntSlider(value=n, min=1, max=max_n, description="masses n", style=style)
@@ -134,6 +171,59 @@ class ModesExplorer(Explorer):
         self._observe(self._on_mode, self.mode)
         self._observe(self._on_phase, self.phase)
         self._on_system()
+
+    def _init_user(self):
+        """Controls, artists and first modes for a user's system (``self.source``)."""
+        self.kind = self.n = self.mass = self.stiffness = self.left = self.right = None
+        self.parameters = self.source.sliders
+        self.system = self.source.system
+        self.modes = modes(self.system, normalize="max")     # a first system without modes: raise
+        style = {"description_width": "initial"}
+        self.mode = widgets.IntSlider(value=1, min=1, max=self.system.n, description="mode", style=style)
+        self.phase = widgets.IntSlider(value=0, min=0, max=PHASE_STEPS - 1, description="phase",
+                                       readout=False)
+        self.play = widgets.Play(value=0, min=0, max=PHASE_STEPS - 1, interval=60, description="animate")
+        widgets.link((self.play, "value"), (self.phase, "value"))
+        super().__init__(list(self.parameters.values()) + [self.mode, widgets.HBox([self.play, self.phase])],
+                         figsize=(9.0, 4.2))
+        self._build_axes()
+        self.animate(self.shape_line, self.motion_line, self.springs, self.masses, self.freq_stems,
+                     self.freq_marker)
+        self._holding = False
+        self._layout = None
+        self._key = self.source.key()
+        self._observe(self._on_user_system, *self.parameters.values())
+        self._observe(self._on_mode, self.mode)
+        self._observe(self._on_phase, self.phase)
+        self._sym = "x"
+        self._draw_system()
+        self._on_mode()
+
+    def _on_user_system(self, change=None):
+        """Rebuild the user's system for the current control values; a failure is shown in
+        the readout and changes nothing else (the figure keeps the last valid system)."""
+        key = self.source.key()
+        if key == self._key:            # back to the system shown: nothing to rebuild
+            self.error = None
+            self._on_mode()
+            return
+        try:
+            system = self.source.build()
+            m = modes(system, normalize="max")
+        except VibkitError as exc:
+            self.error = error_text(exc)
+            self.readout.value = error_html("system", self.error, "system")
+            return
+        self.error = None
+        self._key, self.system, self.modes = key, system, m
+        self._holding = True
+        try:
+            self.mode.value = min(self.mode.value, system.n)
+            self.mode.max = system.n
+        finally:
+            self._holding = False
+        self._draw_system()
+        self._on_mode()
 
     # -- figure -----------------------------------------------------------------------
     def _build_axes(self):
@@ -199,22 +289,23 @@ class ModesExplorer(Explorer):
         self.freq_stems.set_data(xs, ys)
         wm = max(float(w[-1]), 1e-12)
         self.fit_limits(self.freq_ax, "x", -0.05 * wm, 1.12 * wm)
-        layout = (n, self._end("left"), self._end("right"), self.system.dofs)
+        layout = (n, self._end("left"), self._end("right"), self.system.dofs, self.source is None)
         if layout == self._layout:       # same axes: only the animated artists change
             return
         self._layout = layout
         self.freq_ax.set_ylim(0.4, n + 0.6)
-        self.freq_ax.set_yticks(np.arange(1, n + 1))
+        index_ticks(self.freq_ax.yaxis, n)
         dof = np.arange(1, n + 1)
         self.shape_ax.set_xlim(0.5 if self._end("left") == "free" else -0.2, n + (0.5 if self._end("right") == "free" else 1.2))
-        self.shape_ax.set_xticks(dof, self.system.dofs)
+        index_ticks(self.shape_ax.xaxis, n, self.system.dofs)
         self.motion_ax.set_xlim(self.shape_ax.get_xlim())
         walls = [x for x, end in ((0.0, self._end("left")), (n + 1.0, self._end("right"))) if end == "fixed"]
         self.walls.set_data(walls, np.zeros(len(walls)))
-        self.motion_ax.set_xlabel(motion_label(self._end("left"), self._end("right")))
+        self.motion_ax.set_xlabel(USER_MOTION_LABEL if self.source is not None
+                                  else motion_label(self._end("left"), self._end("right")))
 
     def _end(self, side: str) -> str:
-        if self.kind.value == "freight":
+        if self.source is not None or self.kind.value == "freight":
             return "free"
         return getattr(self, side).value
 
@@ -230,8 +321,15 @@ class ModesExplorer(Explorer):
         rows = "".join(
             f"<td style='padding:0 6px;{'font-weight:bold;color:#c00' if i == r else ''}'>"
             f"{om:.4f}</td>" for i, om in enumerate(self.modes.omega))
-        kind = "rigid-body mode (ω = 0: the whole chain moves without deforming a spring)" \
-            if self.modes.rigid[r] else f"ω = {w:.4f} rad/s, f = {w / (2 * np.pi):.4f} Hz"
+        if self.source is not None:     # any system: any scale of frequencies
+            rows = "".join(
+                f"<td style='padding:0 6px;{'font-weight:bold;color:#c00' if i == r else ''}'>"
+                f"{om:.5g}</td>" for i, om in enumerate(self.modes.omega))
+            kind = "rigid-body mode (ω = 0: the system moves without deforming)" \
+                if self.modes.rigid[r] else f"ω = {w:.5g} rad/s, f = {w / (2 * np.pi):.5g} Hz"
+        else:
+            kind = "rigid-body mode (ω = 0: the whole chain moves without deforming a spring)" \
+                if self.modes.rigid[r] else f"ω = {w:.4f} rad/s, f = {w / (2 * np.pi):.4f} Hz"
         self.readout.value = (f"<b>mode {r + 1} of {self.system.n}</b>: {kind}"
                               f"<table><tr><td>ω [rad/s]:</td>{rows}</tr></table>")
         self._on_phase()
@@ -247,28 +345,36 @@ class ModesExplorer(Explorer):
         pos = dof + 0.35 * X
         ends = [0.0] if self._end("left") == "fixed" else []
         ends_r = [n + 1.0] if self._end("right") == "fixed" else []
-        sx = np.concatenate([ends, pos, ends_r])
+        sx = np.concatenate([ends, pos, ends_r]) if self.source is None else np.array([])
         self.springs.set_data(sx, np.zeros(sx.size))
         self.masses.set_data(pos, np.zeros(n))
         self.redraw(full=False)   # a new mode or phase only moves the animated artists
 
 
-def modes_explorer(kind: str = "chain", n: int = 3, mass: float = 1.0, stiffness: float = 1.0, *,
-                   left: str = "fixed", right: str = "free", max_n: int = 10) -> ModesExplorer:
-    """Explore the natural frequencies and mode shapes of a uniform chain.
+def modes_explorer(kind="chain", n: int | None = None, mass: float | None = None,
+                   stiffness: float | None = None, *, left: str | None = None, right: str | None = None,
+                   max_n: int = 10, system=None, params=None) -> ModesExplorer:
+    """Explore the natural frequencies and mode shapes of a uniform chain, or of your system.
 
     Parameters
     ----------
-    kind : {"chain", "torsional", "freight"}
-        Initial system type (switchable in the widget).
+    kind : {"chain", "torsional", "freight"} or vibkit.System or callable
+        Initial system type (switchable in the widget); a System or a callable here is
+        taken as ``system``.
     n : int
-        Initial number of masses.
+        Initial number of masses (default 3).
     mass, stiffness : float
-        Initial mass [kg] (or inertia [kg m²]) and spring [N/m] (or [N m/rad]).
+        Initial mass [kg] (or inertia [kg m²]) and spring [N/m] (or [N m/rad]), default 1.
     left, right : {"fixed", "free"}
-        Initial end conditions (freight cars are always free-free).
+        Initial end conditions (default fixed-free; freight cars are always free-free).
     max_n : int
         Largest number of masses on the slider.
+    system : vibkit.System or callable, optional
+        Your system instead of the uniform chain (then leave ``n`` ... ``right`` out), or a
+        callable ``system(**params)`` returning one, rebuilt whenever one of its controls moves.
+    params : dict, optional
+        With a callable ``system``: ``name -> (lo, hi)``, ``(lo, hi, initial)``,
+        :class:`~vibkit.widgets.Param` or :class:`~vibkit.widgets.Choice`.
 
     Returns
     -------
@@ -278,7 +384,8 @@ def modes_explorer(kind: str = "chain", n: int = 3, mass: float = 1.0, stiffness
     Raises
     ------
     OptionError, ParameterError
-        For an unknown kind or end, or invalid initial values.
+        For an unknown kind or end, invalid initial values, chain arguments given with a
+        system, or a bad system, callable or ``params``.
 
     Examples
     --------
@@ -288,4 +395,5 @@ def modes_explorer(kind: str = "chain", n: int = 3, mass: float = 1.0, stiffness
     >>> print(round(float(ex.freq_marker.get_xdata()[0]) ** 2, 5))
     1.55496
     """
-    return ModesExplorer(kind, n, mass, stiffness, left=left, right=right, max_n=max_n)
+    return ModesExplorer(kind, n, mass, stiffness, left=left, right=right, max_n=max_n, system=system,
+                         params=params)

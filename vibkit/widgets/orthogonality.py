@@ -13,11 +13,13 @@ import ipywidgets as widgets
 import numpy as np
 
 from .._checks import option, scalar
-from ..errors import ParameterError
+from ..errors import ParameterError, VibkitError
 from ..modal import Modes, modes, orthogonality
 from ..plotting import max_off_diagonal, normalized_matrix, plot_orthogonality, update_cell_texts
 from ..system import System
 from ._base import Explorer
+from ._chain_source import error_html, error_text
+from ._model_source import SystemSource
 
 __all__ = ["OrthogonalityExplorer", "orthogonality_explorer", "candidate_vectors", "star_system",
            "CASES"]
@@ -125,6 +127,11 @@ class OrthogonalityExplorer(Explorer):
     (the :class:`vibkit.Orthogonality` shown), ``mass_error`` and ``stiffness_error`` (the
     largest off-diagonal |A_ij| / sqrt(A_ii A_jj) of each map, as in the readout).
 
+    Your system (``system=``, or a System or callable as ``case``): any :class:`vibkit.System`,
+    or a callable ``system(**params)`` returning one with one control per parameter in
+    ``parameters`` (see :func:`vibkit.widgets.explore`); ``case`` is then None and ``error``
+    says why the last control values gave no system (the maps keep the last valid one).
+
     Notes
     -----
     True modes satisfy X_iᵀ M X_j = 0 and X_iᵀ K X_j = 0 for i != j.  For a repeated
@@ -135,24 +142,41 @@ class OrthogonalityExplorer(Explorer):
     so both show the same number there.
     """
 
-    def __init__(self, case: str = "star", perturbation: float = 0.0, angle: float = 90.0):
-        option("case", case, CASES)
+    def __init__(self, case="star", perturbation: float = 0.0, angle: float = 90.0, *, system=None,
+                 params=None):
+        if not isinstance(case, str) and system is None:      # orthogonality_explorer(my_system)
+            case, system = None, case
+        if system is not None:
+            if case not in (None, "star"):
+                raise ParameterError(f"case chooses a built-in system; with system=... leave it out "
+                                     f"(got case={case!r})")
+            self.source = SystemSource(system, params)
+        else:
+            if params is not None:
+                raise ParameterError("params gives slider ranges for the arguments of a system callable; "
+                                     f"no system was given, so params must be None; got {params!r}")
+            option("case", case, CASES)
+            self.source = None
+        self.error = None
         eps = scalar("perturbation", perturbation, nonnegative=True)
         ang = scalar("angle", angle)
         if eps > 0.5 or not 0.0 <= ang <= 180.0:
             raise ParameterError(f"perturbation must be in [0, 0.5] and angle in [0, 180]; got {eps}, {ang}")
         style = {"description_width": "initial"}
-        self.case = widgets.Dropdown(options=[("3-mass chain (distinct ω)", "chain"),
-                                              ("star: repeated ω² = k/m", "star")],
-                                     value=case, description="system", style=style)
+        self.parameters = {} if self.source is None else self.source.sliders
+        self.case = None if self.source is not None else widgets.Dropdown(
+            options=[("3-mass chain (distinct ω)", "chain"), ("star: repeated ω² = k/m", "star")],
+            value=case, description="system", style=style)
         self.perturbation = widgets.FloatSlider(value=eps, min=0.0, max=0.5, step=0.01,
                                                 description="perturbation ε", style=style)
         self.angle = widgets.FloatSlider(value=ang, min=0.0, max=180.0, step=5.0,
                                          description="basis angle [°]", style=style)
-        super().__init__([self.case, self.perturbation, self.angle], figsize=(8.5, 3.8))
-        self.system = _case_system(case)
+        first = list(self.parameters.values()) if self.source is not None else [self.case]
+        super().__init__(first + [self.perturbation, self.angle], figsize=(8.5, 3.8))
+        self.system = _case_system(case) if self.source is None else self.source.system
         self._images(self.system.n)
-        self._observe(self._on_case, self.case)
+        self._key = None
+        self._observe(self._on_case, *first)
         self._observe(self._on_change, self.perturbation, self.angle)
         self._on_case()
 
@@ -168,8 +192,23 @@ class OrthogonalityExplorer(Explorer):
         self._n = n
 
     def _on_case(self, change=None):
-        self.system = _case_system(self.case.value)
-        self.modes = modes(self.system)
+        if self.source is None:
+            self.system = _case_system(self.case.value)
+            self.modes = modes(self.system)
+        else:
+            key = self.source.key()
+            if key != self._key:
+                try:
+                    system = self.source.build() if self._key is not None else self.source.system
+                    m = modes(system)
+                except VibkitError as exc:
+                    if self._key is None:
+                        raise                       # a first system without modes: refused
+                    self.error = error_text(exc)
+                    self.readout.value = error_html("system", self.error, "system")
+                    return
+                self.system, self.modes, self._key = system, m, key
+            self.error = None
         self.angle.disabled = not self.modes.clusters
         if self.system.n != self._n:
             self._images(self.system.n)
@@ -195,20 +234,25 @@ class OrthogonalityExplorer(Explorer):
         self.redraw(full=False)   # sliders only change the images and their texts
 
 
-def orthogonality_explorer(case: str = "star", *, perturbation: float = 0.0,
-                           angle: float = 90.0) -> OrthogonalityExplorer:
+def orthogonality_explorer(case="star", *, perturbation: float = 0.0, angle: float = 90.0,
+                           system=None, params=None) -> OrthogonalityExplorer:
     """Explore the orthogonality of mode shapes with respect to M and K.
 
     Parameters
     ----------
-    case : {"chain", "star"}
+    case : {"chain", "star"} or vibkit.System or callable
         Initial system: a 3-mass chain (distinct frequencies) or the star of
-        :func:`star_system` (a repeated frequency).
+        :func:`star_system` (a repeated frequency); a System or a callable is taken as
+        ``system``.
     perturbation : float
         Initial relative error added to the vectors, in [0, 0.5].
     angle : float
         Initial angle [degrees] between the basis vectors of the repeated eigenspace, in
         [0, 180]; 90 is the M-orthogonal basis that :func:`vibkit.modes` returns.
+    system : vibkit.System or callable, optional
+        Your system, or ``system(**params)`` returning one (rebuilt when a control moves).
+    params : dict, optional
+        Control ranges of a callable ``system`` (as :func:`~vibkit.widgets.modes_explorer`).
 
     Returns
     -------
@@ -228,4 +272,4 @@ def orthogonality_explorer(case: str = "star", *, perturbation: float = 0.0,
     >>> print(round(ex.result.mass_error, 4))
     0.7071
     """
-    return OrthogonalityExplorer(case, perturbation, angle)
+    return OrthogonalityExplorer(case, perturbation, angle, system=system, params=params)

@@ -22,6 +22,9 @@ from ._base import Explorer, stems
 
 __all__ = ["ResponseExplorer", "response_explorer", "explorer_response", "damped_system"]
 
+#: Largest number of DOFs that get a legend entry each (more would crowd out the axes).
+LEGEND_MAX = 8
+
 
 def damped_system(system: System, zeta: float) -> System:
     """``system`` with the same modal damping ratio ``zeta`` on every elastic mode (0: undamped)."""
@@ -111,6 +114,8 @@ class ResponseExplorer(Explorer):
         if not isinstance(base, System):
             raise ParameterError(f"system must be a vibkit System or None; got {type(base).__name__}")
         self.base = base.undamped()
+        #: the readout says so when the given system's own damping is replaced
+        self.replaced_damping = base.is_damped
         T = scalar("t_end", t_end, positive=True)
         if isinstance(nt, bool) or not isinstance(nt, (int, np.integer)) or nt < 2:
             raise ParameterError(f"nt must be an integer >= 2; got {nt!r}")
@@ -147,7 +152,10 @@ class ResponseExplorer(Explorer):
         ax_t.set_xlabel("t [s]")
         quantity = dof_quantity(self.base.dofs)
         ax_t.set_ylabel(quantity)
-        ax_t.legend(loc="upper right", ncol=2)
+        if n <= LEGEND_MAX:
+            ax_t.legend(loc="upper right", ncol=2)
+        else:
+            ax_t.set_title(f"all {n} DOFs (no legend)")
         # cell-centred grid: never omega = 0 (rigid modes) and, to rounding, never exactly
         # an undamped natural frequency, where the receptance is infinite
         self._w = (np.arange(600) + 0.5) * (1.3 * wmax / 600)
@@ -202,6 +210,8 @@ class ResponseExplorer(Explorer):
         text = (f"ζ = {self.zeta.value:.2f}, force {self.F0.value:.2f} sin({W:.2f} t) N; "
                 f"ω_n = [{', '.join(f'{w:.4f}' for w in self.omega_n)}] rad/s; "
                 f"max |x| = {peak:.4g} m ({r.method})")
+        if self.replaced_damping:
+            text += "<br>the system's own damping matrix C is replaced by modal damping ζ (slider)"
         if self.difference is not None:
             dt = float(self.t[1] - self.t[0])
             text += (f"<br>direct integration ({self.direct.method}): max |x_modal − x_direct| / "
@@ -218,8 +228,9 @@ def response_explorer(system: System | None = None, *, t_end: float = 30.0,
     Parameters
     ----------
     system : vibkit.System, optional
-        Default: the 3-mass fixed-free chain (m = 1 kg, k = 1 N/m); its damping is replaced
-        by modal damping ``zeta`` from the slider.
+        Any System (builders, :mod:`vibkit.fem`, your matrices).  Default: the 3-mass
+        fixed-free chain (m = 1 kg, k = 1 N/m).  Its damping is replaced by modal damping
+        ``zeta`` from the slider (the readout says so when it had a C).
     t_end : float
         Length of the time window [s].
     nt : int
