@@ -2,8 +2,9 @@
 
 Recipe (CONTRIBUTING.md, "Notebooks and widgets"): Debian's /usr/bin/chromium through Python playwright (never
 ``playwright install``), a throw-away JupyterLab on 127.0.0.1 without token, the fixture
-notebook ``tests/browser/explorers.ipynb`` (three explorers under ``%matplotlib widget``:
-modes, orthogonality, and the MSTMM explorer on a planar L-frame) copied to a temporary
+notebook ``tests/browser/explorers.ipynb`` (four explorers under ``%matplotlib widget``:
+modes, orthogonality, the MSTMM explorer on a planar L-frame, and notebook 14's
+``vk.widgets.explore`` of a shear frame with a tuned mass damper) copied to a temporary
 folder, outputs cleared, Run All.  Checks: every code cell ran (all prompts numbered), no
 widget error ("Error displaying widget", "model not found"), every ipympl canvas is drawn,
 then ArrowRight on the "masses n" slider handle moves it, the slider readout and the HTML
@@ -11,7 +12,9 @@ readout change to 4 masses, and the canvas image (``toDataURL()``) changes; then
 slider (a blitted, fast update) changes the readout to mode 2 and the canvas again.  On the
 planar explorer the "shape of mode" slider (blitted: the deformed frame) changes its readout
 to mode 2 and its canvas, and the "naive det U[B, A]" toggle (a full redraw: new title and
-curve) changes the canvas again.  Everything polls with generous timeouts; the server's process
+curve) changes the canvas again.  On the ``explore`` explorer, ArrowRight on the log slider
+"k" of the user's model function rebuilds the model: the readout's frequency and the canvas
+change.  Everything polls with generous timeouts; the server's process
 group and its kernels are stopped even on failure.
 """
 
@@ -20,6 +23,7 @@ from __future__ import annotations
 import contextlib
 import importlib.util
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -85,12 +89,12 @@ def test_explorers_render_and_respond_in_jupyterlab(tmp_path):
             page.evaluate("() => { window.jupyterapp.commands.execute('notebook:run-all-cells'); }")
             page.wait_for_function(
                 "() => { const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')];"
-                " return p.length === 4 && p.every(e => /\\[\\d+\\]/.test(e.textContent)); }",
+                " return p.length === 5 && p.every(e => /\\[\\d+\\]/.test(e.textContent)); }",
                 timeout=45_000)
-            # the three explorers render, with their ipympl canvases drawn
+            # the four explorers render, with their ipympl canvases drawn
             page.wait_for_function(
-                "() => document.querySelectorAll('.vibkit-explorer').length === 3 &&"
-                " document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas').length >= 3")
+                "() => document.querySelectorAll('.vibkit-explorer').length === 4 &&"
+                " document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas').length >= 4")
             page.wait_for_function(
                 "() => [...document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas')]"
                 ".every(c => c.width > 100 && c.height > 100)")
@@ -138,6 +142,22 @@ def test_explorers_render_and_respond_in_jupyterlab(tmp_path):
             before = page.evaluate(_CANVAS_IN, canvas)
             planar.get_by_role("button", name="naive det U[B, A]").click()
             page.wait_for_function(f"(a) => ({_CANVAS_IN})(a[0]) !== a[1]", arg=[canvas, before])
+            # explore(): a slider of the user's model function rebuilds the model
+            tmd = page.locator(".vibkit-explorer").nth(3)
+            t_html = tmd.locator(".widget-html-content").first
+            assert "mode 1 of 3" in t_html.inner_text()
+            text0 = t_html.inner_text()
+            canvas = tmd.locator(".jupyter-matplotlib-canvas-div canvas").first.element_handle()
+            page.wait_for_function(f"(c) => ({_CANVAS_IN})(c).length > 1000", arg=canvas)
+            before = page.evaluate(_CANVAS_IN, canvas)
+            k_slider = tmd.locator(".widget-slider").filter(
+                has=page.locator(".widget-label", has_text=re.compile(r"^k$"))).first
+            k_slider.locator(".noUi-handle").first.focus()
+            page.keyboard.press("ArrowRight")
+            page.wait_for_function("(a) => a[0].textContent.includes('mode 1 of 3') && a[0].innerText !== a[1]",
+                                   arg=[t_html.element_handle(), text0])
+            page.wait_for_function(f"(a) => ({_CANVAS_IN})(a[0]) !== a[1]", arg=[canvas, before])
+            assert "raised" not in t_html.inner_text()
             assert "Error displaying widget" not in page.inner_text("body")
             page.goto("about:blank")
         except Exception:

@@ -222,10 +222,14 @@ def test_bad_builders_and_explorers_are_refused():
     with pytest.raises(ParameterError, match=r"builder\(k=5\) raised RuntimeError: this model needs k <= 3"):
         explore(_picky, k=(4.0, 6.0))
     with pytest.raises(ParameterError, match="explorer='mstmm' shows a chain; builder returned a System: "
-                                             "use explorer='modes' or 'orthogonality'"):
+                                             "use explorer= one of 'modes', 'orthogonality', 'expansion', 'response'"):
         explore(_two_dof, "mstmm", k=(1.0, 2.0))
+    chain = lambda k: tm.Chain([tm.Spring(k=k), tm.LumpedMass(m=1.0)])     # noqa: E731
+    with pytest.raises(ParameterError, match="explorer='response' shows a system; builder returned a Chain: "
+                                             "use explorer= one of 'mstmm', 'mstmm_response'"):
+        explore(chain, "response", k=(1.0, 2.0))
     with pytest.raises(OptionError, match="explorer must be one of"):
-        explore(_two_dof, "expansion", k=(1.0, 2.0))
+        explore(_two_dof, "drawing", k=(1.0, 2.0))
 
 
 def test_explorers_refuse_a_model_they_cannot_show_by_argument():
@@ -248,3 +252,43 @@ def test_explorers_refuse_a_model_they_cannot_show_by_argument():
         modes_explorer(_two_dof(), params={"k": (1.0, 2.0)})
     with pytest.raises(ParameterError, match="case chooses a built-in system"):
         orthogonality_explorer("chain", system=_two_dof())
+
+
+@pytest.mark.parametrize("explorer", ["expansion", "response"])
+def test_expansion_and_response_rebuild_a_model_function(explorer):
+    ex = explore(_picky, explorer, k=(0.5, 5.0))
+    assert list(ex.parameters) == ["k"] and ex.parameters["k"] in ex.controls
+    ex.parameters["k"].value = 2.0
+    # closed form of the rebuilt model (rounding only, 1e-12)
+    np.testing.assert_allclose(ex.modes.omega if explorer == "expansion" else ex.omega_n,
+                               _two_dof_closed(2.0, 1.0), rtol=1e-12)
+    if explorer == "expansion":
+        ex.n_modes.value = 2
+        assert ex.expansion.error < 1e-12            # both modes rebuild any 2-vector
+    else:
+        assert f"{np.sqrt(2.0):.4f}, {np.sqrt(6.0):.4f}" in ex.readout.value
+        # free vibration from the static tip-load shape: x(0) is that shape (K⁻¹ e_n scaled to 1)
+        np.testing.assert_allclose(ex.response.x[:, 0], [0.5, 1.0], rtol=1e-12)
+    before = ex.readout.value
+    ex.parameters["k"].value = 4.0
+    assert "system(k=4) raised RuntimeError: this model needs k &lt;= 3" in ex.readout.value
+    ex.parameters["k"].value = 2.0
+    assert ex.error is None and ex.readout.value == before
+
+
+@pytest.mark.parametrize("explorer", ["expansion", "response"])
+def test_a_model_function_must_keep_its_number_of_dofs_where_the_explorer_needs_it(explorer):
+    ex = explore(lambda n: vk.chain([1.0] * n, [1.0] * n), explorer, n=[2, 3])
+    ex.parameters["n"].value = 3
+    assert f"the system has 3 DOFs for these values; the {explorer} explorer shows systems of 2 DOFs" in ex.error
+
+
+def test_a_damped_user_system_says_its_damping_is_replaced():
+    damped = vk.chain([1.0, 1.0], [1.0, 1.0], [0.1, 0.1])
+    r = response_explorer(damped, nt=21)
+    assert "damping matrix C is replaced by modal damping" in r.readout.value
+    assert "replaced" not in response_explorer(_two_dof(), nt=21).readout.value
+    m = modes_explorer(damped)
+    assert "undamped modes: the system's damping matrix C is not used" in m.readout.value
+    np.testing.assert_allclose(m.modes.omega, vk.modes(damped.undamped()).omega, rtol=1e-14)
+    assert "not used" not in modes_explorer(damped.undamped()).readout.value

@@ -13,11 +13,13 @@ import numpy as np
 from .._checks import finite_array, option
 from .._plot_context import scaled
 from ..builders import chain
-from ..errors import ParameterError, ShapeError
+from ..errors import ModelError, ParameterError, ShapeError, VibkitError
 from ..modal import modes, truncated_expansion
 from ..plotting import dof_quantity
 from ..system import System
 from ._base import Explorer, index_ticks, stems
+from ._chain_source import error_html, error_text
+from ._model_source import SystemSource
 
 __all__ = ["ExpansionExplorer", "expansion_explorer", "shape_vector", "VECTORS"]
 
@@ -67,17 +69,31 @@ class ExpansionExplorer(Explorer):
     dropped modes).  State: ``x`` and ``expansion`` (the
     :class:`vibkit.plotting.Expansion` shown).
 
+    Your system: any :class:`vibkit.System`, or a callable ``system(**params)`` returning one
+    with one control per parameter in ``parameters`` (see :func:`vibkit.widgets.explore`),
+    rebuilt when a control moves; it must keep the number of DOFs of the first one, and
+    ``error`` says why the last values gave nothing to show (the figure keeps the last
+    valid system), else None.
+
     Notes
     -----
     x = sum_r c_r X_r with c_r = X_rᵀ M x / (X_rᵀ M X_r); keeping k < n modes leaves the
     error ||x - x_k||_M / ||x||_M = sqrt(sum_{r >= k} c_r² M_r) / ||x||_M.
     """
 
-    def __init__(self, system: System | None = None, x=None, *, n_modes: int = 1):
+    def __init__(self, system: System | None = None, x=None, *, n_modes: int = 1, params=None):
         if system is None:
+            if params is not None:
+                raise ParameterError("params gives slider ranges for the arguments of a system callable; "
+                                     f"no system was given, so params must be None; got {params!r}")
             system = chain([1.0] * 6, [1.0] * 6)
-        if not isinstance(system, System):
-            raise ParameterError(f"system must be a vibkit System or None; got {type(system).__name__}")
+        if not isinstance(system, System) and not callable(system):
+            raise ParameterError(f"system must be a vibkit System, a callable system(**params) returning "
+                                 f"one, or None; got {type(system).__name__}")
+        self.source = SystemSource(system, params)
+        self.parameters = self.source.sliders
+        self.error = None
+        system = self.source.system
         self.system = system
         self.modes = modes(system)
         names = [v for v in VECTORS if v != "tip load" or not self.modes.rigid.any()]
@@ -95,7 +111,7 @@ class ExpansionExplorer(Explorer):
         self.vector = widgets.Dropdown(options=names, value=names[0], description="vector x", style=style)
         self.n_modes = widgets.IntSlider(value=int(n_modes), min=1, max=system.n,
                                          description="modes kept k", style=style)
-        super().__init__([self.vector, self.n_modes], figsize=(9.0, 3.8))
+        super().__init__(list(self.parameters.values()) + [self.vector, self.n_modes], figsize=(9.0, 3.8))
         ax_x, ax_c = self.figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1]})
         self.vector_ax, self.coef_ax = ax_x, ax_c
         dof = np.arange(1, system.n + 1)
@@ -115,13 +131,38 @@ class ExpansionExplorer(Explorer):
         ax_c.set_title("|c_r| √M_r (share of x)")
         ax_c.legend(loc="upper right")
         self.animate(self.reconstruction_line, self.coef_kept, self.coef_dropped)
+        self._key = self.source.key()
+        self._observe(self._on_model, *self.parameters.values())
         self._observe(self._on_vector, self.vector)
         self._observe(self._on_k, self.n_modes)
         self._on_vector()
 
-    def _on_vector(self, change=None):
+    def _on_model(self, change=None):
+        """Rebuild the user's system; a failure is shown in the readout and changes nothing."""
+        key = self.source.key()
+        try:
+            system = self.source.build()
+            if system.n != self.system.n:
+                raise ModelError(f"the system has {system.n} DOFs for these values; the expansion "
+                                 f"explorer shows systems of {self.system.n} DOFs (the first one built)")
+            m = modes(system)
+            x = self._custom if self.vector.value == "custom" else shape_vector(system, self.vector.value)
+        except VibkitError as exc:
+            self.error = error_text(exc)
+            self.readout.value = error_html("system", self.error, "system")
+            return
+        self.error = None
+        self.system, self.modes, self._key = system, m, key
+        self._on_vector(x=x)
+
+    def _on_vector(self, change=None, x=None):
         name = self.vector.value
-        self.x = self._custom if name == "custom" else shape_vector(self.system, name)
+        try:
+            self.x = x if x is not None else (self._custom if name == "custom" else shape_vector(self.system, name))
+        except VibkitError as exc:       # e.g. a tip load on a system that now has rigid modes
+            self.error = error_text(exc)
+            self.readout.value = error_html("vector", self.error, "vector")
+            return
         self.vector_line.set_ydata(self.x)
         # the named vectors are scaled to a largest entry of 1: a shape, not a displacement
         label = self._quantity if name == "custom" else NORMALIZED_LABEL
@@ -149,17 +190,22 @@ class ExpansionExplorer(Explorer):
         self.redraw(full=False)
 
 
-def expansion_explorer(system: System | None = None, x=None, *, n_modes: int = 1) -> ExpansionExplorer:
+def expansion_explorer(system: System | None = None, x=None, *, n_modes: int = 1,
+                       params=None) -> ExpansionExplorer:
     """Explore the expansion theorem: how many modes rebuild a vector.
 
     Parameters
     ----------
-    system : vibkit.System, optional
-        Default: a 6-mass fixed-free chain (m = 1 kg, k = 1 N/m).
+    system : vibkit.System or callable, optional
+        Any System (builders, :mod:`vibkit.fem`, your matrices), or a callable
+        ``system(**params)`` returning one (rebuilt when a control moves, same number of
+        DOFs).  Default: a 6-mass fixed-free chain (m = 1 kg, k = 1 N/m).
     x : array_like, shape (n,), optional
         Your own vector; the named vectors of :data:`VECTORS` are offered as well.
     n_modes : int
         Initial number of modes kept.
+    params : dict, optional
+        Control ranges of a callable ``system`` (as :func:`~vibkit.widgets.modes_explorer`).
 
     Returns
     -------
@@ -177,4 +223,4 @@ def expansion_explorer(system: System | None = None, x=None, *, n_modes: int = 1
     >>> print(f"{ex.expansion.error:.1e}" if ex.expansion.error > 1e-12 else "exact")
     exact
     """
-    return ExpansionExplorer(system, x, n_modes=n_modes)
+    return ExpansionExplorer(system, x, n_modes=n_modes, params=params)

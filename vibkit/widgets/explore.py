@@ -20,7 +20,8 @@ from ._model_source import Choice, ModelSource, Param
 __all__ = ["explore", "EXPLORERS", "ranges_to_params"]
 
 #: Explorers :func:`explore` can use, and the model each shows.
-EXPLORERS = {"modes": "system", "orthogonality": "system", "mstmm": "chain", "mstmm_response": "chain"}
+EXPLORERS = {"modes": "system", "orthogonality": "system", "expansion": "system", "response": "system",
+             "mstmm": "chain", "mstmm_response": "chain"}
 
 
 def _finite(name: str, value) -> float:
@@ -93,7 +94,7 @@ def explore(builder, explorer: str | None = None, **ranges):
         again with the new values whenever a control moves.  If it raises (or returns a model
         without modes) for some values, the explorer's readout shows the message and the
         figure keeps the last valid model; moving back recovers.
-    explorer : {"modes", "orthogonality", "mstmm", "mstmm_response"}, optional
+    explorer : {"modes", "orthogonality", "expansion", "response", "mstmm", "mstmm_response"}, optional
         Default: ``"modes"`` for a System, ``"mstmm"`` for a Chain (chosen from what
         ``builder`` returns for the initial values).
     **ranges
@@ -131,10 +132,12 @@ def explore(builder, explorer: str | None = None, **ranges):
     >>> print(ex.modes.omega.round(6))    # sqrt(k/m), sqrt(3 k/m)
     [2.       3.464102]
     """
+    from .expansion import expansion_explorer
     from .modes import modes_explorer
     from .mstmm import mstmm_explorer
     from .mstmm_response import mstmm_response_explorer
     from .orthogonality import orthogonality_explorer
+    from .response import response_explorer
 
     if not callable(builder):
         raise ParameterError(f"builder must be a function returning a vibkit.System or a "
@@ -154,9 +157,9 @@ def explore(builder, explorer: str | None = None, **ranges):
     elif EXPLORERS[explorer] != shows:
         fits = [n for n, what in EXPLORERS.items() if what == shows]
         raise ParameterError(f"explorer={explorer!r} shows a {EXPLORERS[explorer]}; builder returned a "
-                             f"{type(first).__name__}: use explorer={fits[0]!r}"
-                             + (f" or {fits[1]!r}" if len(fits) > 1 else ""))
+                             f"{type(first).__name__}: use explorer= one of {', '.join(map(repr, fits))}")
     make = {"modes": modes_explorer, "orthogonality": orthogonality_explorer,
+            "expansion": expansion_explorer, "response": response_explorer,
             "mstmm": mstmm_explorer, "mstmm_response": mstmm_response_explorer}[explorer]
     return make(**{shows: builder, "params": params})
 

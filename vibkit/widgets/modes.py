@@ -330,8 +330,10 @@ class ModesExplorer(Explorer):
         else:
             kind = "rigid-body mode (ω = 0: the whole chain moves without deforming a spring)" \
                 if self.modes.rigid[r] else f"ω = {w:.4f} rad/s, f = {w / (2 * np.pi):.4f} Hz"
+        note = ("<br>undamped modes: the system's damping matrix C is not used here"
+                if self.source is not None and self.system.is_damped else "")
         self.readout.value = (f"<b>mode {r + 1} of {self.system.n}</b>: {kind}"
-                              f"<table><tr><td>ω [rad/s]:</td>{rows}</tr></table>")
+                              f"<table><tr><td>ω [rad/s]:</td>{rows}</tr></table>{note}")
         self._on_phase()
 
     def _on_phase(self, change=None):

@@ -14,11 +14,13 @@ import numpy as np
 from .._checks import option, scalar, time_grid
 from .._plot_context import scaled
 from ..builders import chain
-from ..errors import ParameterError
+from ..errors import ModelError, ParameterError, VibkitError
 from ..modal import modes
 from ..plotting import dof_quantity
 from ..system import System
 from ._base import Explorer, stems
+from ._chain_source import error_html, error_text
+from ._model_source import SystemSource
 
 __all__ = ["ResponseExplorer", "response_explorer", "explorer_response", "damped_system"]
 
@@ -103,16 +105,33 @@ class ResponseExplorer(Explorer):
     State: ``system`` (damped), ``response`` (modal), ``direct`` (or None), ``difference``
     (max |x_modal - x_direct| / max |x_direct|, or None).
 
+    Your system: any :class:`vibkit.System` (its own damping is replaced by the modal
+    damping of the slider, and the readout says so), or a callable ``system(**params)``
+    returning one with one control per parameter in ``parameters`` (see
+    :func:`vibkit.widgets.explore`), rebuilt when a control moves; it must keep the number
+    of DOFs of the first one, and ``error`` says why the last values gave nothing to show
+    (the figure keeps the last valid system), else None.
+
     Notes
     -----
     Modal superposition: x = X q with q_r'' + 2 zeta omega_r q_r' + omega_r² q_r = X_rᵀ f(t),
     q_r(0) = X_rᵀ M x0, q_r'(0) = X_rᵀ M v0 (mass-normalised X).
     """
 
-    def __init__(self, system: System | None = None, *, t_end: float = 30.0, nt: int = 1201):
+    def __init__(self, system: System | None = None, *, t_end: float = 30.0, nt: int = 1201,
+                 params=None):
+        if system is None and params is not None:
+            raise ParameterError("params gives slider ranges for the arguments of a system callable; "
+                                 f"no system was given, so params must be None; got {params!r}")
         base = chain([1.0] * 3, [1.0] * 3) if system is None else system
-        if not isinstance(base, System):
-            raise ParameterError(f"system must be a vibkit System or None; got {type(base).__name__}")
+        if not isinstance(base, System) and not callable(base):
+            raise ParameterError(f"system must be a vibkit System, a callable system(**params) returning "
+                                 f"one, or None; got {type(base).__name__}")
+        self.source = SystemSource(base, params)
+        self.parameters = self.source.sliders
+        self.error = None
+        self._busy = False
+        base = self.source.system
         self.base = base.undamped()
         #: the readout says so when the given system's own damping is replaced
         self.replaced_damping = base.is_damped
@@ -140,8 +159,8 @@ class ResponseExplorer(Explorer):
                                          description="forcing Ω [rad/s]", style=style)
         self.compare = widgets.Checkbox(value=False, description="compare with direct integration",
                                         indent=False, layout=widgets.Layout(width="auto"))
-        super().__init__([self.x0, self.v0, self.zeta, self.F0, self.Omega, self.compare],
-                         figsize=(9.5, 3.8))
+        super().__init__(list(self.parameters.values()) + [self.x0, self.v0, self.zeta, self.F0,
+                                                           self.Omega, self.compare], figsize=(9.5, 3.8))
         ax_t, ax_f = self.figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.8, 1]})
         self.time_ax, self.frf_ax = ax_t, ax_f
         n = self.base.n
@@ -169,13 +188,46 @@ class ResponseExplorer(Explorer):
         ax_f.set_title(f"|H| at {self.base.dofs[-1]} (force there)")
         self.animate(*self.lines, *self.direct_lines, self.omega_marker, self.frf_line, self.natural_lines)
         ax_f.set_ylim(1.0, 10.0)
+        self._observe(self._on_model, *self.parameters.values())
         self._observe(self._on_damping, self.zeta)
         self._observe(self._on_change, self.x0, self.v0, self.F0, self.Omega, self.compare)
+        self._on_damping()
+
+    def _on_model(self, change=None):
+        """Rebuild the user's system; a failure is shown in the readout and changes nothing."""
+        from .expansion import shape_vector
+
+        try:
+            system = self.source.build()
+            if system.n != self.base.n:
+                raise ModelError(f"the system has {system.n} DOFs for these values; the response "
+                                 f"explorer shows systems of {self.base.n} DOFs (the first one built)")
+            base = system.undamped()
+            m = modes(base)
+            shape = shape_vector(base, "tip load" if not m.rigid.any() else "first mass")
+        except VibkitError as exc:
+            self.error = error_text(exc)
+            self.readout.value = error_html("system", self.error, "system")
+            return
+        self.error = None
+        self.base, self.omega_n, self._shape = base, m.omega, shape
+        self.replaced_damping = system.is_damped
+        wmax = float(m.omega.max()) or 1.0
+        self._w = (np.arange(600) + 0.5) * (1.3 * wmax / 600)
+        self.frf_line.set_xdata(self._w)
+        self.fit_limits(self.frf_ax, "x", 0.0, 1.3 * wmax, shrink=0.6)
+        self._busy = True
+        try:
+            self.Omega.max = max(round(1.3 * wmax, 2), self.Omega.min + self.Omega.step)
+        finally:
+            self._busy = False
         self._on_damping()
 
     def _on_damping(self, change=None):
         from .. import frf
 
+        if self._busy:
+            return
         self.system = damped_system(self.base, self.zeta.value)
         H = np.abs(frf(self.system, self._w)[-1, -1])
         self.frf_line.set_ydata(H)
@@ -187,6 +239,8 @@ class ResponseExplorer(Explorer):
         self._on_change()
 
     def _on_change(self, change=None):
+        if self._busy:
+            return
         x0 = self.x0.value * self._shape
         v0 = np.zeros(self.base.n)
         v0[-1] = self.v0.value
@@ -222,19 +276,23 @@ class ResponseExplorer(Explorer):
 
 
 def response_explorer(system: System | None = None, *, t_end: float = 30.0,
-                      nt: int = 1201) -> ResponseExplorer:
+                      nt: int = 1201, params=None) -> ResponseExplorer:
     """Explore free and forced response: initial conditions, forcing frequency, damping.
 
     Parameters
     ----------
     system : vibkit.System, optional
-        Any System (builders, :mod:`vibkit.fem`, your matrices).  Default: the 3-mass
+        Any System (builders, :mod:`vibkit.fem`, your matrices), or a callable
+        ``system(**params)`` returning one (rebuilt when a control moves, same number of
+        DOFs).  Default: the 3-mass
         fixed-free chain (m = 1 kg, k = 1 N/m).  Its damping is replaced by modal damping
         ``zeta`` from the slider (the readout says so when it had a C).
     t_end : float
         Length of the time window [s].
     nt : int
         Number of time samples.
+    params : dict, optional
+        Control ranges of a callable ``system`` (as :func:`~vibkit.widgets.modes_explorer`).
 
     Returns
     -------
@@ -252,4 +310,4 @@ def response_explorer(system: System | None = None, *, t_end: float = 30.0,
     >>> print(f"{ex.response.x[2, 0]:.4f}")   # x0 = static tip-load shape, last entry 1
     1.0000
     """
-    return ResponseExplorer(system, t_end=t_end, nt=nt)
+    return ResponseExplorer(system, t_end=t_end, nt=nt, params=params)
