@@ -38,8 +38,8 @@ def _beam_reference():
 USER_SYSTEMS = {
     # eigh on the same matrices: both backward stable, 1e-12 >> 10 eps cond
     "3-DOF from matrices": (lambda: vk.System(M3, K3), _matrix_reference, 1e-12),
-    # 24 Hermite elements: discretisation error ~ h^4 (1.24e-4 for omega_3 measured at 12
-    # elements, so ~8e-6 at 24); 1e-4 leaves >10x headroom, BLAS spread ~1e-14
+    # 24 Hermite elements: discretisation error ~ h^4 (omega_3: 1.24e-4 measured at 12
+    # elements, 7.9e-6 at 24); 1e-4 leaves >10x headroom, BLAS spread ~1e-14
     "fem.beam cantilever": (lambda: fem.beam(2.0, 0.5, 1.5, 24), _beam_reference, 1e-4),
     # freight cars m = 1, k = 1: omega = 0, 1, sqrt(3) (closed form); rigid omega is 0 by structure
     "freight cars": (lambda: vk.freight_cars([1.0] * 3, [1.0] * 2),
@@ -91,8 +91,9 @@ def test_mstmm_explorer_on_a_chain_with_a_rigid_body_matches_fem():
                      left="clamped", right="free")
     ex = mstmm_explorer(chain=chain, n_modes=3)
     roots = np.sort(ex.root_markers.get_xdata())
-    # second method: 40 Hermite elements, relative error of omega_3 measured 2.0e-8
-    ref = vk.modes(fem.from_chain(chain, elements_per_member=40).system).omega[:3]
+    # second method: Hermite elements, error ~ h^4 (omega_3: 1.7e-7 measured at 40 elements,
+    # so ~1.1e-8 at 80); 1e-6 leaves ~90x headroom, BLAS spread ~1e-14
+    ref = vk.modes(fem.from_chain(chain, elements_per_member=80).system).omega[:3]
     np.testing.assert_allclose(roots, ref, rtol=1e-6)
     np.testing.assert_allclose(roots, tm.modes(chain, n=3).omega, rtol=1e-12)
 
