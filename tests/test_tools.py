@@ -22,9 +22,16 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _tool(name: str):
-    spec = importlib.util.spec_from_file_location(name, ROOT / "tools" / f"{name}.py")
+    """The tool as the one module of its name: ``tools/handouts.py`` imports
+    ``execute_notebooks`` too, and a process pool pickles functions by module name, so a
+    second copy (this test file and test_handouts in one worker) could not be pickled."""
+    path = ROOT / "tools" / f"{name}.py"
+    loaded = sys.modules.get(name)
+    if loaded is not None and Path(getattr(loaded, "__file__", "")).resolve() == path:
+        return loaded
+    spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault(name, module)
+    sys.modules[name] = module
     spec.loader.exec_module(module)
     return module
 
