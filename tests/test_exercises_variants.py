@@ -2,7 +2,7 @@
 
 References and what is checked:
 
-* every exercise module that declares ``draw`` gives, for 200 student ids, a reproducible
+* every exercise module that declares ``draw`` gives, for 80 student ids, a reproducible
   variant with the keys of its default data; under that variant vibkit's own answer passes
   every part, and no catalogued mistake (a value) comes within 10x the part's tolerance of
   the right answer (the test's own loop, not the generator's); frequencies are distinct
@@ -33,7 +33,7 @@ from vibkit.exercise_data.student import notebook_exercise, personalise, read_ro
 from vibkit.exercise_data.variants import Picker, Variant, draw, spread, using
 
 EX_DIR = Path(__file__).resolve().parents[1] / "exercises"
-IDS = [f"s{i:03d}" for i in range(200)]
+IDS = [f"s{i:03d}" for i in range(80)]
 VARIED = [ex for ex in exercises() if hasattr(module(ex), "draw")]
 
 
@@ -52,14 +52,17 @@ def test_the_first_seven_exercises_have_personal_numbers():
 
 @pytest.mark.parametrize("ex", VARIED)
 def test_variants_are_well_posed_and_keep_the_mistakes_apart(ex):
-    """25 ids per exercise here; all 200 in the slow test below."""
+    """25 ids per exercise here; 55 more in the slow test below."""
     _variants_apart(ex, IDS[:25])
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("ex", VARIED)
-def test_variants_of_200_ids(ex):
-    _variants_apart(ex, IDS)
+def test_variants_of_80_ids(ex):
+    """Ids 25-79: with the 25 above, 80 students (a course) per exercise; every draw is also
+    checked when it is made (draw rejects what would break these checks), and 200 ids took
+    2 min per heavy exercise on two cores."""
+    _variants_apart(ex, IDS[25:80])
 
 
 def _variants_apart(ex, ids):
