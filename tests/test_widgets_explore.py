@@ -134,6 +134,17 @@ def test_log_or_linear_is_decided_by_the_ratio_of_the_range(scale):
     assert type(lin.parameters["a"]) is widgets.FloatSlider
 
 
+def test_integer_sliders_only_with_integer_lo_hi_and_step():
+    ex = explore(lambda n, k: vk.chain([1.0] * n, [k] * n), n=(2, 6, 1), k=(0, 10))
+    n, k = ex.parameters["n"], ex.parameters["k"]
+    assert isinstance(n, widgets.IntSlider) and (n.min, n.max, n.step, n.value) == (2, 6, 1, 4)
+    assert type(k) is widgets.FloatSlider and k.value == 5.0 and k.step == 0.1
+    n.value = 5
+    assert ex.system.n == 5 and isinstance(ex.source.values()["n"], int)
+    odd = explore(lambda n: vk.chain([1.0] * n, [1.0] * n), n=(2, 7, 2))
+    assert odd.parameters["n"].value in (4, 6) and (odd.parameters["n"].value - 2) % 2 == 0
+
+
 def test_explore_uses_the_builders_defaults_as_initial_values():
     ex = explore(_two_dof, k=(0.1, 10.0), m=(0.5, 2.0))
     assert ex.parameters["k"].value == pytest.approx(1.0) and ex.parameters["m"].value == 1.0

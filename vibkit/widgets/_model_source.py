@@ -10,7 +10,8 @@
 
 A :class:`Param` is a slider: linear, or logarithmic (:class:`ipywidgets.FloatLogSlider`)
 when ``log=True``, or, with ``log=None``, when ``0 < lo`` and ``hi / lo >= LOG_DECADES``
-decades apart with no step given; integer bounds and step give an :class:`ipywidgets.IntSlider`.
+decades apart with no step given; integer lo, hi *and* step give an :class:`ipywidgets.IntSlider`
+(whole numbers only; without a step every slider is a float slider).
 A :class:`Choice` is a dropdown menu.  Every slider has ``continuous_update=True``, as the
 other explorer sliders (a drag shows the models on its way; each callback costs one
 rebuild and one incremental frame, :mod:`._frames`).
@@ -110,10 +111,10 @@ def _slider(name: str, label: str, p: Param, default):
     step = (hi - lo) / 100 if p.step is None else _number(f"{label} step", p.step)
     if not 0 < step <= hi - lo:
         raise ParameterError(f"{label} step must be in (0, hi - lo]; got {step:g}")
-    integral = all(isinstance(v, Integral) and not isinstance(v, bool) for v in (p.lo, p.hi)) \
-        and (p.step is None or isinstance(p.step, Integral)) and float(value).is_integer()
-    if integral:
-        return widgets.IntSlider(value=int(value), min=int(lo), max=int(hi), step=max(1, int(step)),
+    integral = all(isinstance(v, Integral) and not isinstance(v, bool) for v in (p.lo, p.hi, p.step))
+    if integral:                   # integer lo, hi and step: whole numbers only
+        value = int(lo + step * round((value - lo) / step))
+        return widgets.IntSlider(value=min(value, int(hi)), min=int(lo), max=int(hi), step=int(step),
                                  description=desc, continuous_update=True, style=style)
     return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=desc,
                                readout_format=".3g", continuous_update=True, style=style)
