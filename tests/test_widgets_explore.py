@@ -62,8 +62,12 @@ def test_modes_explorer_shows_the_frequencies_of_a_user_system(name):
     ex.mode.value = 2
     assert f"{ex.modes.omega[1]:.5g}" in ex.readout.value
     assert ex.freq_marker.get_xdata()[0] == ex.modes.omega[1]
-    assert ex.springs.get_xdata().size == 0          # no chain layout is invented
-    assert ex.motion_ax.get_xlabel().startswith("each DOF moving")
+    if name == "freight cars":       # a builder's chain: drawn with its springs, no walls
+        assert ex.springs.get_xdata().size == system.n and len(ex.walls.get_xdata()) == 0
+        assert ex.motion_ax.get_xlabel() == "the masses moving along the chain (free-free: no walls)"
+    else:
+        assert ex.springs.get_xdata().size == 0          # no chain layout is invented
+        assert ex.motion_ax.get_xlabel().startswith("each DOF moving")
 
 
 @pytest.mark.parametrize("name", list(USER_SYSTEMS))
@@ -123,6 +127,9 @@ def test_explore_makes_one_control_per_parameter_with_the_given_ranges():
         assert c in ex.controls
     p["n"].value = 4
     assert ex.system.n == 4 and ex.mode.max == 4
+    # a fixed-free chain from the builder: its wall on the left, springs to each mass
+    assert list(ex.walls.get_xdata()) == [0.0] and ex.springs.get_xdata().size == 5
+    assert ex.motion_ax.get_xlabel() == "the masses moving along the chain (wall: fixed left end)"
 
 
 @pytest.mark.parametrize("scale", [1e-6, 1.0, 1e6])

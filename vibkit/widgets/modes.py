@@ -104,8 +104,10 @@ class ModesExplorer(Explorer):
     your matrices; damping is ignored, the modes are those of K X = omega² M X), or a
     callable ``system(**params)`` returning one, with one control per parameter in
     ``parameters`` (ranges from ``params``, see :func:`vibkit.widgets.explore`).  Then the
-    chain controls (``kind``, ``n``, ``mass``, ``stiffness``, ``left``, ``right``) are None,
-    the DOFs are drawn each about its own place (no springs, no walls), and ``error`` says
+    chain controls (``kind``, ``n``, ``mass``, ``stiffness``, ``left``, ``right``) are None;
+    a system made by the chain builders (:func:`vibkit.chain`, :func:`vibkit.torsional_chain`,
+    :func:`vibkit.freight_cars`: it has a schematic) is drawn with its springs and walls,
+    any other each DOF about its own place (no springs, no walls); ``error`` says
     why the last control values gave no system or no modes (the figure keeps the last valid
     one), else None.
 
@@ -289,7 +291,8 @@ class ModesExplorer(Explorer):
         self.freq_stems.set_data(xs, ys)
         wm = max(float(w[-1]), 1e-12)
         self.fit_limits(self.freq_ax, "x", -0.05 * wm, 1.12 * wm)
-        layout = (n, self._end("left"), self._end("right"), self.system.dofs, self.source is None)
+        user = self.source is not None and self._chain_layout() is None
+        layout = (n, self._end("left"), self._end("right"), self.system.dofs, user)
         if layout == self._layout:       # same axes: only the animated artists change
             return
         self._layout = layout
@@ -301,11 +304,21 @@ class ModesExplorer(Explorer):
         self.motion_ax.set_xlim(self.shape_ax.get_xlim())
         walls = [x for x, end in ((0.0, self._end("left")), (n + 1.0, self._end("right"))) if end == "fixed"]
         self.walls.set_data(walls, np.zeros(len(walls)))
-        self.motion_ax.set_xlabel(USER_MOTION_LABEL if self.source is not None
+        self.motion_ax.set_xlabel(USER_MOTION_LABEL if user
                                   else motion_label(self._end("left"), self._end("right")))
 
+    def _chain_layout(self):
+        """The builder's schematic of a user's system (a chain drawn with its springs and
+        walls), or None (drawn DOF by DOF)."""
+        from ..schematic import schematic_of
+
+        return schematic_of(self.system) if self.source is not None else None
+
     def _end(self, side: str) -> str:
-        if self.source is not None or self.kind.value == "freight":
+        if self.source is not None:
+            sch = self._chain_layout()
+            return "free" if sch is None else getattr(sch, side)
+        if self.kind.value == "freight":
             return "free"
         return getattr(self, side).value
 
@@ -347,7 +360,8 @@ class ModesExplorer(Explorer):
         pos = dof + 0.35 * X
         ends = [0.0] if self._end("left") == "fixed" else []
         ends_r = [n + 1.0] if self._end("right") == "fixed" else []
-        sx = np.concatenate([ends, pos, ends_r]) if self.source is None else np.array([])
+        drawn = self.source is None or self._chain_layout() is not None
+        sx = np.concatenate([ends, pos, ends_r]) if drawn else np.array([])
         self.springs.set_data(sx, np.zeros(sx.size))
         self.masses.set_data(pos, np.zeros(n))
         self.redraw(full=False)   # a new mode or phase only moves the animated artists
