@@ -491,12 +491,15 @@ def _phase_grid(model, n):
     npts = max(8, 2 * (n + 1))
     # four points per expected root, at the odd multiples of pi/8: the roots of uniform
     # members lie near multiples of pi/4 for every end condition (pi apart, offset 0, 1/4,
-    # 1/2 or 3/4 pi), and a grid point at a root would sit in the count's rounding window.
-    # Measured on cantilevers (1 and 100 members, 20 and 100 modes): 7 polishing calls and
-    # 5.7 evaluations per root, against 8 calls and 8 per root at two points per root (the
-    # count's cost hardly depends on the number of points); eight per root puts points on
-    # roots again.
+    # 1/2 or 3/4 pi), and a grid point at a root would sit in the count's rounding window;
+    # below u = 2 pi, where omega ~ u^2 makes the brackets widest relative to the root and
+    # the fields are not yet periodic, eight (odd multiples of pi/16).  Measured on
+    # cantilevers (1 and 100 members, 20 and 100 modes): 6 polishing calls and 5.6
+    # evaluations per root, against 8 calls and 8 per root at two points per root (the
+    # count's cost hardly depends on the number of points); eight per root everywhere puts
+    # points on roots again.
     u = np.pi / 8 + np.pi / 4 * np.arange(2 * npts + 2)
+    u = np.concatenate([np.pi / 16 * np.arange(1, 32, 2), u[u > 2 * np.pi]])
     w = scale.inverse(u)
     w = np.unique(w[w > 0])
     if w.size < 2 or w[0] < OMEGA_RANGE[0] or w[-1] > OMEGA_RANGE[1]:

@@ -175,11 +175,28 @@ def positions(chain) -> list:
     """Exact positions of the connection points of a chain: Fractions on the axis (1-D
     kinds) or pairs of Fractions ``(x, y)`` (planar)."""
     planar = KIND[chain.kind].planar
-    out = [(_ZERO, _ZERO)]
-    for e in chain.elements:
-        dx, dy = e.span(chain.kind)
-        out.append((out[-1][0] + Fraction(dx), out[-1][1] + Fraction(dy)))
-    return out if planar else [p[0] for p in out]
+    spans = [e.span(chain.kind) for e in chain.elements]
+    xs, ys = _exact_cumsum([d[0] for d in spans]), _exact_cumsum([d[1] for d in spans])
+    return list(zip(xs, ys)) if planar else xs
+
+
+def _exact_cumsum(values) -> list:
+    """``[0, v0, v0 + v1, ...]`` as exact Fractions.  Every float is an integer times a power
+    of two: the sums are taken in integers over the smallest power (the same Fractions as
+    adding ``Fraction(v)`` one by one, whose normalisation took 2 ms for 100 elements)."""
+    ratios = [v.as_integer_ratio() if isinstance(v, float) else Fraction(v).as_integer_ratio()
+              for v in values]
+    den = max((d for _, d in ratios), default=1)
+    if any(den % d for _, d in ratios):                 # not all powers of two: plain sums
+        out = [_ZERO]
+        for v in values:
+            out.append(out[-1] + Fraction(v))
+        return out
+    total, sums = 0, [0]
+    for n, d in ratios:
+        total += n * (den // d)
+        sums.append(total)
+    return [Fraction(t, den) for t in sums]
 
 
 def _xy(p):

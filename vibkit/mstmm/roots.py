@@ -23,9 +23,11 @@ POLISH_RTOL = 8e-15
 #: checked (superlinear convergence: its error is then of the order of the two steps'
 #: product; a failed check costs two evaluations, no extra round).
 STEP_RTOL = 1e-7
-#: Product of the last two relative steps below which the secant step through them is
-#: checked (its predicted error, K * product with K <= 10, is then far below VERIFY_RTOL).
-STEP_PRODUCT = 1e-17
+#: Product of the last two relative steps below which a secant step is checked instead of
+#: iterated on (its predicted error, K * product with K <= 10 the relative curvature of F,
+#: is then below a quarter of VERIFY_RTOL; a wrong prediction costs one round, never a
+#: result).
+STEP_PRODUCT = 1e-16
 #: Half-width of the sign check that accepts a polished root.
 VERIFY_RTOL = 4e-15
 #: Relative widening of a bracket whose ends show no sign change (count rounding window).
@@ -151,6 +153,16 @@ def illinois(sysm, a, b, scale=None):
             xs = p1 - (p1 - p0) / (1.0 - r)
             sec = np.isfinite(xs) & (xs > A) & (xs < B) & (np.abs(xs - p1) < 0.5 * np.abs(p1 - p0))
         x = np.where(sec, xs, x)
+        # a secant step whose predicted error (the product of this step and the last) is far
+        # below the check's half-width is checked at once instead of evaluated (measured on
+        # cantilevers: the last roots finish one call earlier)
+        early = sec & (np.abs(xs - p1) * np.abs(p1 - p0) <= STEP_PRODUCT * B * B) & ~snapped[idx]
+        if early.any():
+            snapped[idx[early]] = True          # once per root, like a snapped end
+            pend = np.concatenate([pend, idx[early]])
+            pend_x = np.concatenate([pend_x, x[early]])
+            keep = ~early
+            idx, A, B, x = idx[keep], A[keep], B[keep], x[keep]
         # one evaluation call per round: the iterates, and the sign checks of the previous
         # round's candidates (a small step alone is no proof -- regula falsi can creep from
         # one side: a candidate is accepted only if F changes sign across
