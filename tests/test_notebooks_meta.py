@@ -72,6 +72,7 @@ REQUIRED = [
     "11_mstmm_response.ipynb",
     "12_carriage_and_beam.ipynb",
     "13_planar_multibody.ipynb",
+    "14_explore_your_own_system.ipynb",
 ]
 #: total size of the committed notebooks (outputs included)
 MAX_TOTAL_BYTES = 3_000_000
