@@ -418,6 +418,30 @@ class AugmentedOrthogonality:
                     f"<K V^k, V^p> =\n{self.stiffness}")
 
 
+def vector_list(vectors) -> list:
+    """The augmented eigenvectors of ``vectors`` (a ``ChainModes`` or a sequence; one vector
+    alone is not a sequence) as a list, all of one chain; the one check of every function
+    taking vectors.
+
+    Raises
+    ------
+    ParameterError
+        Not modes or a non-empty sequence of AugmentedEigenvector.
+    ModelError
+        Vectors of different chains.
+    """
+    try:
+        vecs = [] if isinstance(vectors, AugmentedEigenvector) else list(getattr(vectors, "vectors", vectors))
+    except TypeError:
+        vecs = []
+    if not vecs or not all(isinstance(v, AugmentedEigenvector) for v in vecs):
+        raise ParameterError("vectors must be modes (vibkit.mstmm.modes) or a non-empty sequence of "
+                             f"AugmentedEigenvector; got {type(vectors).__name__}")
+    if any(v.chain is not vecs[0].chain for v in vecs):
+        raise ModelError("all vectors must belong to the same chain")
+    return vecs
+
+
 def orthogonality(vectors) -> AugmentedOrthogonality:
     """Augmented mass and stiffness products of augmented eigenvectors of one chain.
 
@@ -438,11 +462,7 @@ def orthogonality(vectors) -> AugmentedOrthogonality:
     >>> bool(m.orthogonality().error < 1e-12)
     True
     """
-    vectors = list(vectors)
-    if not vectors or not all(isinstance(v, AugmentedEigenvector) for v in vectors):
-        raise ParameterError("vectors must be a non-empty sequence of AugmentedEigenvector")
-    if any(v.chain is not vectors[0].chain for v in vectors):
-        raise ModelError("all vectors must belong to the same chain")
+    vectors = vector_list(vectors)
     mrows = [_mass_rows(v) for v in vectors]
     krows = [_stiff_rows(v) for v in vectors]
     Xm = np.stack([r[1] for r in mrows], 1)

@@ -65,7 +65,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError, ParameterError
 
 __all__ = ["StiffnessTerms", "stiffness_terms", "end_work"]
 
@@ -155,16 +154,10 @@ def stiffness_terms(vectors) -> StiffnessTerms:
     ModelError
         If the vectors belong to different chains.
     """
-    from .augmented import AugmentedEigenvector
+    from .augmented import vector_list
 
-    vecs = list(getattr(vectors, "vectors", vectors)) if not isinstance(vectors, AugmentedEigenvector) \
-        else None
-    if not vecs or not all(isinstance(v, AugmentedEigenvector) for v in vecs):
-        raise ParameterError("vectors must be modes (vibkit.mstmm.modes) or a non-empty sequence of "
-                             f"AugmentedEigenvector; got {type(vectors).__name__}")
+    vecs = vector_list(vectors)
     chain = vecs[0].chain
-    if any(v.chain is not chain for v in vecs):
-        raise ModelError("all vectors must belong to the same chain")
     lay, kd = vecs[0].layout, chain.kind_info
     n, ne = len(vecs), len(chain.elements)
     om = np.array([v.omega for v in vecs], float)

@@ -151,17 +151,10 @@ def damping_matrix(vectors, *, members=None, strain_rate=None, dampers: bool = T
     ModelError
         Vectors of different chains.
     """
-    from .augmented import AugmentedEigenvector
-    from ..errors import ModelError
+    from .augmented import vector_list
 
-    vecs = list(getattr(vectors, "vectors", vectors)) if not isinstance(vectors, AugmentedEigenvector) \
-        else None
-    if not vecs or not all(isinstance(v, AugmentedEigenvector) for v in vecs):
-        raise ParameterError("vectors must be modes (vibkit.mstmm.modes) or a non-empty sequence of "
-                             f"AugmentedEigenvector; got {type(vectors).__name__}")
+    vecs = vector_list(vectors)
     chain = vecs[0].chain
-    if any(v.chain is not chain for v in vecs):
-        raise ModelError("all vectors must belong to the same chain")
     if not isinstance(dampers, (bool, np.bool_)):
         raise ParameterError(f"dampers must be True or False; got {dampers!r}")
     members = check_member_damping(chain, members, "members")
