@@ -453,6 +453,18 @@ def test_every_detected_problem_is_reported():
     assert part.check([1.0, 2.0]).correct
 
 
+def test_wrong_shape_against_a_non_square_matrix_is_feedback():
+    """A vector where a 3 x 2 matrix is expected gets a shape message (it raised a numpy
+    broadcasting error while looking for a diagonal-only answer, which needs a square matrix)."""
+    from vibkit.exercise_data.parts import Part
+
+    part = Part("exXX.Y", "Y", "array", expected=lambda: np.arange(6.0).reshape(3, 2) + 1, symbol="Y")
+    fb = part.check([1.0, 2.0, 3.0])
+    assert not fb.correct and "must have shape (3, 2)" in str(fb)
+    square = Part("exXX.D", "D", "array", expected=lambda: np.diag([1.0, 2.0, 3.0]), symbol="D")
+    assert "diagonal only" in str(square.check([1.0, 2.0, 3.0]))
+
+
 # ---------------------------------------------------------------- exercise 06
 def test_ex06_closed_forms_lagrange_and_mistakes():
     import sympy as sp

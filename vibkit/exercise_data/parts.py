@@ -328,7 +328,7 @@ class Part:
 
     def _shape_message(self, a, e) -> str:
         msg = f"{self.symbol} must have shape {e.shape}; yours has shape {a.shape}"
-        if a.ndim == 1 and e.ndim == 2 and a.size == e.shape[0]:
+        if a.ndim == 1 and e.ndim == 2 and e.shape[0] == e.shape[1] == a.size:
             off = e - np.diag(np.diag(e))
             if not np.any(off):
                 return msg + ": that looks like the diagonal only; build the matrix with np.diag(...)"
