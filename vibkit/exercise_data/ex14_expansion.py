@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from .parts import Part, close
-from .variants import Given, cache, spread
+from .variants import Given, cache, mistakes_apart, spread
 
 EXERCISE = "ex14"
 GIVEN = Given(EXERCISE, {
@@ -207,23 +207,6 @@ PARTS = [
 ]
 
 
-def mistakes_apart(parts, factor: float = 12.0):
-    """None if every catalogued mistake (a value) of ``parts`` lies more than ``factor`` times
-    the part's tolerance from the right answer, measured like the checker (max|w - e| /
-    max|e|); else the reason, for ``well_posed``."""
-    for p in parts:
-        if p.kind in ("choice", "flags"):
-            continue
-        e = np.asarray(p.expected())
-        for wrong, _hint in p.mistakes():
-            if callable(wrong):
-                continue
-            w = np.asarray(wrong)
-            if w.shape == e.shape and np.max(np.abs(w - e)) <= factor * p.rtol * np.max(np.abs(e)):
-                return f"a catalogued mistake of {p.id} within {factor:g}x its tolerance"
-    return None
-
-
 def draw(pick):
     """A variant: masses 0.5-4 kg, springs 500-5000 N/m, P 50-200 N, d 5-20 mm (tol fixed)."""
     return {"masses": tuple(pick(0.5, 4.0, 0.25) for _ in range(5)),
@@ -241,4 +224,4 @@ def well_posed(g):
         e = _errors(which)[:-1]
         if np.min(np.abs(e / g["tol"] - 1)) < 0.10:
             return f"a truncation error of x_{which} within 10 % of tol"
-    return mistakes_apart(PARTS)
+    return mistakes_apart(PARTS, factor=12.0)

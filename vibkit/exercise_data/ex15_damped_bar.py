@@ -30,8 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from .parts import Part, close
-from .variants import Given, cache, spread
-from .ex14_expansion import mistakes_apart
+from .variants import Given, cache, mistakes_apart, spread
 
 EXERCISE = "ex15"
 GIVEN = Given(EXERCISE, {"m": 1000.0,    # kg
@@ -213,4 +212,4 @@ def well_posed(g):
         return "an overdamped or strongly damped mode, or two frequencies within 15 %"
     if np.max(np.abs(prop - s)) < 0.03 * np.max(np.abs(s)):
         return "the proportional approximation within 3 %"
-    return mistakes_apart(PARTS)
+    return mistakes_apart(PARTS, factor=12.0)

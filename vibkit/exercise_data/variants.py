@@ -236,22 +236,29 @@ def data_of(module) -> dict:
     return dict(g.default) if isinstance(g, Given) else normalise(g)
 
 
-def _mistake_near_answer(module) -> str | None:
-    """A reason if a catalogued mistake (a value) comes within 10x a part's tolerance of the
-    right answer under the active data: the draw would not tell the two apart."""
+def mistakes_apart(parts, factor: float = 10.0) -> str | None:
+    """A reason if a catalogued mistake (a value) of ``parts`` comes within ``factor`` times
+    its part's tolerance of the right answer under the active data (measured as the checker
+    measures: the part's own comparison at ``factor`` times its tolerance), else None.  Every
+    draw is refused at 10x; a module's ``well_posed`` may ask for more."""
     import dataclasses
 
     import numpy as np
 
-    for part in module.PARTS:
+    for part in parts:
         if part.kind in ("choice", "flags"):
             continue
-        wide = dataclasses.replace(part, rtol=10 * part.rtol)
+        wide = dataclasses.replace(part, rtol=factor * part.rtol)
         e = np.asarray(part.expected())
         for wrong, hint in part.mistakes():
             if not callable(wrong) and wide._matches(wrong, e):
-                return f"{part.id}: the mistake {hint[:60]!r}... is within 10x the tolerance"
+                return f"{part.id}: the mistake {hint[:60]!r}... is within {factor:g}x the tolerance"
     return None
+
+
+def _mistake_near_answer(module) -> str | None:
+    """:func:`mistakes_apart` of a module's parts at 10x: the draw would not tell them apart."""
+    return mistakes_apart(module.PARTS)
 
 
 def draw(module, student: str) -> dict:
