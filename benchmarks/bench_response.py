@@ -35,6 +35,7 @@ import scipy.linalg
 
 import vibkit as vk
 from _timing import load_average, timed
+from run_all import target as run_all_target
 from vibkit import _dynamic_stiffness
 
 TARGET = 1.5
@@ -74,6 +75,8 @@ def compare(label: str, vib, hand, repeats: int, rows: list, target: bool = True
     goal = f"target <= {TARGET}" if target else "no target"
     print(f"{label}: vibkit {t_v * 1e3:.2f} ms, hand {t_h * 1e3:.2f} ms, max rel diff {diff:.1e}, "
           f"ratio {ratio:.2f} ({goal}), {load_average()}", flush=True)
+    if target:
+        run_all_target(label, ratio <= TARGET, f"vibkit / hand {ratio:.2f} (<= {TARGET}), {load_average()}")
 
 
 # -- hand-written baselines ------------------------------------------------------------------
