@@ -6,7 +6,7 @@ References and what is checked:
   variant with the keys of its default data; under that variant vibkit's own answer passes
   every part, and no catalogued mistake (a value) comes within 10x the part's tolerance of
   the right answer (the test's own loop, not the generator's); frequencies are distinct
-  (spread >= 5 %, relative);
+  (spread >= 5 %, relative; a repeated frequency counts once);
 * independent references on the variants: the equal 3-DOF chain's closed form (lambda^3 -
   5 lambda^2 + 6 lambda - 1 = 0, np.roots) for exercises 02 and 05's system, the
   tridiagonal K of exercise 01 typed from the springs, the freight cars' 0, sqrt(k/m),
@@ -98,7 +98,10 @@ def _variants_apart(ex, ids):
                         d = np.abs(w - e) / np.max(np.abs(e))
                     assert np.max(d) > 10 * p.rtol, (sid, p.id, hint)
                 if p.kind == "frequencies":
-                    w = np.asarray(e)[np.asarray(e) > 0]
+                    w = np.sort(np.asarray(e)[np.asarray(e) > 0])
+                    # a repeated frequency (ex13's pair, equal to the eigensolver's rounding)
+                    # counts once; distinct ones must be 5 % apart
+                    w = w[np.r_[True, np.diff(w) > 1e-9 * w[1:]]]
                     assert spread(w) >= 0.05, (sid, p.id, w)
     assert len(seen) >= 0.95 * len(ids)          # (almost) all different data
 

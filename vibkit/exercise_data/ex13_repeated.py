@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from .parts import Part, close
-from .variants import Given, cache
+from .variants import Given, cache, spread
 
 EXERCISE = "ex13"
 GIVEN = Given(EXERCISE, {"m0": 10.0,                    # kg, hub
@@ -305,3 +305,27 @@ PARTS = [
          hints=("c = Y.T @ M @ x0 are the coefficients of x0 along your two modes.",),
          flagged=("vibkit.modes", "vibkit.expand")),
 ]
+
+
+def draw(pick):
+    """A variant: hub 5-20 kg, absorbers 1-6 kg tuned alike to omega_a^2 = 200-800 1/s^2
+    (k_i = omega_a^2 m_i, exact: grid values multiply exactly), the mount 1.2-3 times the
+    absorbers' total stiffness (the K without the absorbers in K[0, 0], a catalogued mistake,
+    then stays positive definite), absorber 1 displaced 5-20 mm."""
+    wa2 = pick(200.0, 800.0, 50.0)
+    m = tuple(pick(1.0, 6.0, 0.5) for _ in range(3))
+    k = tuple(wa2 * mi for mi in m)
+    return {"m0": pick(5.0, 20.0, 1.0), "k0": pick(1.2, 3.0, 0.1) * sum(k), "m": m, "k": k,
+            "x0": (0.0, pick(0.005, 0.02, 0.001), 0.0, 0.0)}
+
+
+def well_posed(g):
+    """One repeated pair (vibkit's cluster of two), and the three distinct frequencies (the
+    pair once) at least 5 % apart."""
+    clusters = _modes().clusters
+    if len(clusters) != 1 or len(clusters[0]) != 2:
+        return "not exactly one repeated pair"
+    w = _modes().omega
+    if spread(np.delete(w, clusters[0][1:])) < 0.05:
+        return "two distinct frequencies within 5 %"
+    return None
