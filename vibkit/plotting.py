@@ -146,6 +146,25 @@ def cell_texts(im, *, fontsize=None, widest: str | None = None, force: bool = Fa
     return im.texts
 
 
+def finish_heatmap(im, title: str, *, colorbar: bool, annotate, widest: str | None) -> None:
+    """The common end of a heat-map plot: its colour bar, and the cell numbers
+    (:func:`cell_texts`; ``annotate`` True forces them, False leaves them out, None decides by
+    legibility) measured where the figure's layout puts the cells, with the title saying so
+    where they are left out."""
+    if colorbar:
+        im.axes.figure.colorbar(im, ax=im.axes, shrink=0.8)
+    im.texts, im.numbers_left_out = [], False
+    if annotate is False:
+        return
+    fig = im.axes.figure
+    engine = fig.get_layout_engine()
+    if engine is not None and getattr(engine, "adjust_compatible", True) is False:
+        engine.execute(fig)                  # the cells' size where the layout puts them
+    cell_texts(im, widest=widest, force=annotate is True)
+    if im.numbers_left_out:
+        im.axes.set_title(f"{title}\n({NUMBERS_LEFT_OUT})")
+
+
 @drawn_in_context
 def plot_modes(modes, ax=None, *, modes_to_plot=None, marker: str = "o", legend: bool = True):
     """Plot mode shapes against the DOF number, frequencies in the legend.
@@ -327,16 +346,8 @@ def plot_orthogonality(orth, ax=None, *, which: str = "mass", normalized: bool =
     sym = "XᵀMX" if which == "mass" else "XᵀKX"
     title = f"{sym}{NORMALIZED_TITLE if normalized else ''}"
     ax.set_title(title)
-    if colorbar:
-        ax.figure.colorbar(im, ax=ax, shrink=0.8)
-    im.texts, im.numbers_left_out = [], False
-    if annotate is not False:
-        engine = ax.figure.get_layout_engine()
-        if engine is not None and getattr(engine, "adjust_compatible", True) is False:
-            engine.execute(ax.figure)        # the cells' size where the layout puts them
-        cell_texts(im, widest="-0.00" if normalized else None, force=annotate is True)
-        if im.numbers_left_out:
-            ax.set_title(f"{title}\n({NUMBERS_LEFT_OUT})")
+    finish_heatmap(im, title, colorbar=colorbar, annotate=annotate,
+                   widest="-0.00" if normalized else None)
     return im
 
 

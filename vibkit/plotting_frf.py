@@ -354,7 +354,7 @@ def plot_mac(values, ax=None, *, annotate: bool | None = None, colorbar: bool = 
     ['1.00', '0.50', '0.00']
     >>> plt.close("all")
     """
-    from .plotting import NUMBERS_LEFT_OUT, cell_texts
+    from .plotting import finish_heatmap
 
     A = finite_array("values", values)
     if A.ndim != 2 or A.size == 0:
@@ -366,16 +366,7 @@ def plot_mac(values, ax=None, *, annotate: bool | None = None, colorbar: bool = 
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title("MAC")
-    if colorbar:
-        ax.figure.colorbar(im, ax=ax, shrink=0.8)
-    im.texts, im.numbers_left_out = [], False
-    if annotate is not False:
-        engine = ax.figure.get_layout_engine()
-        if engine is not None and getattr(engine, "adjust_compatible", True) is False:
-            engine.execute(ax.figure)        # the cells' size where the layout puts them
-        cell_texts(im, widest="0.00", force=annotate is True)
-        if im.numbers_left_out:
-            ax.set_title(f"MAC\n({NUMBERS_LEFT_OUT})")
+    finish_heatmap(im, "MAC", colorbar=colorbar, annotate=annotate, widest="0.00")
     return im
 
 
