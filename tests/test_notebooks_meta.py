@@ -228,6 +228,10 @@ def test_committed_executed_and_stable(path):
         for out in cell.get("outputs", []):
             assert out["output_type"] != "error", f"code cell {i} stored an error: {out.get('ename')}"
             assert "image/svg+xml" not in out.get("data", {}), f"code cell {i} has SVG output"
+            html = out.get("data", {}).get("text/html", "")
+            assert not ("image/png" in out.get("data", {})
+                        and "data:image/png" in ("".join(html) if isinstance(html, list) else html)), \
+                f"code cell {i} stores its figure twice (image/png and an HTML snapshot of it)"
             assert not (out["output_type"] == "stream" and out.get("name") == "stderr"), \
                 f"code cell {i} wrote to stderr (a warning?)"
         for text in _output_texts(cell):

@@ -65,10 +65,19 @@ def _kernel_manager():
     return KernelManager(kernel_name="python3", kernel_spec_manager=ThisPythonSpecs())
 
 
+def _embeds_png(html) -> bool:
+    """Whether a stored ``text/html`` value carries a base64 PNG (ipympl's static snapshot)."""
+    if html is None:
+        return False
+    return "data:image/png;base64," in ("".join(html) if isinstance(html, list) else html)
+
+
 def normalise(nb, name: str) -> None:
     """Remove run-dependent data in place: cell timings, widget state, and the random widget
     model ids (no widget state is stored, so an id refers to nothing; it becomes a hash of the
-    notebook name, cell id and output number).  Join the pieces of a stream that the kernel
+    notebook name, cell id and output number).  A figure widget keeps one picture: its
+    ``image/png`` (what handouts, nbconvert and a viewer without widget state show), not also
+    the HTML snapshot that embeds the same PNG.  Join the pieces of a stream that the kernel
     happened to flush in several messages: consecutive outputs of the same stream become one (a
     stream after a figure stays after it)."""
     nb.metadata.pop("widgets", None)
@@ -78,9 +87,12 @@ def normalise(nb, name: str) -> None:
             continue
         joined = []
         for k, out in enumerate(cell.outputs):
-            view = out.get("data", {}).get("application/vnd.jupyter.widget-view+json")
+            data = out.get("data", {})
+            view = data.get("application/vnd.jupyter.widget-view+json")
             if isinstance(view, dict) and "model_id" in view:
                 view["model_id"] = hashlib.sha256(f"{name}:{cell.get('id')}:{k}".encode()).hexdigest()[:32]
+            if view is not None and "image/png" in data and _embeds_png(data.get("text/html")):
+                del data["text/html"]     # ipympl's snapshot: the same PNG again, under a "Figure" label
             if out.output_type == "execute_result":
                 out.execution_count = cell.execution_count
             prev = joined[-1] if joined else None
