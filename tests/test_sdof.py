@@ -1,6 +1,8 @@
 """Single-DOF magnification factor and phase lag (vibkit.sdof) against a second method
 (vk.harmonic_response of a one-mass System), high-precision arithmetic and the closed-form peak."""
 
+import re
+
 import mpmath
 import numpy as np
 import pytest
@@ -126,3 +128,61 @@ def test_bad_input_named(call):
         vk.resonance_peak(-1.0)
     with pytest.raises(ParameterError, match="deg must be True or False"):
         vk.phase_lag(1.0, 0.1, deg="yes")
+
+
+# ---- the entry a message names: scalars read as themselves, arrays name the first bad index ----
+# Every check of the sdof functions (and finite_array behind them, vibkit._checks.entry) names
+# the offending value as ``name=value`` for a scalar and ``name[i, j]=value`` for an array;
+# before, a scalar resonance read "... at index ()".
+
+SCALAR_CASES = [
+    (lambda: vk.magnification(1.0, 0.0), ParameterError, "r=1.0 with zeta=0.0"),
+    (lambda: vk.phase_lag(1, 0), ParameterError, "r=1.0 with zeta=0.0"),
+    (lambda: vk.phase_lag(np.float64(1.0), np.array(0.0), deg=True), ParameterError, "r=1.0 with zeta=0.0"),
+    (lambda: vk.magnification(-2.0, 0.1), ParameterError, "r=-2.0"),
+    (lambda: vk.phase_lag(0.5, -0.1), ParameterError, "zeta=-0.1"),
+    (lambda: vk.magnification(np.nan, 0.1), NotFiniteError, "r=nan"),
+    (lambda: vk.magnification(1.0 + 2j, 0.1), ParameterError, "r=(1+2j)"),
+    (lambda: vk.resonance_peak(0.0), ParameterError, "zeta=0.0"),
+    (lambda: vk.resonance_peak(-0.5), ParameterError, "zeta=-0.5"),
+    (lambda: vk.resonance_peak(np.inf), NotFiniteError, "zeta=inf"),
+]
+
+
+@pytest.mark.parametrize("call, error, named", SCALAR_CASES)
+def test_scalar_input_is_named_as_a_scalar(call, error, named):
+    with pytest.raises(error) as info:
+        call()
+    msg = str(info.value)
+    assert named in msg, msg
+    assert "()" not in msg and "[]" not in msg and "index" not in msg, msg
+
+
+from hypothesis import given, strategies as st  # noqa: E402
+
+
+@given(shape=st.lists(st.integers(1, 3), min_size=0, max_size=3).map(tuple), data=st.data())
+def test_array_input_names_the_first_bad_entry(shape, data):
+    """For any shape (0-d included) and any position of the bad value, the message names the
+    index numpy's argwhere finds first, in the input's own indices (not the broadcast ones)."""
+    n = int(np.prod(shape))
+    pos = data.draw(st.integers(0, n - 1))
+    idx = np.unravel_index(pos, shape)
+    where = "" if not shape else "[" + ", ".join(str(int(i)) for i in idx) + "]"
+    r = np.full(shape, 0.5)
+    for value, error, fmt in ((-1.5, ParameterError, "r{}=-1.5"), (np.nan, NotFiniteError, "r{}=nan"),
+                              (1.0, ParameterError, "r{}=1.0 with zeta=0.0")):
+        rr = r.copy()
+        rr[idx] = value
+        with pytest.raises(error) as info:
+            vk.magnification(rr, 0.0)
+        assert fmt.format(where) in str(info.value), str(info.value)
+    # zeta in a column broadcast against a row of r: each named at its own index
+    z = np.full(shape + (1,), 0.1)
+    z[idx] = 0.0
+    with pytest.raises(ParameterError) as info:
+        vk.phase_lag([0.5, 1.0], z)
+    zwhere = "[" + ", ".join([str(int(i)) for i in idx] + ["0"]) + "]"
+    assert f"r[1]=1.0 with zeta{zwhere}=0.0" in str(info.value), str(info.value)
+    with pytest.raises(ParameterError, match=f"zeta{re.escape(where)}=0.0"):
+        vk.resonance_peak(np.where(np.arange(n).reshape(shape) == pos, 0.0, 0.2))

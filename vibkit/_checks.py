@@ -36,6 +36,15 @@ def _where(arr: np.ndarray, bad: np.ndarray) -> tuple[str, tuple]:
     return (f"[{', '.join(str(i) for i in idx)}]" if arr.ndim else ""), idx
 
 
+def entry(name: str, arr: np.ndarray, bad: np.ndarray) -> str:
+    """``name[i, j]=value`` for the first True entry of ``bad``, or ``name=value`` when
+    ``arr`` is 0-d (a scalar reads as itself, with no empty index)."""
+    arr = np.asarray(arr)
+    bad = np.broadcast_to(bad, arr.shape)
+    where, idx = _where(arr, bad)
+    return f"{name}{where}={arr[idx].item()!r}"
+
+
 def _not_numbers(name: str, value) -> ShapeError:
     return ShapeError(f"{name} must be an array of numbers; got {value!r}")
 
@@ -67,12 +76,10 @@ def finite_array(name: str, value, *, ndim: int | None = None, dtype=float) -> n
     if ndim is not None and arr.ndim != ndim:
         raise ShapeError(f"{name} must be {ndim}-dimensional; got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        where, idx = _where(arr, ~np.isfinite(arr))
-        raise NotFiniteError(f"{name} must be finite; {name}{where}={arr[idx].item()!r}")
+        raise NotFiniteError(f"{name} must be finite; {entry(name, arr, ~np.isfinite(arr))}")
     if real and arr.dtype.kind == "c":
         if np.any(arr.imag != 0):
-            where, idx = _where(arr, arr.imag != 0)
-            raise ParameterError(f"{name} must be real; {name}{where}={arr[idx].item()!r}")
+            raise ParameterError(f"{name} must be real; {entry(name, arr, arr.imag != 0)}")
         arr = np.array(arr.real, dtype=dtype)
     return arr
 

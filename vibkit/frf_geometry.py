@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import finite_array
+from ._checks import entry, finite_array
 from .errors import ParameterError, ShapeError
 
 __all__ = ["frf_phase", "ModalCircle", "modal_circles"]
@@ -65,8 +65,7 @@ def frf_phase(H, *, deg: bool = True) -> np.ndarray:
     if Hc.ndim == 0 or Hc.shape[-1] == 0:
         raise ShapeError(f"H must have a non-empty frequency axis (the last); got shape {Hc.shape}")
     if np.any(Hc == 0):
-        idx = tuple(int(i) for i in np.argwhere(Hc == 0)[0])
-        raise ParameterError(f"H must be non-zero to have a phase; H{list(idx)} = 0")
+        raise ParameterError(f"H must be non-zero to have a phase; got {entry('H', Hc, Hc == 0)}")
     # -0.0 imaginary part: a negative real H (undamped, above resonance) is at -pi, not +pi
     phase = np.arctan2(np.where(Hc.imag == 0, -0.0, Hc.imag), Hc.real)
     phase = np.unwrap(phase, axis=-1)

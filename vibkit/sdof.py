@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._checks import finite_array
+from ._checks import entry, finite_array
 from .errors import ParameterError
 
 __all__ = ["magnification", "phase_lag", "resonance_peak"]
@@ -26,27 +26,34 @@ __all__ = ["magnification", "phase_lag", "resonance_peak"]
 def _nonnegative(name: str, value) -> np.ndarray:
     arr = finite_array(name, value)
     if np.any(arr < 0):
-        where = np.argwhere(arr < 0)[0] if arr.ndim else ()
-        idx = "".join(f"[{int(i)}]" for i in where)
-        raise ParameterError(f"{name} must be >= 0; {name}{idx}={float(arr[tuple(where)])!r}")
+        raise ParameterError(f"{name} must be >= 0; {entry(name, arr, arr < 0)}")
     return arr
+
+
+def _at(name: str, arr: np.ndarray, idx: tuple) -> str:
+    """``entry`` of ``arr`` at the entry that index ``idx`` of a broadcast shape reads."""
+    own = tuple(0 if n == 1 else i for n, i in zip(arr.shape, idx[len(idx) - arr.ndim:]))
+    mask = np.zeros(arr.shape, bool)
+    mask[own] = True
+    return entry(name, arr, mask)
 
 
 def _ratios(r, zeta) -> tuple[np.ndarray, np.ndarray]:
     """Checked, broadcast ``r`` and ``zeta``; refuses the undamped resonance r = 1, zeta = 0."""
-    r = _nonnegative("r", r)
-    zeta = _nonnegative("zeta", zeta)
+    r0 = _nonnegative("r", r)
+    z0 = _nonnegative("zeta", zeta)
     try:
-        r, zeta = np.broadcast_arrays(r, zeta)
+        r, zeta = np.broadcast_arrays(r0, z0)
     except ValueError:
-        raise ParameterError(f"r and zeta must broadcast to one shape; got shapes {r.shape} and "
-                             f"{zeta.shape}") from None
+        raise ParameterError(f"r and zeta must broadcast to one shape; got shapes {r0.shape} and "
+                             f"{z0.shape}") from None
     bad = (r == 1.0) & (zeta == 0.0)
     if np.any(bad):
-        where = tuple(int(i) for i in np.argwhere(bad)[0]) if bad.ndim else ()
+        idx = tuple(int(i) for i in np.argwhere(bad)[0]) if bad.ndim else ()
         raise ParameterError(
             "r = 1 with zeta = 0 is the undamped resonance: the amplitude grows without bound and "
-            f"there is no steady state (magnification and phase lag undefined); at index {where}")
+            "there is no steady state (magnification and phase lag undefined); got "
+            f"{_at('r', r0, idx)} with {_at('zeta', z0, idx)}")
     return r, zeta
 
 
@@ -167,7 +174,7 @@ def resonance_peak(zeta) -> tuple:
     z = _nonnegative("zeta", zeta)
     if np.any(z == 0):
         raise ParameterError("zeta must be > 0: an undamped oscillator has an infinite peak at r = 1; "
-                             f"got zeta={zeta!r}")
+                             f"got {entry('zeta', z, z == 0)}")
     below = z < np.sqrt(0.5)
     zb = np.where(below, z, 0.5)
     r_p = np.where(below, np.sqrt((1.0 - np.sqrt(2.0) * zb) * (1.0 + np.sqrt(2.0) * zb)), 0.0)
