@@ -122,10 +122,13 @@ def scale_for(p: "Pencil", W: np.ndarray) -> np.ndarray:
     the unscaled solve give the same numbers there (bitwise); scaling is needed only where
     |Z_ij| <= K_max + W² M_max + W C_max (diagonals bound a PSD matrix's entries) might pass
     2^1000, which leaves a factor 2^23 for the growth of the LU."""
-    top = float(np.max(W))
-    if top < 2.0**450 and max(p.kmax, top * top * p.mmax, top * p.cmax) < 2.0**1000:
-        return np.ones(W.shape)
-    return scale(W)
+    return scale(W) if needs_scaling(p, W) else np.ones(W.shape)
+
+
+def needs_scaling(p: "Pencil", W: np.ndarray) -> bool:
+    """Whether :func:`scale_for` scales (an entry of some Z(W) might pass 2^1000)."""
+    top = float(W.max())
+    return not (top < 2.0**450 and max(p.kmax, top * top * p.mmax, top * p.cmax) < 2.0**1000)
 
 
 class Pencil:
@@ -389,7 +392,7 @@ def solve(p: Pencil, W: np.ndarray, F, check, label, sig=None) -> np.ndarray:
     sig = scale(W) if sig is None else sig
     pe = np.frexp(sig)[1] - 1                    # sig = 2**pe
     ws = W / sig
-    if not check.done and W.min() <= p.rigid_limit:
+    if not check.done and (W[0] if W.size == 1 else W.min()) <= p.rigid_limit:
         check()                                  # the rigid-body rule: W (nearly) 0
     if check.screen and p.sturm() is None and W.size >= _eigen_screen_from(p):
         _eigen_screen(p, W, check)
@@ -430,26 +433,31 @@ def _eigen_screen(p: Pencil, W: np.ndarray, check: "_Check") -> None:
     check._screen = False
 
 
-def _stack(p: Pencil, pe, ws, sl):
-    """Zs for the frequencies sl, shape (c,) + storage: its real part A and, if damped, Zs
-    itself (complex, else None).
+def _stack(p: Pencil, pe, ws, sl, real: bool = True):
+    """Zs for the frequencies sl, shape (c,) + storage: its real part A (None when ``real``
+    is False and the system is damped) and, if damped, Zs itself (complex, else None).
 
     K / sig² is formed as (K * 2**-pe) * 2**-pe: multiplications by powers of two, exact
-    wherever the result is representable (as K / sig / sig; np.ldexp is ~10x slower)."""
-    w2M = (ws[sl] ** 2)[:, None, None] * p.M[None]
-    if not np.any(pe[sl]):                  # sig = 1
-        A = p.K[None] - w2M
-        f = 1.0
+    wherever the result is representable (as K / sig / sig; np.ldexp is ~10x slower).  A
+    damped Zs is written into its real and imaginary parts in place (K - ws² M and ws C:
+    the same numbers as forming K - ws² M + i ws C, without the complex temporaries)."""
+    w = ws[sl][:, None, None]
+    scaled = bool(np.any(pe[sl]))
+    f = np.ldexp(1.0, -pe[sl])[:, None, None] if scaled else None
+    shape = (w.shape[0],) + p.K.shape
+    Z = np.empty(shape, complex) if p.damped else None
+    A = Z.real if p.damped else np.empty(shape)
+    np.multiply(p.M[None], -(w * w), out=A)           # -(ws² M) + K = K - ws² M exactly
+    if scaled:
+        Ks = p.K[None] * f
+        Ks *= f
+        A += Ks
     else:
-        f = np.ldexp(1.0, -pe[sl])[:, None, None]
-        A = p.K[None] * f
-        A *= f
-        A -= w2M
+        A += p.K[None]
     if not p.damped:
         return A, None
-    Z = p.C[None] * (1j * ws[sl][:, None, None] * f)
-    Z += A
-    return A, Z
+    np.multiply(p.C[None], w * f if scaled else w, out=Z.imag)
+    return (A.copy() if real else None), Z
 
 
 def _batched(p, W, pe, ws, F, check, label):
@@ -511,14 +519,15 @@ def _loop(p, W, pe, ws, F, check, label):
     chunk = max(1, _CHUNK // p.K.size)
     for lo in range(0, W.size, chunk):
         sl = slice(lo, lo + chunk)
-        A, Z = _stack(p, pe, ws, sl)
+        probe = check.screen and sturm is None
+        A, Z = _stack(p, pe, ws, sl, real=probe)       # the real part only for the probes
+        nk = (A if Z is None else Z).shape[0]
         # a dense Zs is symmetric: its transpose is the same matrix in the Fortran order that
         # LAPACK overwrites in place (no copy); band rows are copied by the wrappers
         own = (lambda X: X.T) if p.kind == "dense" else (lambda X: X)
-        probe = check.screen and sturm is None
         if probe:
             Dinv, beta = _screen_terms(p, pe[sl], ws[sl])
-        for j in range(A.shape[0]):
+        for j in range(nk):
             k = lo + j
             if sturm is not None and check.screen and sturm.suspect(float(W[k])):
                 check()
@@ -555,7 +564,7 @@ def _loop(p, W, pe, ws, F, check, label):
                 out[k] = X
             if probe and _suspect(real, fa, Y, Dinv[j], beta[j]):
                 check()
-        bad = ~np.isfinite(out[sl]).reshape(A.shape[0], -1).all(axis=1)
+        bad = ~np.isfinite(out[sl]).reshape(nk, -1).all(axis=1)
         if np.any(bad):
             k = lo + int(np.flatnonzero(bad)[0])
             check()

@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from ._checks import finite_array, option, positive_int, positive_vector, scalar, time_grid
-from ._dynamic_stiffness import RESONANCE_FLOOR, RESONANCE_RTOL, pencil, scale, scale_for, solve
+from ._dynamic_stiffness import (RESONANCE_FLOOR, RESONANCE_RTOL, needs_scaling, pencil, scale,
+                                 scale_for, solve)
 from .damping import _modal_basis
 from .errors import ParameterError, ShapeError
 from .response import Response, _check_system, _response
@@ -27,6 +28,10 @@ MAX_HARMONICS = 2000
 
 # -- harmonic steady state ---------------------------------------------------------------------
 def _omega_grid(name: str, Omega) -> tuple[np.ndarray, bool]:
+    if type(Omega) is float and Omega >= 0.0 and Omega != np.inf:
+        # one real frequency, finite and >= 0 (NaN fails the comparison): the checks below
+        # would pass it unchanged; every other value takes them
+        return np.array([Omega]), True
     arr = finite_array(name, Omega)
     if arr.ndim > 1:
         raise ShapeError(f"{name} must be a scalar or a 1-D array [rad/s]; got shape {arr.shape}")
@@ -90,11 +95,13 @@ def _harmonic(system: System, F: np.ndarray, W: np.ndarray, label, basis=None) -
         _check_resonance(system, W, label, basis)
     check = None if basis is not None else (lambda: _check_resonance(system, W, label))
     p = pencil(system)
-    sig = scale_for(p, W)
+    scaled = needs_scaling(p, W)
+    sig = scale(W) if scaled else np.ones(W.shape)
     X = solve(p, W, F, check, label, sig)[..., 0].T
-    with np.errstate(over="ignore", under="ignore"):
-        X = X / sig / sig
-    if not np.all(np.isfinite(X)):
+    if scaled:                                   # X = Xs / sig² (sig = 1: nothing to undo)
+        with np.errstate(over="ignore", under="ignore"):
+            X = X / sig / sig
+    if not np.isfinite(X).all():
         k = int(np.flatnonzero(~np.isfinite(X).all(axis=0))[0])
         raise ParameterError(f"the steady-state amplitude at {label(k, float(W[k]))} overflows double "
                              "precision (|X| > 1.8e308): the frequency is too close to 0 for a "
