@@ -59,14 +59,16 @@ from .plotting_mstmm import (  # noqa: F401  (re-exported)
     CharacteristicPlot,
     DeflectionPlot,
     PlanarShapePlot,
+    StaticFieldsPlot,
     planar_scale,
     plot_characteristic,
     plot_deflection,
     plot_planar_shape,
+    plot_static_fields,
 )
 
 __all__ = ["plot_modes", "plot_response", "plot_orthogonality", "plot_frf", "plot_expansion",
-           "plot_characteristic", "plot_deflection", "plot_planar_shape", "planar_scale",
+           "plot_characteristic", "plot_deflection", "plot_static_fields", "plot_planar_shape", "planar_scale",
            "deflection_line", "truncated_expansion", "normalized_matrix", "Expansion", "ExpansionPlot",
            "CharacteristicPlot", "DeflectionPlot", "PlanarShapePlot", "DeflectionLine", "PlanarDeflection",
            "contrast_color", "cell_texts", "update_cell_texts", "symlog_linthresh", "symlog_ticks",

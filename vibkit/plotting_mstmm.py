@@ -2,8 +2,9 @@
 
 :func:`plot_characteristic` (a characteristic function with its roots and the mode-count
 staircase) and :func:`plot_deflection` (a continuous deflection line of a 1-D chain) take
-plain arrays; :func:`plot_planar_shape` draws the deformed shape of a planar chain over its
-undeformed structure.  Conventions as in :mod:`vibkit.plotting`: ``ax=None`` makes a fresh
+plain arrays; :func:`plot_static_fields` draws the deflection, rotation, bending moment and
+shear of a static transverse response in four panels; :func:`plot_planar_shape` draws the
+deformed shape of a planar chain over its undeformed structure.  Conventions as in :mod:`vibkit.plotting`: ``ax=None`` makes a fresh
 figure in the figure context (:func:`vibkit.plotting.set_context`), nothing global is
 touched, the artists are returned.
 """
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import finite_array, option
+from ._checks import finite_array, option, positive_int
 from ._plot_axes import axes_or_new as _axes
 from ._plot_axes import integer_ticks, set_symlog, styled_twin
 from ._plot_context import drawn_in_context, scaled
@@ -23,7 +24,8 @@ from .errors import ParameterError, ShapeError
 from .mstmm.sampling import PlanarDeflection, deflection_line
 
 __all__ = ["CharacteristicPlot", "plot_characteristic", "DeflectionPlot", "plot_deflection",
-           "PLANAR_SCALE_FRACTION", "PlanarShapePlot", "plot_planar_shape", "planar_scale"]
+           "PLANAR_SCALE_FRACTION", "PlanarShapePlot", "plot_planar_shape", "planar_scale",
+           "StaticFieldsPlot", "plot_static_fields", "MIL_PER_RAD", "FIELD_UNITS"]
 
 
 @dataclass(frozen=True)
@@ -194,6 +196,139 @@ def plot_deflection(x, y=None, ax=None, *, points=None, label: str | None = None
     ax.set_ylabel(ylabel)
     return DeflectionPlot(line, pts)
 
+
+
+#: NATO mil per radian: 6400 mil in a full turn (not the 6000 or 6283 of other mils).
+MIL_PER_RAD = 6400.0 / (2.0 * np.pi)
+
+#: Units of :func:`plot_static_fields`: per field (Y, Theta, M, Q) the factor from SI and the label.
+FIELD_UNITS = {
+    "engineering": ((1e3, "deflection Y [mm]"), (MIL_PER_RAD, "rotation Θ [mil]"),
+                    (1e-3, "bending moment M [kN m]"), (1e-3, "shear force Q [kN]")),
+    "SI": ((1.0, "deflection Y [m]"), (1.0, "rotation Θ [rad]"), (1.0, "bending moment M [N m]"),
+           (1.0, "shear force Q [N]")),
+}
+
+
+@dataclass(frozen=True)
+class StaticFieldsPlot:
+    """Artists of :func:`plot_static_fields`: the four ``axes`` (Y, Theta, M, Q), the field
+    ``lines`` (one per axes), the sampled positions ``x`` [m] and ``values`` (4, nx) in the
+    plotted units (NaN where a field is not drawn: M and Q inside rigid bodies)."""
+
+    axes: tuple
+    lines: tuple
+    x: np.ndarray
+    values: np.ndarray
+
+
+def _static_samples(response, n_per_element: int):
+    """Positions (nx,) and states (4, nx) along a transverse chain, with a mask (nx,) of the
+    samples inside rigid bodies: members by ``response.at``, other elements by their end states
+    (a rigid body's Y is linear and Theta constant between them; a support or a spring of zero
+    length draws the jump at its position)."""
+    xs, parts, body = [], [], []
+    x0 = response.x
+    for i, e in enumerate(response.chain.elements):
+        if e.is_member:
+            loc = np.linspace(0.0, e.L, n_per_element + 1)
+            xs.append(x0[i] + loc)
+            parts.append(response.at(i, loc))
+            body.append(np.zeros(loc.size, bool))
+        else:
+            xs.append(x0[i:i + 2])
+            parts.append(np.moveaxis(response.states[i:i + 2], 0, 1))
+            body.append(np.full(2, type(e).__name__ == "RigidBody" and x0[i + 1] > x0[i]))
+    return np.concatenate(xs), np.concatenate(parts, axis=1), np.concatenate(body)
+
+
+@drawn_in_context
+def plot_static_fields(response, axes=None, *, units: str = "engineering", n_per_element: int = 40,
+                       label: str | None = None) -> StaticFieldsPlot:
+    """Deflection, rotation, bending moment and shear force of a static transverse response
+    along x, one panel each (top to bottom).
+
+    Parameters
+    ----------
+    response : StateResponse
+        Of :func:`vibkit.mstmm.static_response` on a transverse chain.
+    axes : sequence of 4 matplotlib Axes, optional
+        Default: a new figure of four panels sharing x.
+    units : {"engineering", "SI"}
+        ``"engineering"``: mm, mil (NATO: 6400 per turn, :data:`MIL_PER_RAD`), kN m and kN;
+        ``"SI"``: m, rad, N m, N.
+    n_per_element : int
+        Samples inside each member.
+    label : str, optional
+        Legend label of the lines (for comparing responses on the same axes).
+
+    Rigid bodies are shaded (labelled once, "rigid body"); inside them Y (linear) and Theta
+    (constant) are drawn, M and Q are not: a body's internal forces are not states of the
+    chain (with :func:`vibkit.mstmm.self_weight` the body's weight sits at its input point).
+    Supports (Support elements and held ends) are dotted vertical lines.
+
+    Returns
+    -------
+    StaticFieldsPlot
+
+    Raises
+    ------
+    ParameterError
+        Not a static StateResponse of a transverse chain; ``axes`` not four Axes.
+    OptionError
+        Unknown ``units``.
+
+    Examples
+    --------
+    >>> from vibkit import mstmm as tm
+    >>> c = tm.Chain([tm.Beam(EI=2.0e6, rhoA=1.0, L=1.5)])                   # cantilever
+    >>> s = tm.static_response(c, loads=[tm.PointLoad(at=1, F=-1000.0)])   # 1 kN down at the tip
+    >>> p = plot_static_fields(s)               # tip: F L^3 / 3EI [mm]; root: F L [kN m], -F [kN]
+    >>> print(round(p.values[0, -1], 4), round(p.values[2, 0], 3), round(p.values[3, 0], 3))
+    -0.5625 -1.5 1.0
+    >>> import matplotlib.pyplot as plt; plt.close(p.axes[0].figure)
+    """
+    from .mstmm.harmonic import StateResponse
+
+    if not isinstance(response, StateResponse) or response.kind != "static":
+        what = getattr(response, "kind", type(response).__name__)
+        raise ParameterError(f"response must be a static StateResponse (tm.static_response); got {what!r}")
+    if response.chain.kind != "transverse":
+        raise ParameterError(f"plot_static_fields draws Y, Theta, M, Q of a transverse chain; got a "
+                             f"{response.chain.kind} chain")
+    units = option("units", units, tuple(FIELD_UNITS))
+    n_per_element = positive_int("n_per_element", n_per_element)
+    if axes is None:
+        from ._plot_context import subplots
+
+        axes = subplots(4, 1, size=(7.5, 7.2), sharex=True)[1]
+    axes = tuple(np.ravel(np.asarray(axes, dtype=object)))
+    if len(axes) != 4:
+        raise ParameterError(f"axes must be 4 matplotlib Axes (Y, Theta, M, Q); got {len(axes)}")
+    axes = tuple(_axes(a) for a in axes)
+    x, z, body = _static_samples(response, n_per_element)
+    values = np.array([f * z[k] for k, (f, _) in enumerate(FIELD_UNITS[units])])
+    values[2:, body] = np.nan
+    chain = response.chain
+    bodies = [(response.x[i], response.x[i + 1]) for i, e in enumerate(chain.elements)
+              if type(e).__name__ == "RigidBody" and response.x[i + 1] > response.x[i]]
+    held = [response.x[i] for i, e in enumerate(chain.elements) if e.grounding == "rigid"]
+    kd = chain.kind_info
+    held += [response.x[0]] if kd.fixed(chain.left) else []
+    held += [response.x[-1]] if kd.fixed(chain.right) else []
+    lines = []
+    for k, ax in enumerate(axes):
+        (line,) = ax.plot(x, values[k], label=label)
+        lines.append(line)
+        ax.axhline(0.0, color="0.6", lw=scaled(0.8), zorder=0)
+        for j, (a, b) in enumerate(bodies):
+            ax.axvspan(a, b, color="0.88", zorder=-1, label="rigid body" if (j == 0 and k == 0) else "_nolegend_")
+        for j, xh in enumerate(held):
+            ax.axvline(xh, color="0.4", ls=":", lw=scaled(1.0), zorder=0,
+                       label="support" if (j == 0 and k == 0) else "_nolegend_")
+        ax.set_ylabel(FIELD_UNITS[units][k][1])
+    axes[-1].set_xlabel("position along the chain x [m]")
+    return StaticFieldsPlot(axes, tuple(lines), x, values)
 
 
 #: Auto scale of :func:`plot_planar_shape`: the largest displacement drawn is this fraction of

@@ -17,7 +17,7 @@ _LAZY = {
     # chain.py
     "Chain": "chain",
     # loads.py
-    "PointLoad": "loads", "UniformLoad": "loads",
+    "PointLoad": "loads", "UniformLoad": "loads", "self_weight": "loads",
     # harmonic.py: static and steady-state response with extended transfer matrices
     "static_response": "harmonic", "steady_state": "harmonic", "periodic_steady_state": "harmonic",
     "StateResponse": "harmonic", "Reaction": "harmonic",

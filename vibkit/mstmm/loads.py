@@ -31,6 +31,16 @@ PointLoad(at=1, F=(0.0, -5.0), M=2.0)
 UniformLoad(element=0, q=-76.518)
 >>> tm.UniformLoad(element=1, q=3.0, direction="axial")
 UniformLoad(element=1, q=3.0, direction='axial')
+
+:func:`self_weight` lists the loads of a horizontal transverse chain's own weight (gravity
+along -y): ``-rhoA g`` on every beam, ``-m g`` on every mass and rigid body, the latter at
+its centre of mass, i.e. a force and a moment at its input point:
+
+>>> c = tm.Chain([tm.Beam(EI=1.0, rhoA=2.0, L=1.0), tm.RigidBody(m=3.0, J=0.1, L=0.4, a=0.1)])
+>>> for ld in tm.self_weight(c, g=10.0):
+...     print(ld)
+UniformLoad(element=0, q=-20.0)
+PointLoad(at=1, F=-30.0, M=-3.0)
 """
 
 from __future__ import annotations
@@ -45,7 +55,7 @@ from .kinds import KIND
 
 __all__ = ["PointLoad", "UniformLoad", "DIRECTIONS", "element_forcing", "point_jumps", "check_loads",
            "point_components", "field_index", "is_time_dependent", "evaluate_loads",
-           "amplitude_samples", "real_amplitudes"]
+           "amplitude_samples", "real_amplitudes", "self_weight"]
 
 #: Field a uniform load acts along, in member axes: the law of :mod:`vibkit.mstmm.fields`.
 DIRECTIONS = {"transverse": "bending", "axial": "wave"}
@@ -230,6 +240,48 @@ def check_loads(chain, loads) -> tuple:
         else:
             raise ModelError(f"loads[{i}] must be a PointLoad or UniformLoad; got {type(ld).__name__}")
     return loads
+
+
+def self_weight(chain, *, g: float = 9.81) -> tuple:
+    """Loads of the own weight of a horizontal transverse chain, gravity ``g`` [m/s^2] along -y.
+
+    Every Beam carries ``UniformLoad(j, q=-rhoA g)``.  Every element with point mass
+    (:meth:`~vibkit.mstmm.base.Element.mass_factors` ``W, C``: the translation of its centre of
+    mass is ``C[0] @ [Y_I, Theta_I]``) carries its weight ``-W[0] g`` as the generalised force
+    ``-W[0] g C[0]`` on its input point: ``PointLoad(at=j, F=-m g)`` for a LumpedMass, and for
+    a RigidBody whose centre of mass lies ``a`` in front of its input point also the moment
+    ``M = -m g a`` (counter-clockwise) of the weight about that point.  Springs and supports
+    weigh nothing.  The states at the connection points are those of the weight at the
+    centre of mass; inside a rigid body the chain has no states.
+
+    Raises
+    ------
+    ModelError
+        A chain that is not transverse (the weight of an inclined planar member has an axial
+        part; build those loads by hand).
+    ParameterError, NotFiniteError
+        ``g`` not a number > 0, or not finite.
+    """
+    from .._checks import scalar
+    from .chain import check_chain
+
+    chain = check_chain(chain)
+    g = scalar("g", g, positive=True)
+    if chain.kind != "transverse":
+        raise ModelError(f"self_weight needs a transverse chain (horizontal axis, gravity along -y); "
+                         f"got a {chain.kind} chain")
+    loads = []
+    for j, e in enumerate(chain.elements):
+        if e.is_member:
+            loads.append(UniformLoad(element=j, q=-e.rhoA * g))
+            continue
+        factors = e.mass_factors(chain.kind)
+        if factors is None:
+            continue
+        W, C = factors
+        F = -float(W[0]) * g
+        loads.append(PointLoad(at=j, F=F * float(C[0, 0]), M=F * float(C[0, 1]) + 0.0))
+    return tuple(loads)
 
 
 def amplitude_samples(value, times, label: str) -> np.ndarray:
