@@ -285,3 +285,157 @@ def test_drawings_honour_the_figure_context():
     np.testing.assert_allclose(sizes[1], sizes[0] * ctx["lecture"].scale / ctx["notebook"].scale, rtol=1e-12)
     assert abs(widths[1] / widths[0] - ctx["lecture"].line / ctx["notebook"].line) < 1e-12
     assert abs(fonts[1] / fonts[0] - ctx["lecture"].font / ctx["notebook"].font) < 1e-12
+
+
+# -- where labels and load arrows sit (geometry in display and drawing coordinates) -----------
+
+def _display_boxes(ax):
+    """Window extents [px] of the labels and of the drawn symbols (a line's widened by half
+    its line width: matplotlib's extent of a Line2D is that of its vertices)."""
+    fig = ax.figure
+    r = fig.canvas.get_renderer()
+    labels = [(t.get_text(), t.get_window_extent(r)) for t in ax.texts]
+    symbols = []
+    for a in list(ax.lines) + list(ax.patches):
+        box = a.get_window_extent(r)
+        symbols.append((a.get_gid(), box.padded(0.5 * a.get_linewidth() * fig.dpi / 72.0)))
+    return labels, symbols
+
+
+def _gap(a, b) -> float:
+    """Separation of two boxes [px]: > 0 apart, <= 0 touching or overlapping."""
+    return max(b.x0 - a.x1, a.x0 - b.x1, b.y0 - a.y1, a.y0 - b.y1)
+
+
+LABELLED = {
+    "1 mass, fixed-fixed, damped": lambda n: vk.chain([1.0], [1.0, 1.0], [0.1, 0.1], right="fixed"),
+    "fixed-free": lambda n: vk.chain([1.0] * n, [1.0] * n),
+    "fixed-fixed, damped": lambda n: vk.chain([1.0] * n, [1.0] * (n + 1), [0.1] * (n + 1), right="fixed"),
+    "free-free cars": lambda n: vk.freight_cars([1.0] * n, [1.0] * (n - 1)),
+    "torsional, damped": lambda n: vk.torsional_chain([1.0] * n, [1.0] * n, [0.1] * n, left="fixed"),
+}
+
+
+@pytest.mark.parametrize("context", ["notebook", "lecture", "print"])
+@pytest.mark.parametrize("n", [2, 5, 10])
+@pytest.mark.parametrize("name", sorted(LABELLED))
+def test_labels_clear_their_symbols_and_each_other_on_screen(name, n, context):
+    """Every name is at least 1 px clear of every spring, damper, block, disk and wall, and of
+    every other name, in display coordinates (the defect: spring names touching the teeth of
+    an 8-mass chain, whose drawing units shrink against the font)."""
+    import matplotlib.pyplot as plt
+
+    import vibkit.plotting as vp
+
+    s = LABELLED[name](n)
+    with vp.context(context):
+        ax = draw(s)
+    try:
+        labels, symbols = _display_boxes(ax)
+        assert len(labels) >= 2 * s.n - 1       # a name per mass and per spring (n - 1 or more)
+        for text, box in labels:
+            for gid, other in symbols:
+                assert _gap(box, other) >= 1.0, (text, gid, _gap(box, other))
+        for i, (t1, b1) in enumerate(labels):
+            for t2, b2 in labels[i + 1:]:
+                assert _gap(b1, b2) >= 1.0, (t1, t2, _gap(b1, b2))
+    finally:
+        plt.close(ax.figure)
+
+
+def test_labels_clear_their_symbols_in_a_small_axes_of_ones_own():
+    """The gap is in points, so a drawing squeezed into a small subplot keeps it."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = Figure(figsize=(3.0, 1.0), dpi=100)
+    FigureCanvasAgg(fig)
+    ax = draw(vk.chain([1.0] * 6, [1.0] * 7, [0.1] * 7, right="fixed"), fig.add_subplot())
+    labels, symbols = _display_boxes(ax)
+    for text, box in labels:
+        assert min(_gap(box, other) for _, other in symbols) >= 1.0, text
+
+
+def _on_boundary(point, polygon, tol) -> bool:
+    """Distance from ``point`` to the polygon's edges below ``tol``."""
+    p = np.asarray(polygon, float)
+    q = np.roll(p, -1, axis=0)
+    d = q - p
+    t = np.clip(np.einsum("ij,ij->i", point - p, d) / np.einsum("ij,ij->i", d, d), 0.0, 1.0)
+    return float(np.min(np.hypot(*(p + t[:, None] * d - point).T))) < tol
+
+
+def _inside(point, polygon) -> bool:
+    from matplotlib.path import Path
+
+    return bool(Path(np.asarray(polygon, float)).contains_point(point))
+
+
+LOADED = {     # chain, load, gid of the block or body it pushes
+    "down on a tip mass": (lambda: tm.Chain([_beam(), tm.LumpedMass(m=1.0)]),
+                           tm.PointLoad(at=2, F=-1.0), "mass 1"),
+    "up on a mid mass": (lambda: tm.Chain([_beam(), tm.LumpedMass(m=1.0), _beam()], right="pinned"),
+                         tm.PointLoad(at=1, F=2.0), "mass 1"),
+    "on the near end of a mass": (lambda: tm.Chain([_beam(), tm.LumpedMass(m=1.0), _beam()]),
+                                  tm.PointLoad(at=2, F=-1.0, M=0.5), "mass 1"),
+    "on a point body": (lambda: tm.Chain([_beam(), tm.RigidBody(m=1.0, J=0.1, L=0.0), _beam()]),
+                        tm.PointLoad(at=1, F=-1.0), "body 1"),
+    "on a long body's end": (lambda: tm.Chain([_beam(), tm.RigidBody(m=1.0, J=0.1, L=0.5)]),
+                             tm.PointLoad(at=2, F=1.0), "body 1"),
+    "planar, sideways on the portal's beam": (lambda: CHAINS["planar portal frame"][0](),
+                                              tm.PointLoad(at=2, F=(-3.0, 0.0)), "body 1"),
+    "planar, down on the portal's beam": (lambda: CHAINS["planar portal frame"][0](),
+                                          tm.PointLoad(at=1, F=(0.0, -1.0)), "body 1"),
+}
+
+
+@pytest.mark.parametrize("deformed", [False, True])
+@pytest.mark.parametrize("name", sorted(LOADED))
+def test_load_arrow_ends_on_the_face_of_the_body_it_pushes(name, deformed):
+    """The tip lies on the body's outline (to rounding of the crossing: 1e-12 of drawing units
+    of order 1) and the shaft outside it, undeformed and on a mode (the defect: the tip at the
+    block's centre)."""
+    make, load, gid = LOADED[name]
+    c = make()
+    ax = draw(c, _axes(), loads=[load], displacement=tm.modes(c, n=1)[0] if deformed else None)
+    arrow = next(a for a in ax.lines if a.get_gid() == "load 0").get_xydata()
+    body = next(a for a in ax.patches if a.get_gid() == gid).get_xy()[:-1]
+    tail, tip = arrow[0], arrow[1]
+    assert _on_boundary(tip, body, 1e-12), (tip, body)
+    assert not _inside(tail, body) and not _inside(0.5 * (tail + tip), body)
+    length = np.hypot(*(tip - tail))
+    if c.kind_info.planar:                           # u = 4 % of the drawing's extent (or length)
+        u = 0.04 * np.hypot(*np.ptp(c.point_positions(), axis=0))
+    else:
+        u = 0.04 * sum(e.length for e in c.elements if e.is_member or isinstance(e, tm.RigidBody))
+    assert abs(length - 5 * u) < 1e-12               # the arrow keeps its length of 5 u
+    base = draw(c, _axes(), displacement=tm.modes(c, n=1)[0] if deformed else None)
+    pushed = centre(base, gid)
+    v = (tip - tail) / length
+    assert np.dot(pushed - tip, v) > 0               # it pushes towards the body, not away
+
+
+def test_load_arrow_at_a_junction_ends_at_the_point():
+    c = tm.Chain([_beam(), _beam(), tm.LumpedMass(m=1.0)], left="pinned")
+    ax = draw(c, _axes(), loads=[tm.PointLoad(at=1, F=-1.0)])
+    arrow = next(a for a in ax.lines if a.get_gid() == "load 0").get_xydata()
+    assert arrow[1].tolist() == [1.0, 0.0]           # no body there: exactly the point
+
+
+def test_axial_load_arrows_of_a_longitudinal_chain_clear_the_chain():
+    """Along the axis an arrow would run through the springs: it is drawn over its point,
+    clear of every spring, block and wall and of the next arrow (drawing-unit boxes)."""
+    c = tm.Chain([tm.Spring(k=4.0), tm.LumpedMass(m=1.0), tm.Spring(k=2.0), tm.LumpedMass(m=1.0),
+                  tm.Rod(EA=1.0, rhoA=1.0, L=1.0)], left="clamped")
+    loads = [tm.PointLoad(at=1, F=-1.0), tm.PointLoad(at=3, F=1.0), tm.PointLoad(at=5, F=1.0)]
+    ax = draw(c, _axes(), loads=loads)
+    arrows = [next(a for a in ax.lines if a.get_gid() == f"load {i}").get_xydata() for i in range(3)]
+    others = [np.asarray(a.get_xy() if hasattr(a, "get_xy") else a.get_xydata(), float)
+              for a in list(ax.lines) + list(ax.patches) if not (a.get_gid() or "").startswith("load")]
+    for i, a in enumerate(arrows):
+        lo, hi = np.nanmin(a, axis=0), np.nanmax(a, axis=0)
+        for o in others:
+            assert np.nanmin(o[:, 1]) > hi[1] or np.nanmax(o[:, 1]) < lo[1] or \
+                np.nanmin(o[:, 0]) > hi[0] or np.nanmax(o[:, 0]) < lo[0]
+        for b in arrows[i + 1:]:
+            assert np.nanmin(b[:, 0]) > hi[0] or np.nanmax(b[:, 0]) < lo[0]
+        assert np.sign(a[1, 0] - a[0, 0]) == np.sign(loads[i].F)       # points the way F acts

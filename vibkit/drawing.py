@@ -54,6 +54,13 @@ DEFORM_FRACTION = 0.3
 #: Largest twist drawn [rad] (torsional chains: the rim markers of the disks).
 TWIST_ANGLE = np.pi / 3
 
+#: Gap [pt] between a name and the edge of its symbol (beyond half the symbol's line width).
+LABEL_GAP = 2.5
+#: Line width [pt, notebook context] of a torsional chain's shaft segment.
+SHAFT_LW = 3.5
+#: Height of a row of names, in font sizes (text box plus a gap between rows).
+LABEL_LINE = 1.35
+
 INK = "0.15"
 MASS_COLOR = "#9ecae1"
 BODY_COLOR = "#fdd0a2"
@@ -119,9 +126,22 @@ class Scene:
             self._items.append((art, geometry, True))
         return art
 
-    def label(self, text: str, xy, **style):
-        style = {"ha": "center", "va": "center", "fontsize": "medium", "color": INK, **style}
-        return self.ax.text(xy[0], xy[1], text, **style)
+    def label(self, text: str, xy, *, below: bool = False, lw: float = 1.4, row: int = 0, **style):
+        """A name just above (``below``: just below) the point ``xy`` on a symbol's edge.
+
+        The gap is set in points, not drawing units: half the symbol's line width ``lw``
+        (notebook-context points, :func:`scaled`) plus :data:`LABEL_GAP`, plus ``row`` lines
+        of text, so that the text clears the symbol (and a row of names nearer to it) however
+        large the font is against the drawing (many masses, the lecture context, a small axes
+        of the user's)."""
+        from matplotlib.font_manager import FontProperties
+
+        style = {"ha": "center", "va": "top" if below else "bottom", "fontsize": "medium", "color": INK,
+                 **style}
+        line = LABEL_LINE * FontProperties(size=style["fontsize"]).get_size_in_points()
+        gap = 0.5 * scaled(lw) + scaled(LABEL_GAP) + row * line
+        return self.ax.annotate(text, xy, xytext=(0.0, -gap if below else gap), textcoords="offset points",
+                                **style)
 
     def update(self, d) -> list:
         """Move the artists to the drawn displacement ``d``; return the artists moved."""
@@ -151,6 +171,8 @@ class _LumpedScene(Scene):
     """A chain of the builders: masses at x = 1 .. n, walls at 0 and n + 1."""
 
     HALF = 0.2          # half size of a block
+    ZIGZAG = 0.16       # width of a spring's teeth
+    DASHPOT = 0.12      # width of a dashpot's cylinder
     DISK = (0.06, 0.35)  # half width and half height of a disk seen edge-on
 
     def __init__(self, ax, sch, dofs, labels: bool, own_figure: bool = False):
@@ -170,8 +192,9 @@ class _LumpedScene(Scene):
                     ls="none", marker="o", ms=6, color="C3", zorder=4)
             else:
                 self.patch(f"mass {i}", lambda d, i=i: sym.rectangle((X[i] + off(d, i), 0.0), hw, hw))
-            if labels:
-                self.label(("J" if self.twist else "m") + _sub(i + 1), (X[i], (self.DISK[1] if self.twist else hw) + 0.14))
+            if labels:       # above the block's top edge (the disk's rim); over the springs' names
+                self.label(("J" if self.twist else "m") + _sub(i + 1), (X[i], self.DISK[1] if self.twist else hw),
+                           row=1 if damped and not self.twist else 0)
 
         def end(d, i, side):        # where a link meets mass i (None: the wall) on its `side`
             if i is None:
@@ -184,18 +207,20 @@ class _LumpedScene(Scene):
             if sch.springs[k] > 0:
                 if self.twist:
                     self.line(f"spring {k}", lambda d, i=i, j=j: np.array(
-                        [[end(d, i, -1), 0.0], [end(d, j, 1), 0.0]]), lw=3.5)
+                        [[end(d, i, -1), 0.0], [end(d, j, 1), 0.0]]), lw=SHAFT_LW)
                 else:
                     self.line(f"spring {k}", lambda d, i=i, j=j: sym.zigzag(
-                        (end(d, i, -1), y_spring), (end(d, j, 1), y_spring), 0.16))
-                if labels:
+                        (end(d, i, -1), y_spring), (end(d, j, 1), y_spring), self.ZIGZAG))
+                if labels:   # beside the teeth (the shaft): above if a dashpot is below, else below
                     name = "k" + ("\u209c" if self.twist else "") + _sub(k + 1)
-                    self.label(name, (mid, y_spring + (0.16 if not self.twist else 0.1)))
+                    edge = 0.0 if self.twist else 0.5 * self.ZIGZAG
+                    self.label(name, (mid, y_spring + (edge if damped else -edge)), below=not damped,
+                               lw=SHAFT_LW if self.twist else 1.4)
             if damped and sch.dampers[k] > 0:
                 self.line(f"damper {k}", lambda d, i=i, j=j: sym.dashpot(
-                    (end(d, i, -1), y_damper), (end(d, j, 1), y_damper), 0.12))
-                if labels:
-                    self.label("c" + _sub(k + 1), (mid, y_damper - 0.15))
+                    (end(d, i, -1), y_damper), (end(d, j, 1), y_damper), self.DASHPOT))
+                if labels:   # below the cylinder
+                    self.label("c" + _sub(k + 1), (mid, y_damper - 0.5 * self.DASHPOT), below=True)
         size = 2.2 * self.DISK[1] if self.twist else 0.8
         if sch.left == "fixed":
             self.line("wall left", lambda d: sym.wall((0.0, 0.0), (1.0, 0.0), size), static=True)

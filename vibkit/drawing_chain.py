@@ -91,6 +91,7 @@ class ChainScene(Scene):
             extent = float(max(x[-1], 1e-300))
         self.extent = extent
         self._samples = {}
+        self._bodies = {}           # point -> geometry(d) of the blocks and bodies drawn there
         for j, e in enumerate(els):
             if e.is_member:
                 xi = np.linspace(0.0, e.length, self.n_per_member + 2)[1:-1]
@@ -148,7 +149,7 @@ class ChainScene(Scene):
             else:
                 self.line(f"{name} {j}", line, lw=4, zorder=2)
         elif isinstance(e, LumpedMass):
-            self.patch(f"mass {j}", lambda d, j=j: sym.rectangle(at(d, j), u, u))
+            self.patch(f"mass {j}", self._body(j, lambda d, j=j: sym.rectangle(at(d, j), u, u)))
         elif isinstance(e, Disk):
             R = 3 * u
             self.patch(f"mass {j}", lambda d, j=j: sym.rectangle(self.P[j], 0.4 * u, R), static=True)
@@ -156,10 +157,10 @@ class ChainScene(Scene):
                       ls="none", marker="o", ms=6, color="C3", zorder=4)
         elif isinstance(e, RigidBody):
             if self.P[j + 1][0] != self.P[j][0] or self.P[j + 1][1] != self.P[j][1]:
-                self.patch(f"body {j}", lambda d, j=j: sym.bar(at(d, j), at(d, j + 1), 0.9 * u),
+                self.patch(f"body {j}", self._body(j, lambda d, j=j: sym.bar(at(d, j), at(d, j + 1), 0.9 * u)),
                            facecolor=BODY_COLOR, hatch="//")
             else:
-                self.patch(f"body {j}", lambda d, j=j: sym.rectangle(at(d, j), 1.3 * u, 1.3 * u),
+                self.patch(f"body {j}", self._body(j, lambda d, j=j: sym.rectangle(at(d, j), 1.3 * u, 1.3 * u)),
                            facecolor=BODY_COLOR, hatch="//")
         elif self._in_line_spring(e):
             self._spring(j, e)
@@ -171,6 +172,29 @@ class ChainScene(Scene):
             self._support(j, e)
         else:                                 # pragma: no cover - every element class above
             raise ModelError(f"element {j} ({type(e).__name__}) has no drawing")
+
+    def _body(self, j: int, geometry):
+        """Record the corners ``geometry(d)`` of the block or body of element ``j`` at both its
+        points (where a load on it stops); return ``geometry``."""
+        for p in (j, j + 1):
+            self._bodies.setdefault(p, []).append(geometry)
+        return geometry
+
+    def face(self, d, j: int, v) -> np.ndarray:
+        """Where a push along the unit vector ``v`` meets what is drawn at point ``j``: the
+        face of its block or body (the first crossing of the ray coming in along ``v``), or
+        the point itself on a member or a junction."""
+        p = self.at(d, j)
+        far = p - 40 * self.u * v           # beyond any block or short body at p
+        hits = [t for g in self._bodies.get(j, ()) if (t := sym.entry(far, p, g(d))) is not None]
+        return far + min(hits) * (p - far) if hits else p
+
+    def over(self, d, j: int) -> np.ndarray:
+        """A point 1.5 u above the top of what is drawn at point ``j`` (a block or body, else
+        the rod's ticks, 1.2 u high): where an axial load on a longitudinal chain is drawn."""
+        p = self.at(d, j)
+        tops = [float(np.max(g(d)[:, 1])) - p[1] for g in self._bodies.get(j, ())]
+        return p + [0.0, max(tops + [1.2 * self.u]) + 1.5 * self.u]
 
     def _spring(self, j: int, e) -> None:
         u, at = self.u, self.at
@@ -271,7 +295,10 @@ class ChainScene(Scene):
                     self.line(f"load {i}", lambda d: sym.moment_arrow(at(d, j), 3.5 * u, v[0] > 0, 1.2 * u),
                               color="C3", lw=1.8, zorder=5)
                     return
-                parts.append(lambda d: sym.arrow(at(d, j) - 5 * u * v, 5 * u * v, 1.2 * u))
+                if self.kind == "longitudinal":     # over the point, shorter than a spring's gap (5 u)
+                    parts.append(lambda d: sym.arrow(self.over(d, j) - 1.5 * u * v, 3 * u * v, 1.2 * u))
+                else:                               # the tip on the face of the block or body
+                    parts.append(lambda d: sym.arrow(self.face(d, j, v) - 5 * u * v, 5 * u * v, 1.2 * u))
             if callable(ld.M) or ld.M != 0:
                 ccw = sign(ld.M) > 0
                 parts.append(lambda d: sym.moment_arrow(at(d, j), 2.2 * u, ccw, 1.0 * u))

@@ -141,6 +141,29 @@ def arrow(tail, vector, head: float) -> np.ndarray:
     return join([o, tip], [back + 0.5 * head * nrm, tip, back - 0.5 * head * nrm])
 
 
+def entry(a, b, polygon) -> float | None:
+    """Where the segment ``a`` -> ``b`` first crosses the boundary of the closed ``polygon``
+    (corners ``(k, 2)``), as the fraction t in [0, 1] of the way from ``a``; None if it
+    does not.  A load arrow ends there: on the face of the body it pushes, not inside it.
+
+    >>> entry((-2.0, 0.0), (0.0, 0.0), rectangle((0.0, 0.0), 1.0, 0.5))
+    0.5
+    >>> entry((-2.0, 3.0), (0.0, 3.0), rectangle((0.0, 0.0), 1.0, 0.5)) is None
+    True
+    """
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    p = np.asarray(polygon, float)
+    q = np.roll(p, -1, axis=0)
+    r, s = b - a, q - p
+    den = r[0] * s[:, 1] - r[1] * s[:, 0]              # cross(r, s) per edge
+    w = p - a
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (w[:, 0] * s[:, 1] - w[:, 1] * s[:, 0]) / den
+        u = (w[:, 0] * r[1] - w[:, 1] * r[0]) / den
+    hit = (den != 0) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
+    return float(np.min(t[hit])) if np.any(hit) else None
+
+
 def moment_arrow(center, radius: float, ccw: bool, head: float) -> np.ndarray:
     """A curved arrow (three quarters of a circle) about ``center``: a point moment."""
     c = np.asarray(center, float)
