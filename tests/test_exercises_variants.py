@@ -97,7 +97,7 @@ def _variants_apart(ex, ids):
                     else:
                         d = np.abs(w - e) / np.max(np.abs(e))
                     assert np.max(d) > 10 * p.rtol, (sid, p.id, hint)
-                if p.kind == "frequencies":
+                if p.kind == "frequencies" and e.dtype != object:   # not a model (ex08's frame)
                     w = np.sort(np.asarray(e)[np.asarray(e) > 0])
                     # a repeated frequency (ex13's pair, equal to the eigensolver's rounding)
                     # counts once; distinct ones must be 5 % apart

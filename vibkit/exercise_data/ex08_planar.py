@@ -4,7 +4,7 @@
 
                        [lamp m, J]
                       /
-                 arm / L2, rising at 30 deg above the horizontal
+                 arm / L2, rising at arm_deg above the horizontal
                     /
                    + corner
                    |
@@ -13,7 +13,7 @@
                  /////  clamped base at the origin
 
 Chain from the base to the lamp, ``kind="planar"``, state ``[X, Y, Theta, M, Qx, Qy]`` in
-global axes: ``Beam(angle=pi/2)`` (column), ``Beam(angle=pi/6)`` (arm), ``LumpedMass(m, J)``,
+global axes: ``Beam(angle=pi/2)`` (column), ``Beam(angle=deg2rad(arm_deg))`` (arm), ``LumpedMass(m, J)``,
 ``left="clamped"``, ``right="free"``.  Both members: bending ``EI``, axial ``EA``, ``rhoA``.
 
 Parts: (a) the elements and the chain, judged by the frame's first four natural frequencies
@@ -39,7 +39,7 @@ import numpy as np
 
 from .feedback import Feedback
 from .parts import InvalidAnswer, Part, close
-from .variants import Given, cache
+from .variants import Given, cache, spread
 
 EXERCISE = "ex08"
 GIVEN = Given(EXERCISE, {"EI": 400.0, "EA": 4.0e6, "rhoA": 1.5,   # N m^2, N, kg/m (both members)
@@ -100,29 +100,40 @@ def _omega(chain) -> np.ndarray:
 
 
 _DEG = "Beam(angle=...) is in radians: "
-#: (name, elements keywords, hint): frames a slip in the elements builds (clamped-free)
-_MEMBER_SLIPS = (
-    ("degrees", dict(col=90.0, arm=30.0), _DEG + "angle=90 is 90 rad (116.6 deg after whole "
-     "turns); the column is angle=np.pi/2, the arm np.deg2rad(30) = np.pi/6"),
-    ("column degrees", dict(col=90.0), _DEG + "the column's angle=90 is 90 rad, not 90 deg: "
-     "use np.pi/2"),
-    ("arm degrees", dict(arm=30.0), _DEG + "the arm's angle=30 is 30 rad, not 30 deg: use "
-     "np.deg2rad(30)"),
-    ("from vertical", dict(arm=np.pi / 3), "the arm rises 30 deg above the HORIZONTAL: angles "
-     "are measured counter-clockwise from global x, so angle = pi/6, not pi/3"),
-    ("reversed", dict(arm=np.pi / 6 + np.pi), "a member points the wrong way: angle is the "
-     "direction from the member's input point to its output point (base -> corner -> lamp); "
-     "the arm runs from the corner up to the lamp at +pi/6 (pi/6 + pi points from the lamp "
-     "back to the corner, -pi/6 down)"),
-    ("lengths swapped", dict(L=(GIVEN["L2"], GIVEN["L1"])), "the column is L1 = 1.2 m long, "
-     "the arm L2 = 0.8 m"),
-    ("no J", dict(J=0.0), "the lamp also rotates: give its moment of inertia, "
-     "LumpedMass(m=m, J=J)"),
-    ("no lamp", dict(lamp="none"), "the lamp is missing: end the chain with LumpedMass(m=m, J=J) "
-     "after the arm"),
-    ("lamp at corner", dict(lamp="corner"), "the elements run from the base to the tip in "
-     "order: column, arm, then the lamp at the arm's end (yours sits at the corner)"),
-)
+
+
+def _member_slips() -> tuple:
+    """(name, elements keywords, hint): frames a slip in the elements builds (clamped-free),
+    with the numbers of the active data (the arm's angle, the two lengths)."""
+    g = GIVEN
+    a = g["arm_deg"]
+    arm = float(np.deg2rad(a))
+    rad = f"np.deg2rad({a:g})"
+    return (
+        ("degrees", dict(col=90.0, arm=a), _DEG + "angle=90 is 90 rad (116.6 deg after whole "
+         f"turns); the column is angle=np.pi/2, the arm {rad}"),
+        ("column degrees", dict(col=90.0), _DEG + "the column's angle=90 is 90 rad, not 90 deg: "
+         "use np.pi/2"),
+        ("arm degrees", dict(arm=a), _DEG + f"the arm's angle={a:g} is {a:g} rad, not {a:g} deg: "
+         f"use {rad}"),
+        ("from vertical", dict(arm=np.pi / 2 - arm), f"the arm rises {a:g} deg above the "
+         "HORIZONTAL: angles are measured counter-clockwise from global x, so angle = "
+         f"{rad}, not np.deg2rad({90 - a:g}) (that is {a:g} deg from the vertical)"),
+        ("reversed", dict(arm=arm + np.pi), "a member points the wrong way: angle is the "
+         "direction from the member's input point to its output point (base -> corner -> lamp); "
+         f"the arm runs from the corner up to the lamp at +{rad} ({rad} + np.pi points from the "
+         f"lamp back to the corner, -{rad} down)"),
+        ("lengths swapped", dict(L=(g["L2"], g["L1"])), f"the column is L1 = {g['L1']:g} m long, "
+         f"the arm L2 = {g['L2']:g} m"),
+        ("no J", dict(J=0.0), "the lamp also rotates: give its moment of inertia, "
+         "LumpedMass(m=m, J=J)"),
+        ("no lamp", dict(lamp="none"), "the lamp is missing: end the chain with LumpedMass(m=m, "
+         "J=J) after the arm"),
+        ("lamp at corner", dict(lamp="corner"), "the elements run from the base to the tip in "
+         "order: column, arm, then the lamp at the arm's end (yours sits at the corner)"),
+    )
+
+
 #: (name, (left, right), hint): the right elements between the wrong boundaries
 _BOUNDARY_SLIPS = (
     ("pinned base", ("pinned", "free"), "the base is welded to the ground: left='clamped' "
@@ -144,7 +155,7 @@ _KIND_HINT = ("build the frame with kind='planar': a chain is planar only when a
 
 @cache
 def _slip_omega(name: str) -> np.ndarray:
-    for n, kw, _ in _MEMBER_SLIPS:
+    for n, kw, _ in _member_slips():
         if n == name:
             return _omega(_chain(_elements(**kw)))
     for n, ends, _ in _BOUNDARY_SLIPS:
@@ -204,7 +215,7 @@ def _diagnose_elements(elements) -> tuple[str, list]:
     w = _frequencies_of(chain)
     if _same(w, frame_modes().omega):
         return "correct", []
-    hints = [h for name, _, h in _MEMBER_SLIPS if _same(w, _slip_omega(name))]
+    hints = [h for name, _, h in _member_slips() if _same(w, _slip_omega(name))]
     if hints:
         return "incorrect", hints
     big = [a for a in (getattr(e, "angle", 0.0) for e in elements) if abs(a) > 2 * np.pi]
@@ -262,7 +273,7 @@ class ModelPart(Part):
 # --------------------------------------------------------------------------- part (b)
 def _omega_mistakes():
     out = [(_slip_omega(name), f"these are the frequencies of a frame with a slip in part (a): {h}")
-           for name, _, h in _MEMBER_SLIPS + _BOUNDARY_SLIPS]
+           for name, _, h in _member_slips() + _BOUNDARY_SLIPS]
     out.append((_slip_omega("straight"), "these are the frequencies of a straight transverse "
                 "cantilever of length L1 + L2 with the lamp: at the corner the column's bending "
                 "couples with the arm's axial and transverse motion, so the frame needs the "
@@ -403,7 +414,8 @@ def _fem_mistakes():
         (lambda a: a.shape == e.shape and close(a[:-1], fem_errors(0)[:-1], RTOL, elementwise=True),
          "that is mode 1 (omega[0]); the part asks for mode 4 (omega[3])"),
         (fem_errors(meshes=[2 * n for n in GIVEN["meshes"]]), "elements_per_member counts the "
-         "elements of EACH member: use 1, 2, 4, 8 (yours are twice as many)"),
+         "elements of EACH member: use " + ", ".join(str(n) for n in GIVEN["meshes"])
+         + " (yours are twice as many)"),
     ]
 
 
@@ -452,3 +464,42 @@ PARTS = [
          "(a: by 4, b: by 16, c: by 2, d: it grows)", "choice", expected=lambda: "b",
          choices=_ORDER),
 ]
+
+
+# --------------------------------------------------------------------------- personal numbers
+def draw(pick):
+    """A variant: EI 200-800 N m^2, EA 2e6-8e6 N, rhoA 1-3 kg/m, column 1-1.8 m, arm 0.5-1 m
+    (always the shorter: swapped lengths are another frame), the arm 15-35 or 55-65 deg above
+    the horizontal (never near 45 deg, where the angle measured from the vertical would be
+    the right one), lamp 1-4 kg and 0.01-0.05 kg m^2; the FEM meshes stay 1, 2, 4, 8."""
+    return {"EI": pick(200.0, 800.0, 25.0), "EA": pick(2.0e6, 8.0e6, 0.5e6),
+            "rhoA": pick(1.0, 3.0, 0.1), "L1": pick(1.0, 1.8, 0.05), "L2": pick(0.5, 1.0, 0.05),
+            "arm_deg": pick.choice((15.0, 20.0, 25.0, 30.0, 35.0, 55.0, 60.0, 65.0)),
+            "m": pick(1.0, 4.0, 0.25), "J": pick(0.01, 0.05, 0.005), "n_modes": N,
+            "meshes": (1, 2, 4, 8)}
+
+
+#: slipped frames must differ from each other by this factor times the tolerance (in some
+#: frequency), so that each slip, even typed from a 4-digit printout, is named alone
+SLIPS_APART = 3.0
+
+
+def well_posed(g):
+    """The first five frequencies 5 % apart (a skipped root is then another answer); the FEM
+    error of mode 4 positive, falling by 12-20 per halving on the last meshes (the answer
+    "about 16" of fem_order) and >= 1e-6 on 8 elements (compared at 2e-3 of itself, far above
+    the eigensolvers' rounding); the 40-point products orthogonal to 1e-3 ORTHO_BOUND; every
+    two slipped frames apart by SLIPS_APART times the tolerance."""
+    if spread(_five()) < 0.05:
+        return "two of the first five frequencies within 5 %"
+    e = fem_errors()
+    if not (np.all(e > 0) and 12.0 < e[-2] / e[-1] < 20.0 and e[-1] >= 1e-6):
+        return f"FEM errors of mode 4 {e} do not fall like h^4 on the meshes"
+    if np.max(np.abs(_normalised_products() - np.eye(N))) > 1e-3 * ORTHO_BOUND:
+        return "the 40-point products are not orthogonal to rounding"
+    names = [n for n, _, _ in _member_slips() + _BOUNDARY_SLIPS] + ["straight"]
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            if close(_slip_omega(a), _slip_omega(b), SLIPS_APART * RTOL, elementwise=True):
+                return f"the slipped frames {a!r} and {b!r} are too close"
+    return None
