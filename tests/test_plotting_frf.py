@@ -230,3 +230,108 @@ def test_figures_honour_the_figure_context():
         assert fig.axes[-1].yaxis.get_ticklabels()[0].get_fontsize() == 12.0
         assert fig.dpi == 100.0
     plt.close("all")
+
+
+# ---- Nyquist labels and zoom panels (legible when projected) ----
+
+def _rayleigh_chain():
+    """The Rayleigh-damped three-mass chain of lecture 07 (5 % in modes 1 and 3): in H33 the
+    circles are 27.4, 2.67 and 0.33 m/N across, and modes 2 and 3 meet near the origin."""
+    from vibkit.damping import rayleigh_coefficients
+
+    s0 = vk.models.three_dof_chain(m=1.0, k=1.0)
+    om = vk.modes(s0).omega
+    rc = rayleigh_coefficients(om[0], om[2], 0.05, 0.05)
+    return vk.rayleigh(s0, rc.alpha, rc.beta)
+
+
+NYQUIST_CASES = [  # (system, i, j, marks)
+    (_rayleigh_chain(), 2, 2, None),
+    (_rayleigh_chain(), 0, 2, None),
+    (_rayleigh_chain(), 2, 2, 15),
+    (_chain(1e-3), 0, 0, None),
+    (_chain(1e-2), 1, 0, [0.9, 1.0, 1.1, 1.7, 1.8, 1.9]),
+    (vk.chain([1.0, 1.0], [1.0, 1.0], dampers=[0.05, 0.05]), 0, 0, None),
+]
+
+
+def _extents(texts, renderer):
+    return [t.get_window_extent(renderer) for t in texts if t.get_visible()]
+
+
+@pytest.mark.parametrize("ctx", ["notebook", "lecture"])
+@pytest.mark.parametrize("zoom", [False, True])
+@pytest.mark.parametrize("case", range(len(NYQUIST_CASES)))
+def test_nyquist_labels_do_not_overlap(ctx, zoom, case):
+    """In every panel, the visible frequency labels overlap neither each other nor a mark's
+    dot and stay inside their axes (measured in display pixels after drawing); the label of
+    the largest circle's natural frequency is always shown, and with zoom every panel shows
+    the label of its own natural frequency."""
+    s, i, j, marks = NYQUIST_CASES[case]
+    w = np.linspace(0.01, 2.5, 3001)
+    H = vk.frf(s, w)[i, j]
+    circles = vk.modal_circles(s, i, j)
+    with vp.context(ctx):
+        p = plot_nyquist(w, H, circles=circles, marks=marks, zoom=zoom)
+    fig = p.line.figure
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    panels = [(p.axes[0], p.mark_texts)] + list(zip(p.axes[1:], p.zoom_texts))
+    for ax, texts in panels:
+        boxes = _extents(texts, r)
+        box = ax.get_window_extent(r)
+        dots = [ln for ln in ax.lines if ln.get_gid() == "nyquist-marks"]
+        dot_px = ax.transData.transform(np.column_stack([dots[0].get_xdata(), dots[0].get_ydata()]))
+        for a, e in enumerate(boxes):
+            assert box.x0 <= e.x0 and e.x1 <= box.x1 and box.y0 <= e.y0 and e.y1 <= box.y1
+            assert not any(e.overlaps(f) for f in boxes[a + 1:])
+            assert not any(e.contains(x, y) for x, y in dot_px)
+    if marks is None:
+        big = int(np.argmax([c.diameter for c in circles]))
+        k = int(np.abs(w - circles[big].omega).argmin())
+        assert any(t.get_visible() and t.get_text() == f"ω = {w[k]:.3g}" for t in p.mark_texts)
+        for texts in p.zoom_texts:
+            assert sum(t.get_visible() for t in texts) >= 1
+    plt.close("all")
+
+
+def test_nyquist_zoom_panels_show_the_small_circles():
+    """zoom=True adds one panel per circle below a third of the largest (H33 of the lecture's
+    chain: modes 2 and 3), each containing its whole circle at >= 20 % of the panel width;
+    the overview keeps every dot but labels only the unzoomed circles."""
+    from vibkit.plotting_frf import ZOOM_BELOW
+
+    s = _rayleigh_chain()
+    w = np.linspace(0.01, 2.5, 3001)
+    H = vk.frf(s, w)[2, 2]
+    circles = vk.modal_circles(s, 2, 2)
+    small = [c for c in circles if c.diameter < ZOOM_BELOW * max(d.diameter for d in circles)]
+    assert [c.mode for c in small] == [1, 2]
+    with vp.context("lecture"):
+        p = plot_nyquist(w, H, circles=circles, zoom=True)
+    p.line.figure.canvas.draw()
+    assert len(p.axes) == 3 and len(p.zoom_texts) == 2
+    for a, c in zip(p.axes[1:], small):
+        (x0, x1), (y0, y1) = a.get_xlim(), a.get_ylim()
+        assert x0 < c.center.real - c.radius and c.center.real + c.radius < x1
+        assert y0 < c.center.imag - c.radius and c.center.imag + c.radius < y1
+        assert c.diameter / (x1 - x0) >= 0.2
+        assert a.get_title().startswith(f"mode {c.mode + 1}")
+    assert len(p.marks.get_xdata()) == 9                     # 3 marks per circle, all dotted
+    assert not any(t.get_visible() for t in p.mark_texts[3:])  # modes 2, 3: labelled in panels
+    # a single-mode FRF has nothing to zoom: one axes
+    s1 = vk.chain([1.0], [4.0], dampers=[0.04])
+    q = plot_nyquist(w, vk.frf(s1, w)[0, 0], circles=vk.modal_circles(s1, 0, 0), zoom=True)
+    assert len(q.axes) == 1 and q.zoom_texts == []
+    # given axes: the overview and one per small circle
+    fig = Figure()
+    given = [fig.add_subplot(1, 3, q) for q in (1, 2, 3)]
+    g = plot_nyquist(w, H, given, circles=circles, zoom=True)
+    assert list(g.axes) == given
+    with pytest.raises(ParameterError, match="sequence of 3 matplotlib Axes"):
+        plot_nyquist(w, H, given[:2], circles=circles, zoom=True)
+    with pytest.raises(ParameterError, match="zoom=True needs circles"):
+        plot_nyquist(w, H, zoom=True)
+    with pytest.raises(ParameterError, match="zoom must be True or False"):
+        plot_nyquist(w, H, circles=circles, zoom="yes")
+    plt.close("all")

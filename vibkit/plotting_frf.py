@@ -235,17 +235,192 @@ def plot_bode(omega, H, axes=None, *, db: bool = False, labels=None, omega_n=Non
 @dataclass(frozen=True)
 class NyquistPlot:
     """Artists of :func:`plot_nyquist`: the curve, the frequency marks (one Line2D) and their
-    texts, the modal circles (matplotlib patches) and the ModalCircle data they draw."""
+    texts, the modal circles (matplotlib patches) and the ModalCircle data they draw, all of
+    the first (overview) axes; ``axes`` are every panel, the overview first and, with
+    ``zoom=True``, one panel per small circle, whose labels are ``zoom_texts[q]`` (q: the
+    panel, in the order of the circles).  A mark whose
+    label would overlap another label, or leave its axes, keeps its dot and its label is
+    hidden (``get_visible()`` False)."""
 
     line: object
     marks: object
     mark_texts: list
     circles: list
     modal_circles: list
+    axes: tuple = ()
+    zoom_texts: list = ()
+
+
+#: Gap between a frequency mark and its label [pt, notebook context] and the smallest free
+#: space kept between two labels [px].
+_MARK_GAP_PT = 5.0
+_LABEL_PAD_PX = 2.0
+
+
+def _mark_indices(w, marks, circles):
+    at = ([f for c in circles for f in (c.omega, c.half_power[0], c.half_power[1])] if circles else 6) \
+        if marks is None else marks
+    if isinstance(at, (int, np.integer)) and not isinstance(at, bool):
+        if at < 0:
+            raise ParameterError(f"marks must be >= 0 when it is a count; got {at}")
+        return np.unique(np.linspace(0, w.size - 1, int(at)).round().astype(int)) if at else np.array([], int)
+    f = np.atleast_1d(finite_array("marks", at))
+    return np.unique(np.abs(w[None, :] - f[:, None]).argmin(axis=1))
+
+
+def _owner(wk: float, circles) -> int | None:
+    """The circle a mark at frequency wk belongs to: nearest natural frequency on a log scale."""
+    if not circles:
+        return None
+    return int(np.argmin([abs(np.log(wk / c.omega)) if wk > 0 else np.inf for c in circles]))
+
+
+def _label_marks(ax, w, h, idx, circles, color):
+    """Dots at h[idx] and labels ``ω = ...`` placed radially outward from the centre of the
+    circle each mark belongs to (from the middle of the curve without circles); a label that
+    would overlap an earlier one (the natural frequencies and the larger circles first) or
+    leave the axes is hidden."""
+    (dots,) = ax.plot(h.real[idx], h.imag[idx], ls="none", marker="o", ms=scaled(4.0), color=color,
+                      gid="nyquist-marks")
+    middle = complex(0.5 * (h.real.min() + h.real.max()), 0.5 * (h.imag.min() + h.imag.max()))
+    gap = scaled(_MARK_GAP_PT)
+    texts, rank = [], []
+    for k in idx:
+        o = _owner(w[k], circles)
+        d = h[k] - (middle if o is None else circles[o].center)
+        d = d / abs(d) if abs(d) > 0 else complex(0.7, 0.7)
+        ha = "left" if d.real > 0.38 else "right" if d.real < -0.38 else "center"
+        va = "bottom" if d.imag > 0.38 else "top" if d.imag < -0.38 else "center"
+        texts.append(ax.annotate(f"ω = {w[k]:.3g}", (h.real[k], h.imag[k]), textcoords="offset points",
+                                 xytext=(gap * d.real, gap * d.imag), ha=ha, va=va, fontsize="small",
+                                 annotation_clip=False))
+        at_omega = o is not None and abs(w[k] - circles[o].omega) <= 0.5 * circles[o].zeta * circles[o].omega
+        rank.append((0 if at_omega else 1, -(circles[o].diameter if o is not None else 0.0)))
+    return dots, texts, rank
+
+
+def _dot_boxes(ax):
+    """Display extents of the frequency-mark dots drawn in ``ax`` (labels keep clear of them)."""
+    from matplotlib.transforms import Bbox
+
+    out = []
+    for line in ax.lines:
+        if line.get_gid() != "nyquist-marks":
+            continue
+        half = 0.5 * line.get_markersize() * ax.figure.dpi / 72.0
+        for x, y in ax.transData.transform(np.column_stack([line.get_xdata(), line.get_ydata()])):
+            out.append(Bbox([[x - half, y - half], [x + half, y + half]]))
+    return out
+
+
+def _kept_labels(ax, texts, rank, renderer):
+    """Indices of the labels kept in rank order (no overlap with a kept one nor with a mark's
+    dot) and their extents; hidden labels are not considered."""
+    kept, boxes = [], []
+    dots = _dot_boxes(ax)
+    for i in sorted(range(len(texts)), key=lambda i: rank[i]):
+        if not texts[i].get_visible():
+            continue
+        e = texts[i].get_window_extent(renderer).padded(_LABEL_PAD_PX)
+        if not any(e.overlaps(k) for k in boxes + dots):
+            kept.append(i)
+            boxes.append(e)
+    return kept, boxes
+
+
+def _place_labels(fig, groups) -> None:
+    """Widen each axes' limits until its kept labels are inside (a few passes: widening
+    shrinks the scale), then hide every label that overlaps a kept one or is still outside."""
+    from matplotlib.transforms import Bbox
+
+    if not any(texts for _, texts, _ in groups):
+        return
+    for _ in range(8):
+        fig.draw_without_rendering()
+        renderer = fig._get_renderer()       # any canvas, also a bare Figure()
+        changed = False
+        for ax, texts, rank in groups:
+            _, boxes = _kept_labels(ax, texts, rank, renderer)
+            box = ax.get_window_extent(renderer)
+            out = [e for e in boxes if not (box.x0 <= e.x0 and e.x1 <= box.x1 and box.y0 <= e.y0 and e.y1 <= box.y1)]
+            if not out:
+                continue
+            changed = True
+            corners = ax.transData.inverted().transform(Bbox.union(out).corners())
+            if ax.get_adjustable() == "datalim":
+                ax.update_datalim(corners)
+                ax.autoscale_view()
+            else:                          # a square zoom panel stays square about its centre
+                (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+                cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+                half = 1.05 * max(0.5 * (x1 - x0), np.abs(corners[:, 0] - cx).max(),
+                                  np.abs(corners[:, 1] - cy).max())
+                ax.set_xlim(cx - half, cx + half)
+                ax.set_ylim(cy - half, cy + half)
+        if not changed:
+            break
+    fig.draw_without_rendering()
+    renderer = fig._get_renderer()       # any canvas, also a bare Figure()
+    for ax, texts, rank in groups:
+        kept, boxes = _kept_labels(ax, texts, rank, renderer)
+        box = ax.get_window_extent(renderer)
+        for i, e in zip(kept, boxes):
+            if not (box.x0 <= e.x0 and e.x1 <= box.x1 and box.y0 <= e.y0 and e.y1 <= box.y1):
+                texts[i].set_visible(False)
+        for i in set(range(len(texts))) - set(kept):
+            texts[i].set_visible(False)
+
+
+#: With ``zoom=True`` a circle gets its own panel when its diameter is below this fraction of
+#: the largest one (in the overview it is then a few label heights across or less).
+ZOOM_BELOW = 1.0 / 3.0
+
+
+def _nyquist_axes(ax, n_zoom):
+    """The overview axes and ``n_zoom`` zoom panels: the overview on the left over the full
+    height, the panels stacked on the right (two columns of them beyond three)."""
+    if n_zoom == 0:
+        return [_axes(ax) if not isinstance(ax, (tuple, list)) else _axes(ax[0] if len(ax) == 1 else ax)]
+    if ax is None:
+        from ._plot_context import style_axes
+
+        zcols = 1 if n_zoom <= 3 else 2
+        zrows = -(-n_zoom // zcols)
+        fig, first = subplots(size=(6.4 * (2 + zcols) / 3 * 1.1, max(4.6, 2.6 * zrows)))
+        first.remove()
+        gs = fig.add_gridspec(zrows, 1 + zcols, width_ratios=[2.0] + [1.0] * zcols)
+        axes = [fig.add_subplot(gs[:, 0])]
+        axes += [fig.add_subplot(gs[q % zrows, 1 + q // zrows]) for q in range(n_zoom)]
+        for a in axes:
+            style_axes(a)
+        return axes
+    from matplotlib.axes import Axes
+
+    if not isinstance(ax, (tuple, list)) or len(ax) != n_zoom + 1 or not all(isinstance(a, Axes) for a in ax):
+        raise ParameterError(f"ax must be None or a sequence of {n_zoom + 1} matplotlib Axes here (the "
+                             f"overview and one per circle below {ZOOM_BELOW:.2g} of the largest); got {ax!r}")
+    return list(ax)
+
+
+def _draw_circle(ax, c):
+    from matplotlib.patches import Circle
+
+    p = Circle((c.center.real, c.center.imag), c.radius, fill=False, ls="--", lw=scaled(1.0), color="0.4")
+    ax.add_patch(p)
+    ax.plot([c.center.real], [c.center.imag], marker="+", color="0.4", ms=scaled(6.0))
+    return p
+
+
+def _nyquist_frame(ax, unit):
+    ax.set_xlabel(f"Re H [{unit}]")
+    ax.set_ylabel(f"Im H [{unit}]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.axhline(0.0, color="0.7", lw=scaled(0.6))
+    ax.axvline(0.0, color="0.7", lw=scaled(0.6))
 
 
 @drawn_in_context
-def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "receptance"):
+def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "receptance", zoom: bool = False):
     """Nyquist plot of one FRF: Im H against Re H, equal scales, frequencies marked.
 
     Parameters
@@ -254,14 +429,23 @@ def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "re
         Increasing frequencies >= 0 [rad/s].
     H : array_like, complex, shape (nw,)
     ax : matplotlib Axes, optional
+        With ``zoom=True``: a sequence of Axes (see ``zoom``).
     marks : int or array_like, optional
         Frequencies [rad/s] to mark (each at the nearest sample), or how many samples to mark
         evenly; default: the natural frequency and half-power points of each circle, or 6
-        evenly spaced samples without circles.
+        evenly spaced samples without circles.  Labels sit outside the circle of their mode;
+        a label that would overlap another is left out (its dot stays).
     circles : list of vibkit.ModalCircle, optional
         Drawn dashed with their centres (from :func:`vibkit.modal_circles` of the same H_ij).
     kind : {"receptance", "mobility", "accelerance"}
         The unit of the axis labels.
+    zoom : bool
+        Also a panel for each circle smaller than :data:`ZOOM_BELOW` (a third) of the
+        largest, centred on it and 1.9 diameters wide, with its marks labelled there (their
+        dots stay in the overview): the circles of weakly responding modes are often a few
+        per cent of the largest and unreadable in the overview.  Needs ``circles``; ``ax``
+        is then a sequence of the overview and one Axes per such circle (when there is none,
+        one Axes as without zoom).
 
     Returns
     -------
@@ -278,12 +462,12 @@ def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "re
     6.25 ['ω = 1.98', 'ω = 2', 'ω = 2.02']
     >>> plt.close("all")
     """
-    from matplotlib.patches import Circle
-
     from ._checks import option
     from .frf_geometry import ModalCircle
 
     option("kind", kind, tuple(_UNITS))
+    if not isinstance(zoom, (bool, np.bool_)):
+        raise ParameterError(f"zoom must be True or False; got {zoom!r}")
     w, Hc = _frf_data(omega, H)
     if Hc.shape[0] != 1:
         raise ShapeError(f"H must be one FRF of shape ({w.size},); got shape {np.shape(H)}")
@@ -292,35 +476,46 @@ def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "re
     for c in circles:
         if not isinstance(c, ModalCircle):
             raise ParameterError(f"circles must be ModalCircle objects (vk.modal_circles); got {type(c).__name__}")
-    if marks is None:
-        at = [f for c in circles for f in (c.half_power[0], c.omega, c.half_power[1])] if circles else 6
-    else:
-        at = marks
-    if isinstance(at, (int, np.integer)) and not isinstance(at, bool):
-        if at < 0:
-            raise ParameterError(f"marks must be >= 0 when it is a count; got {at}")
-        idx = np.unique(np.linspace(0, w.size - 1, int(at)).round().astype(int)) if at else np.array([], int)
-    else:
-        f = np.atleast_1d(finite_array("marks", at))
-        idx = np.unique(np.abs(w[None, :] - f[:, None]).argmin(axis=1))
-    ax = _axes(ax)
-    (line,) = ax.plot(h.real, h.imag)
-    (dots,) = ax.plot(h.real[idx], h.imag[idx], ls="none", marker="o", ms=scaled(4.0), color=line.get_color())
-    texts = [ax.annotate(f"ω = {w[k]:.3g}", (h.real[k], h.imag[k]), textcoords="offset points",
-                         xytext=(6, 4), fontsize="small") for k in idx]
-    patches = []
-    for c in circles:
-        p = Circle((c.center.real, c.center.imag), c.radius, fill=False, ls="--", lw=scaled(1.0), color="0.4")
-        ax.add_patch(p)
-        ax.plot([c.center.real], [c.center.imag], marker="+", color="0.4", ms=scaled(6.0))
-        patches.append(p)
+    if zoom and not circles:
+        raise ParameterError("zoom=True needs circles (vk.modal_circles): it draws one panel per circle")
+    idx = _mark_indices(w, marks, circles)
+    big = max((c.diameter for c in circles), default=0.0)
+    zoomed = [r for r, c in enumerate(circles) if zoom and c.diameter < ZOOM_BELOW * big]
+    axes = _nyquist_axes(ax, len(zoomed))
     unit = _UNITS[kind]
-    ax.set_xlabel(f"Re H [{unit}]")
-    ax.set_ylabel(f"Im H [{unit}]")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.axhline(0.0, color="0.7", lw=scaled(0.6))
-    ax.axvline(0.0, color="0.7", lw=scaled(0.6))
-    return NyquistPlot(line=line, marks=dots, mark_texts=texts, circles=patches, modal_circles=circles)
+    ax0 = axes[0]
+    owners = np.array([-1 if (o := _owner(w[k], circles)) is None else o for k in idx], dtype=int)
+    (line,) = ax0.plot(h.real, h.imag)
+    dots, texts, rank = _label_marks(ax0, w, h, idx, circles, line.get_color())
+    for t, o in zip(texts, owners):
+        if o in zoomed:                    # labelled in its own panel
+            t.set_visible(False)
+    groups = [(ax0, texts, rank)]
+    patches = [_draw_circle(ax0, c) for c in circles]
+    _nyquist_frame(ax0, unit)
+    zoom_texts = []
+    if zoomed:
+        from matplotlib.ticker import MaxNLocator
+
+        ax0.set_title("overview")
+        for r, a in zip(zoomed, axes[1:]):
+            c = circles[r]
+            a.plot(h.real, h.imag, color=line.get_color())
+            _draw_circle(a, c)
+            _, zt, zr = _label_marks(a, w, h, idx[owners == r], circles, line.get_color())
+            zoom_texts.append(zt)
+            groups.append((a, zt, zr))
+            half = 0.95 * c.diameter
+            a.set_xlim(c.center.real - half, c.center.real + half)
+            a.set_ylim(c.center.imag - half, c.center.imag + half)
+            _nyquist_frame(a, unit)
+            a.set_aspect("equal", adjustable="box")
+            for axis in (a.xaxis, a.yaxis):
+                axis.set_major_locator(MaxNLocator(3))
+            a.set_title(f"mode {c.mode + 1} (D = {c.diameter:.2g} {unit})")
+    _place_labels(ax0.figure, groups)
+    return NyquistPlot(line=line, marks=dots, mark_texts=texts, circles=patches, modal_circles=circles,
+                       axes=tuple(axes), zoom_texts=zoom_texts)
 
 
 @drawn_in_context
