@@ -1,4 +1,5 @@
-"""The ``vibkit-exercises`` command line: student versions, grading, a new exercise, the list."""
+"""The ``vibkit-exercises`` command line: student versions, grading, nbgrader metadata and course,
+a new exercise, the list."""
 
 from __future__ import annotations
 
@@ -32,8 +33,40 @@ def _parser() -> argparse.ArgumentParser:
     nw = sub.add_parser("new", help="create a new exercise: data module and notebook from a template")
     nw.add_argument("name", help="exNN_topic, e.g. ex14_beam_statics")
     nw.add_argument("--root", type=Path, default=Path("."), help="repository root (default: .)")
+    na = sub.add_parser("nbgrader-annotate", help="give solved exercise notebooks nbgrader cell "
+                        "metadata and hidden tests, in place (idempotent)")
+    na.add_argument("notebooks", nargs="+", type=Path, help="solved .ipynb files")
+    na.add_argument("--check", action="store_true", help="write nothing; exit 1 if a notebook "
+                    "would change")
+    nc = sub.add_parser("nbgrader-course", help="write an nbgrader course: nbgrader_config.py and "
+                        "source/<assignment>/ with the annotated notebooks")
+    nc.add_argument("folder", type=Path, help="course folder (run nbgrader there)")
+    nc.add_argument("notebooks", nargs="+", type=Path, help="solved .ipynb files")
+    nc.add_argument("--assignment", help="one assignment for all notebooks (default: one per "
+                    "exercise, named by its id, e.g. ex02)")
+    nc.add_argument("--course-id", default="vibkit", help="nbgrader course id (default vibkit)")
+    nc.add_argument("--timeout", type=float, default=120.0, help="nbgrader's time limit per cell [s]")
+    nc.add_argument("--force", action="store_true", help="replace existing files")
     sub.add_parser("list", help="list every checkable part")
     return parser
+
+
+def _nbgrader(args) -> int:
+    from .nbgrader_course import annotate_file, write_course
+
+    try:
+        if args.command == "nbgrader-course":
+            for p in write_course(args.folder, args.notebooks, assignment=args.assignment,
+                                  course=args.course_id, timeout=args.timeout, overwrite=args.force):
+                print(f"wrote {p}")
+            return 0
+        changed = [nb for nb in args.notebooks if annotate_file(nb, check=args.check)]
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    for nb in changed:
+        print(f"{'would change' if args.check else 'annotated'} {nb}")
+    return 1 if (args.check and changed) else 0
 
 
 def _student(args) -> int:
@@ -89,6 +122,8 @@ def main(argv=None) -> int:
         return 0
     if args.command == "grade":
         return _grade(args)
+    if args.command.startswith("nbgrader-"):
+        return _nbgrader(args)
     if args.command == "new":
         from .template import create
 
