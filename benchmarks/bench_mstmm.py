@@ -39,6 +39,9 @@ suffers from load with several threads (100 modes at 1605 elements under load 7:
 
 Times are the best of ``REPEATS`` interleaved repeats (every method sees the same load), each
 after one warm-up call and a ``gc.collect()``; the load average is printed beside every ratio.
+``tm.modes`` keeps the frequency-independent setup of a chain (``Chain.setup_cache``), as the
+FEM baseline keeps its assembled matrices: the target compares repeat calls; the first call
+on a chain (cache cleared, setup included) is printed beside, for information.
 Exit status 1 (FAIL) if any ratio < 1 or any accuracy or verification check fails.
 """
 
@@ -159,6 +162,15 @@ def coarsest_mesh(build, w_k: float, start: int) -> int:
     return hi
 
 
+def first_call(chain, k: int):
+    """``tm.modes(chain, n=k)`` as a first call on the chain: its setup cache
+    (``Chain.setup_cache``: numbering, the count's dynamic stiffness, the shooting layout) cleared."""
+    def run():
+        chain.setup_cache().clear()
+        return tm.modes(chain, n=k)
+    return run
+
+
 def best_times(fns: dict) -> dict:
     """Best of REPEATS interleaved repeats of each callable (after one warm-up call each)."""
     for fn in fns.values():
@@ -182,6 +194,7 @@ def cantilever(k: int) -> bool:
     K, M = build(n_el)
     t_asm = min(timed(lambda: build(n_el))[0] for _ in range(3))
     fns = {name: (lambda c=c: tm.modes(c, n=k)) for name, c in chains.items()}
+    fns.update({f"{name}, first call": first_call(c, k) for name, c in chains.items()})
     fns["FEM"] = lambda: fem_frequencies(K, M, k)
     t = best_times(fns)
     err_f = rel(fem_frequencies(K, M, k), ref)
@@ -195,7 +208,8 @@ def cantilever(k: int) -> bool:
         err = rel(am.omega, ref).max()
         ver, how = verified(chain, am, k)
         ratio = t["FEM"] / t[name]
-        print(f"   tm.modes, {name}: {t[name] * 1e3:.1f} ms; max relative error {err:.2e} "
+        print(f"   tm.modes, {name}: {t[name] * 1e3:.1f} ms (first call on the chain, setup "
+              f"included: {t[name + ', first call'] * 1e3:.1f} ms); max relative error {err:.2e} "
               f"(target {MSTMM_RTOL:g}); count verified: {ver} ({how}; {am.verification})")
         print(f"   FEM time / MSTMM time = {ratio:.2f} (target >= 1; {load_average()})")
         ok &= target(f"tm.modes {k} cantilever modes, {name}, vs sparse FEM", ratio >= 1,
@@ -221,7 +235,8 @@ def mixed(k: int = 20) -> bool:
     q = coarsest_mesh(lambda n: chain_fem(els, n), ref[-1], start=1)
     K, M = chain_fem(els, q)
     t_asm = min(timed(lambda: chain_fem(els, q))[0] for _ in range(3))
-    t = best_times({"MSTMM": lambda: tm.modes(chain, n=k), "FEM": lambda: fem_frequencies(K, M, k)})
+    t = best_times({"MSTMM": lambda: tm.modes(chain, n=k), "first": first_call(chain, k),
+                    "FEM": lambda: fem_frequencies(K, M, k)})
     am = tm.modes(chain, n=k)
     err_m = rel(am.omega, ref).max()
     ver, how = verified(chain, am, k)
@@ -247,7 +262,8 @@ def mixed(k: int = 20) -> bool:
           f"{rates_ref[0]:.2f}, {rates_ref[1]:.2f}); vs tm.modes: rates {rates_mst[0]:.2f}, "
           f"{rates_mst[1]:.2f} (Hermite: 4); smallest signed FEM error (upper bounds: >= -rounding) "
           f"{low:.1e}")
-    print(f"   tm.modes: {t['MSTMM'] * 1e3:.1f} ms; max relative error vs mpmath {err_m:.2e} (target "
+    print(f"   tm.modes: {t['MSTMM'] * 1e3:.1f} ms (first call on the chain, setup included: "
+          f"{t['first'] * 1e3:.1f} ms); max relative error vs mpmath {err_m:.2e} (target "
           f"{MSTMM_RTOL:g}); vs Richardson FEM ({2 * q}, {4 * q}) {agree_r:.2e}; count verified: "
           f"{ver} ({how}; {am.verification})")
     print(f"   FEM time / MSTMM time = {ratio:.2f} (target >= 1; {load_average()})")

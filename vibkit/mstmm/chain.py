@@ -128,6 +128,18 @@ class Chain:
         object.__setattr__(self, "elements", elements)
         object.__setattr__(self, "kind", kind)
 
+    def setup_cache(self) -> dict:
+        """The chain's cache of frequency-independent setup (DOF numbering, the count's
+        dynamic stiffness, shooting layouts), filled by the solvers on first use and kept
+        while the chain lives: a Chain and its elements are immutable (frozen, scalar
+        parameters), so what depends only on them is computed once.  Never a result at a
+        frequency."""
+        cache = self.__dict__.get("_setup")
+        if cache is None:
+            cache = {}
+            object.__setattr__(self, "_setup", cache)
+        return cache
+
     # -- description -------------------------------------------------------------------
     @property
     def kind_info(self):

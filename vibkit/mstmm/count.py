@@ -51,7 +51,7 @@ from __future__ import annotations
 
 from .base import frequencies
 from .chain import check_chain
-from .dynamic_stiffness import DynamicStiffness
+from .dynamic_stiffness import chain_stiffness
 
 __all__ = ["count_below"]
 
@@ -98,6 +98,6 @@ def count_below(chain, omega):
     """
     chain = check_chain(chain)
     w = frequencies(omega)
-    out = DynamicStiffness(chain, 0.0).count(w)
+    out = chain_stiffness(chain).count(w)
     return int(out) if out.ndim == 0 else out
 

@@ -77,7 +77,7 @@ from .kinds import KIND
 from .members import piece_clamped_count, piece_phase, piece_rigid_forces, piece_stiffness
 from .rigid import exact_rank, rigid_motions
 
-__all__ = ["beam_stiffness_entries", "beam_rigid_forces", "wave_rigid_force", "DynamicStiffness",
+__all__ = ["beam_stiffness_entries", "beam_rigid_forces", "wave_rigid_force", "DynamicStiffness", "chain_stiffness",
            "redundant_supports", "LAMBDA_CAP", "MAX_PIECE_LAMBDA", "REST_PIVOT_RTOL"]
 
 #: Largest frequency parameter (beta l or kappa l) of an internal piece at the design frequency.
@@ -190,6 +190,18 @@ _ZERO = Fraction(0)
 
 
 # -- the engine ---------------------------------------------------------------------------------
+def chain_stiffness(chain) -> "DynamicStiffness":
+    """``DynamicStiffness(chain, 0.0)`` (one piece per member: the count's model), built once
+    per chain (:meth:`~vibkit.mstmm.Chain.setup_cache`): its numbering, assembly maps,
+    deflation and rest check depend on the chain alone.  A chain that fails them raises
+    every time (nothing is cached)."""
+    cache = chain.setup_cache()
+    ds = cache.get("stiffness")
+    if ds is None:
+        ds = cache["stiffness"] = DynamicStiffness(chain, 0.0)
+    return ds
+
+
 class DynamicStiffness:
     """The exact dynamic stiffness ``K(omega)`` of a chain (phases: module docstring).
 

@@ -76,7 +76,7 @@ import numpy as np
 from .._checks import positive_int, readonly, scalar
 from ..errors import ModelError, ParameterError
 from .chain import check_chain
-from .dynamic_stiffness import DynamicStiffness
+from .dynamic_stiffness import chain_stiffness
 from .mode_layout import ModeLayout
 from .kinds import KIND
 from .scaled_shooting import ScaledShooting
@@ -352,6 +352,34 @@ def _free_states(chain, sysm, motions):
     return tuple(motions.states(v, st, sysm.s) for v in motions.free)
 
 
+#: Shooting systems kept per chain (one per omega_top: per n or omega_max asked for).
+_SHOOTING_KEPT = 8
+
+
+def phase_scale(chain) -> PhaseScale:
+    """:class:`~vibkit.mstmm.roots.PhaseScale` of the chain, built once per chain."""
+    cache = chain.setup_cache()
+    if "phase_scale" not in cache:
+        cache["phase_scale"] = PhaseScale(chain)
+    return cache["phase_scale"]
+
+
+def _shooting(chain, omega_top, coarse):
+    """The shooting system designed for ``omega_top`` with its mode layout and the states of
+    the free rigid motions, ``(sysm, (layout, free_states))``: frequency-independent setup,
+    built once per chain and ``omega_top`` (the last :data:`_SHOOTING_KEPT` kept)."""
+    cache = chain.setup_cache().setdefault("shooting", {})
+    key = float(omega_top)
+    hit = cache.get(key)
+    if hit is None:
+        sysm = ScaledShooting(chain, omega_top, coarse.redundant_supports)
+        hit = (sysm, (ModeLayout(sysm), _free_states(chain, sysm, coarse.motions)))
+        if len(cache) >= _SHOOTING_KEPT:
+            cache.pop(next(iter(cache)))
+        cache[key] = hit
+    return hit
+
+
 def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainModes:
     """Natural frequencies and augmented eigenvectors of an MSTMM chain, none missed.
 
@@ -411,10 +439,13 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
             "(n = 1000 takes minutes); ask for fewer modes" +
             (" (the chain has beams, rods or shafts, so it has infinitely many)" if members else ""))
     # the count's model: one piece per member (the model of count_below; exact for any
-    # piece length, J_0 accounts for member poles)
-    coarse = DynamicStiffness(chain, 0.0)
+    # piece length, J_0 accounts for member poles), built once per chain
+    coarse = chain_stiffness(chain)
     r = coarse.n_rigid
-    log_s = _log_scale(chain)
+    cache = chain.setup_cache()
+    if "log_scale" not in cache:
+        cache["log_scale"] = _log_scale(chain)
+    log_s = cache["log_scale"]
     if not members:
         total = coarse.mass_rank()
         if n is not None and n > total:
@@ -441,7 +472,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
                 f"omega_max={omega_max:g} rad/s lies above {c_max} natural frequencies, more than "
                 f"MAX_MODES={MAX_MODES} per call (the work grows as n^2); lower omega_max or "
                 "pass n")
-    sysm = ScaledShooting(chain, omega_top, coarse.redundant_supports)
+    sysm, layout = _shooting(chain, omega_top, coarse)
     target = c_top if n is None else min(n, c_top)
     target = max(target, 0)
     roots, mult = _elastic_roots(coarse, sysm, omega_top, r, target, grid)
@@ -462,8 +493,7 @@ def modes(chain, n: int | None = None, omega_max: float | None = None) -> ChainM
     if not ok:                                   # pragma: no cover - would be a bug
         raise ModelError(f"internal inconsistency in the mode count ({verification})")
     return ChainModes(chain, readonly(omega), readonly(rigid), readonly(multiplicity),
-                      float(omega_top), c_top, verification, "mass", ModeLayout(sysm),
-                      _free_states(chain, sysm, coarse.motions), r)
+                      float(omega_top), c_top, verification, "mass", layout[0], layout[1], r)
 
 
 def _disagreement(w: float) -> ModelError:
@@ -485,7 +515,7 @@ def _phase_grid(model, n):
     :func:`_find_top` decides) for a chain without members, or where the count there is below
     ``n`` (lumped parts or supports shift it) or above ``4 n`` (brackets would hold several
     roots each)."""
-    scale = PhaseScale(model.chain)
+    scale = phase_scale(model.chain)
     if not (scale.A or scale.B):
         return None
     npts = max(8, 2 * (n + 1))
@@ -521,7 +551,7 @@ def _elastic_roots(model, sysm, omega_top, r, target, grid=None):
     a cluster), and every isolated root is polished by :func:`illinois` from its bracket as
     the count left it.
     """
-    scale = PhaseScale(model.chain)
+    scale = phase_scale(model.chain)
     if grid is None:
         npts = max(8, 2 * target)
         grid = scale.inverse(np.linspace(0.0, float(scale.forward(omega_top)), npts + 1)[1:])
