@@ -172,7 +172,7 @@ def test_plot_static_fields_values_units_and_bodies():
         assert np.allclose(p.values[:, k], [Y[5] * 1e3, T[5] * 6400 / (2 * np.pi), M[5] / 1e3, Q[5] / 1e3],
                            rtol=1e-14, atol=0)
         assert MIL_PER_RAD == 6400 / (2 * np.pi)
-        assert p.axes[1].get_ylabel() == "rotation Θ [mil]"
+        assert p.axes[1].get_ylabel() == "rotation\nΘ [mil]"
     finally:
         plt.close(p.axes[0].figure)
     si = plot_static_fields(s, units="SI")

@@ -203,10 +203,10 @@ MIL_PER_RAD = 6400.0 / (2.0 * np.pi)
 
 #: Units of :func:`plot_static_fields`: per field (Y, Theta, M, Q) the factor from SI and the label.
 FIELD_UNITS = {
-    "engineering": ((1e3, "deflection Y [mm]"), (MIL_PER_RAD, "rotation Θ [mil]"),
-                    (1e-3, "bending moment M [kN m]"), (1e-3, "shear force Q [kN]")),
-    "SI": ((1.0, "deflection Y [m]"), (1.0, "rotation Θ [rad]"), (1.0, "bending moment M [N m]"),
-           (1.0, "shear force Q [N]")),
+    "engineering": ((1e3, "deflection\nY [mm]"), (MIL_PER_RAD, "rotation\nΘ [mil]"),
+                    (1e-3, "moment\nM [kN m]"), (1e-3, "shear\nQ [kN]")),
+    "SI": ((1.0, "deflection\nY [m]"), (1.0, "rotation\nΘ [rad]"), (1.0, "moment\nM [N m]"),
+           (1.0, "shear\nQ [N]")),
 }
 
 
