@@ -211,19 +211,20 @@ def _rule(n):
     return 0.5 * (xg + 1), 0.5 * wg
 
 
-def _products(modes, *, n_gauss=60, members=True, tip=True, J=True, comps=(0, 1)):
+def _products(modes, *, n_gauss=60, members=True, tip=True, J=True, comps=(0, 1), d=None):
     """<M V^k, V^p> by a Gauss rule of n_gauss points per member (not the module's 40)."""
     x, w = _rule(n_gauss)
+    g = G if d is None else d
     cols = []
     for v in modes:
         parts = []
         if members:
-            for j, L in enumerate((G["L1"], G["L2"])):
+            for j, L in enumerate((g["L1"], g["L2"])):
                 z = v.at(j, x * L)
-                parts += [np.sqrt(G["rhoA"] * L * w) * z[c] for c in comps]
+                parts += [np.sqrt(g["rhoA"] * L * w) * z[c] for c in comps]
         if tip:
             X, Y, T = v.points[2, :3]
-            parts.append([np.sqrt(G["m"]) * X, np.sqrt(G["m"]) * Y, np.sqrt(G["J"]) * T * J])
+            parts.append([np.sqrt(g["m"]) * X, np.sqrt(g["m"]) * Y, np.sqrt(g["J"]) * T * J])
         cols.append(np.concatenate(parts))
     R = np.array(cols).T
     return R.T @ R
@@ -333,3 +334,221 @@ def test_every_part_is_registered_and_unanswered_placeholders():
                                        "ex08.ortho_error", "ex08.fem_error", "ex08.fem_order")
     for pid in vx.exercise_ids("ex08"):
         _status(vx.check(pid, ...), "unanswered")
+
+
+# ---------------------------------------------------------------- personal numbers
+# A few students' variants (tests/test_exercises_variants.py draws 80 ids and checks the
+# separations there): arms at 15, 65, 25 and 55 deg, both length and mass ranges.  Every
+# reference is computed from the variant's own data as a student would read it from the sheet.
+VARIANT_IDS = ("s001", "s007", "s017", "s123")
+
+
+@pytest.fixture
+def variant(request):
+    """Activate one student's variant (as the sheet's setup cell does); the default after."""
+    sid = request.param
+    d = vx.given("ex08", student=sid)
+    assert d != G
+    yield d
+    vx.given("ex08")
+
+
+def _v_members(d, col=np.pi / 2, arm=None, *, EA=True, J=None, lamp="tip", L=None):
+    """Elements as a student writes them from the variant's data ``d``."""
+    arm = np.deg2rad(d["arm_deg"]) if arm is None else arm
+    L1, L2 = (d["L1"], d["L2"]) if L is None else L
+    ea = {"EA": d["EA"]} if EA else {}
+    b1 = tm.Beam(EI=d["EI"], rhoA=d["rhoA"], L=L1, angle=col, **ea)
+    b2 = tm.Beam(EI=d["EI"], rhoA=d["rhoA"], L=L2, angle=arm, **ea)
+    lm = tm.LumpedMass(m=d["m"], J=d["J"] if J is None else J)
+    return {"tip": [b1, b2, lm], "corner": [b1, lm, b2], "none": [b1, b2]}[lamp]
+
+
+@functools.cache
+def _v_exact(key, col="pi/2", arm=None, n=4, boundaries=("clamped", "free"), EA_factor=1):
+    """Exact frequencies (mpmath dynamic stiffness, 30 digits) of the variant ``dict(key)``;
+    ``arm`` defaults to arm_deg * pi / 180 (a whole number of degrees: exact)."""
+    d = dict(key)
+    arm = f"{int(d['arm_deg'])} * pi / 180" if arm is None else arm
+    props = dict(EI=d["EI"], EA=d["EA"] * EA_factor, rhoA=d["rhoA"])
+    members = [dict(props, L=d["L1"], angle=sp.sympify(col)),
+               dict(props, L=d["L2"], angle=sp.sympify(arm))]
+    w = frame_frequencies_mp(members, boundaries, n, dps=30, joint_mass={2: (d["m"], d["J"])})
+    return np.array([float(x) for x in w])
+
+
+def _key(d):
+    return tuple(sorted(d.items()))
+
+
+@pytest.mark.parametrize("variant", VARIANT_IDS, indirect=True)
+def test_variant_frequencies_against_exact_dynamic_stiffness(variant):
+    d = variant
+    ref = _v_exact(_key(d), n=5)
+    # reference: exact dynamic stiffness of this student's frame in mpmath; rtol 1e-12 as for
+    # the default data (roots polished to a few ulps)
+    assert np.allclose(ex.frame_modes().omega, ref[:4], rtol=1e-12, atol=0)
+    _status(vx.check("ex08.omega", ref[:4].round(4)), "correct")       # typed from a printout
+    assert tm.count_below(ex.frame(), ref[3] * (1 + 1e-6)) == 4
+    # well posed: the first five frequencies 5 % apart (a skipped root is another answer)
+    assert np.min(ref[1:] / ref[:-1]) > 1.05
+    assert not vx.check("ex08.omega", np.delete(ref, 1)).correct
+
+
+@pytest.mark.parametrize("variant", VARIANT_IDS, indirect=True)
+def test_variant_members_and_chain(variant):
+    """Right answers (also turned and mirrored frames) pass; every slip, written with the
+    variant's numbers, gets its own hint and no other one."""
+    d = variant
+    a = np.deg2rad(d["arm_deg"])
+    for members in (_v_members(d), tuple(_v_members(d)), _v_members(d, -np.pi / 2, a + np.pi),
+                    _v_members(d, arm=np.pi - a), _v_members(d, np.pi / 2 + 0.7, a + 0.7)):
+        _status(vx.check("ex08.members", members), "correct", "in radians")
+    slips = [
+        (_v_members(d, 90.0, d["arm_deg"]), r"radians: angle=90 is 90 rad.*the arm np\.deg2rad\(%g\)"
+         % d["arm_deg"]),
+        (_v_members(d, 90.0), r"column's angle=90 is 90 rad"),
+        (_v_members(d, arm=d["arm_deg"]), r"arm's angle=%g is %g rad.*np\.deg2rad\(%g\)"
+         % ((d["arm_deg"],) * 3)),
+        (_v_members(d, arm=np.pi / 2 - a), r"rises %g deg above the HORIZONTAL.*not np\.deg2rad\(%g\)"
+         % (d["arm_deg"], 90 - d["arm_deg"])),
+        (_v_members(d, arm=a + np.pi), r"points the wrong way"),
+        (_v_members(d, arm=-a), r"points the wrong way"),
+        (_v_members(d, col=3 * np.pi / 2), r"points the wrong way"),
+        (_v_members(d, L=(d["L2"], d["L1"])), r"column is L1 = %g m long, the arm L2 = %g m"
+         % (d["L1"], d["L2"])),
+        (_v_members(d, J=0.0), r"moment of inertia"),
+        (_v_members(d, lamp="none"), r"lamp is missing"),
+        (_v_members(d, lamp="corner"), r"yours sits at the corner"),
+        (_v_members(d, EA=False), r"pass its axial stiffness"),
+    ]
+    for members, pattern in slips:
+        fb = _status(vx.check("ex08.members", members), "incorrect", pattern)
+        assert len(fb.hints) == 1, fb.message
+    # the same slips inside a chain with the right boundaries: the same hint
+    fb = _status(vx.check("ex08.chain", tm.Chain(_v_members(d, arm=d["arm_deg"]), left="clamped",
+                                                 right="free", kind="planar")),
+                 "incorrect", r"arm's angle=%g is %g rad" % (d["arm_deg"], d["arm_deg"]))
+    _status(vx.check("ex08.chain", tm.Chain(_v_members(d), left="clamped", right="free",
+                                            kind="planar")), "correct")
+    for ends, pattern in [(("pinned", "free"), r"welded"), (("free", "clamped"), r"left is point 0"),
+                          (("clamped", "clamped"), r"lamp end is free"), (("clamped", "pinned"),
+                                                                          r"not pinned"),
+                          (("free", "free"), r"three rigid-body modes")]:
+        chain = tm.Chain(_v_members(d), left=ends[0], right=ends[1], kind="planar")
+        fb = _status(vx.check("ex08.chain", chain), "incorrect", pattern)
+        assert len(fb.hints) == 1, fb.message
+
+
+@pytest.mark.parametrize("variant", VARIANT_IDS, indirect=True)
+def test_variant_slipped_frames_against_the_reference(variant):
+    """The omega part names the slips from their exact frequencies (mpmath, not vibkit's), and
+    each slipped frame differs from the right one by > 1 % in some mode (5x the tolerance)."""
+    d = variant
+    k = _key(d)
+    ref = _v_exact(k)
+    cases = [(_v_exact(k, "90", repr(d["arm_deg"])), r"angle=90 is 90 rad"),
+             (_v_exact(k, arm=f"pi / 2 - {int(d['arm_deg'])} * pi / 180"), r"above the HORIZONTAL"),
+             (_v_exact(k, boundaries=("pinned", "free")), r"welded"),
+             # in-line members with EA x 1e8: axial and transverse motion decouple exactly and
+             # the axial modes move 1e4 higher, so these are the straight transverse cantilever's
+             (_v_exact(k, "0", "0", EA_factor=10**8), r"straight transverse cantilever")]
+    for w, pattern in cases:
+        assert np.max(np.abs(w / ref - 1)) > 1e-2
+        fb = _status(vx.check("ex08.omega", w), "incorrect", pattern)
+        assert len(fb.hints) == 1, fb.message
+    _status(vx.check("ex08.omega", ref / (2 * np.pi)), "incorrect", "Hz")
+    _status(vx.check("ex08.omega", ref**2), "incorrect", r"omega\^2")
+
+
+@pytest.mark.parametrize("variant", VARIANT_IDS, indirect=True)
+def test_variant_orthogonality(variant):
+    d = variant
+    modes = ex.frame_modes().normalize("max")
+    O = _normalise(_products(modes, d=d))
+    # reference: the orthogonality theorem, O = I; 60 Gauss points per member (rounding,
+    # measured below 1e-14 on these variants; bound 1e-11)
+    assert np.max(np.abs(O - np.eye(4))) < 1e-11
+    _status(vx.check("ex08.ortho", O), "correct")
+    _status(vx.check("ex08.ortho_error", np.max(np.abs(O - np.diag(np.diag(O))))), "correct")
+    _status(vx.check("ex08.ortho", _products(modes, d=d)), "incorrect", r"raw products")
+    for kw, pattern in [(dict(members=False), r"only the lamp's terms"),
+                        (dict(tip=False), r"lamp is missing from the operator"),
+                        (dict(J=False), r"lamp rotates too"),
+                        (dict(comps=(1,)), r"not only the Y displacement"),
+                        (dict(comps=(0,)), r"not only the X displacement")]:
+        fb = _status(vx.check("ex08.ortho", _normalise(_products(modes, d=d, **kw))), "incorrect",
+                     pattern)
+        assert len(fb.hints) == 1, fb.message
+
+
+@pytest.mark.parametrize("variant", VARIANT_IDS, indirect=True)
+def test_variant_fem_error_and_order(variant):
+    """Reference: the own numpy frame FEM relative to the exact mpmath frequency of mode 4."""
+    d = variant
+    props = dict(EI=d["EI"], EA=d["EA"], rhoA=d["rhoA"])
+    a = np.deg2rad(d["arm_deg"])
+    members = [dict(props, L=d["L1"], angle=np.pi / 2), dict(props, L=d["L2"], angle=a)]
+    exact = _v_exact(_key(d))
+
+    def errors(mode=3, meshes=(1, 2, 4, 8)):
+        return np.array([frame_fem(members, ("clamped", "free"), n,
+                                   joint_mass={2: (d["m"], d["J"])}).frequencies(4)[mode]
+                         / exact[mode] - 1 for n in meshes])
+
+    e = errors()
+    assert np.all(e > 0) and 12 < e[-2] / e[-1] < 20          # h^4: "about 16" (answer b)
+    # vibkit's from_chain against the reference FEM: the same elements, agreement to the eigen
+    # solvers' rounding (as for the default data: 1e-5 relative on errors >= 1e-5)
+    assert np.allclose(ex.fem_errors(), e, rtol=1e-5, atol=0)
+    _status(vx.check("ex08.fem_error", e), "correct")
+    _status(vx.check("ex08.fem_order", "b"), "correct")
+    for wrong, pattern in [(1 / (1 + e) - 1, r"relative to the exact value"),
+                           (-e, r"upper bounds"), (e * exact[3], r"absolute errors in rad/s"),
+                           (100 * e, r"not in percent"), (errors(mode=0), r"that is mode 1"),
+                           (errors(meshes=(2, 4, 8, 16)), r"EACH member: use 1, 2, 4, 8")]:
+        fb = _status(vx.check("ex08.fem_error", wrong), "incorrect", pattern)
+        assert len(fb.hints) == 1, fb.message
+
+
+@pytest.mark.parametrize("variant", VARIANT_IDS, indirect=True)
+def test_variant_every_catalogued_mistake_gets_its_own_hint(variant):
+    """As tests/test_exercises.py does for the default data: each value in a part's mistake
+    list is rejected with exactly its hint under the variant (none shadows another)."""
+    n = 0
+    for pid in vx.exercise_ids("ex08"):
+        for wrong, hint in vx._part(pid).mistakes():
+            if not callable(wrong):
+                fb = vx.check(pid, wrong)
+                assert fb.status == "incorrect" and fb.hints == (hint,), (pid, fb.message)
+                n += 1
+    assert n >= 25
+
+
+def test_variant_notebook_states_the_data_and_no_answer():
+    """The graded sheet of a student: that student's data in the setup cell, no solution, no
+    hidden test, no default numbers in the text, and no expected answer of the variant (each
+    number searched for to 4 significant digits); without a roster, the single version."""
+    import json
+    from pathlib import Path
+
+    from vibkit.exercise_data.student import personalise
+    from vibkit.exercise_data.variants import Variant, draw, using
+
+    path = Path(__file__).resolve().parents[1] / "exercises" / "08_planar_frame.ipynb"
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    out = personalise(nb, name=path.name, student="s042")
+    text = json.dumps(out)
+    g = draw(ex, "s042")
+    assert f'vx.given(\\"ex08\\", student=\\"s042\\", data={g!r})' in text
+    assert out["metadata"]["vibkit"] == {"exercise": "ex08", "student": "s042", "version": "graded"}
+    assert "BEGIN SOLUTION" not in text and "HIDDEN TESTS" not in text
+    for default in ("30 deg", "deg2rad(30)", "pi / 6", "pi/6", "1.2 m", "0.8 m"):
+        assert default not in text, default
+    for data, sid in ((g, "s042"), (G, None)):
+        with using(Variant("ex08", data, sid, graded=sid is not None)):
+            answers = [ex.frame_modes().omega, ex.fem_errors(), ex._five()]
+        for v in np.concatenate(answers):
+            assert f"{v:.4g}" not in text, v
+    single = json.dumps(personalise(nb, name=path.name))
+    assert "BEGIN SOLUTION" not in single and "student=" not in single
