@@ -104,3 +104,46 @@ def test_bad_input_and_resonance():
     w1 = float(tm.modes(c2).omega[0])
     r = tm.modal_steady_state(c2, w1, loads=[tm.PointLoad(at=2, F=1.0), tm.PointLoad(at=4, F=-1.0)])
     assert np.all(np.isfinite(r.states)) and abs(r.q[0]) == 0.0
+
+
+_FULL = {"kind": "operator", "members": {}, "coupling": "full"}
+_NON_PROPORTIONAL = {
+    # (chain, loads, response point): one damper somewhere, so C_kp is full
+    "cantilever, tip mass and tip damper": (
+        lambda: tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0), tm.LumpedMass(m=0.2), tm.GroundSpring(k=0.0, c=0.1)]),
+        [tm.PointLoad(at=3, F=1.0)], 3),
+    "pinned-pinned, damper to ground inside the span": (
+        lambda: tm.Chain([tm.Beam(EI=2.0, rhoA=1.0, L=0.4), tm.GroundSpring(k=0.0, c=0.5),
+                          tm.Beam(EI=2.0, rhoA=1.0, L=0.6)], left="pinned", right="pinned"),
+        [tm.PointLoad(at=2, F=1.0)], 2),
+    "cantilever with a damped hinge and a damped tip spring": (
+        lambda: tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=0.5), tm.RotationalSpring(k=20.0, c=0.05),
+                          tm.Beam(EI=1.0, rhoA=2.0, L=0.5), tm.GroundSpring(k=3.0, c=0.2)]),
+        [tm.PointLoad(at=4, F=1.0)], 4),
+}
+
+
+@pytest.mark.parametrize("case", sorted(_NON_PROPORTIONAL))
+@pytest.mark.parametrize("W", [2.0, 10.0, 30.0])
+def test_full_coupling_converges_with_modes_and_diagonal_stays_off(case, W):
+    """Reference: the exact extended-transfer-matrix steady state (tm.steady_state, itself
+    checked against FEM and the classic solve above).  With the full C_kp the error is modal
+    truncation only: a point force excites mode k by V^k(x) and the response has V^k(x)^2 /
+    omega_k^2 ~ k^-4, so the tail falls like n^-3 or faster (a factor 8 or more per doubling; measured 4.9 to 31
+    over 4 -> 8 -> 16 -> 32 modes, asserted > 2) and is below 1e-4 at 32 modes (measured 7.3e-5 at
+    most).  With C diagonal the error settles on the dropped coupling (measured 6e-4 to 0.13 at
+    32 modes, changing by at most 18 % from 16 to 32 modes, asserted 25 %) above 5 times the
+    full-coupling one (measured 11 at least)."""
+    make, loads, point = _NON_PROPORTIONAL[case]
+    chain = make()
+    exact = complex(tm.steady_state(chain, W, loads=loads).Y[point])
+
+    def error(n, damping):
+        z = complex(tm.modal_steady_state(chain, W, loads=loads, n_modes=n, damping=damping).Y[point])
+        return abs(z - exact) / abs(exact)
+
+    full = [error(n, _FULL) for n in (4, 8, 16, 32)]
+    assert all(b < a / 2 for a, b in zip(full, full[1:])), full
+    assert full[-1] < 1e-4
+    diag16, diag32 = error(16, "diagonal"), error(32, "diagonal")
+    assert abs(diag32 - diag16) < 0.25 * diag32 and diag32 > 5 * full[-1]
