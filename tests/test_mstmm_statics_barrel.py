@@ -180,6 +180,16 @@ def test_plot_static_fields_values_units_and_bodies():
         assert np.nanmax(np.abs(si.values[3])) == pytest.approx(np.nanmax(np.abs(p.values[3])) * 1e3, rel=1e-14)
     finally:
         plt.close(si.axes[0].figure)
+    # supports drawn: the two Support elements; of the ends only those that hold Y
+    for chain, lines in ((c, [0.6, 2.1]),
+                         (tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0)], left="clamped", right="sliding"), [0.0]),
+                         (tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=1.0)], left="pinned", right="pinned"), [0.0, 1.0])):
+        q = plot_static_fields(tm.static_response(chain, loads=tm.self_weight(chain)))
+        try:
+            drawn = sorted({float(ln.get_xdata()[0]) for ln in q.axes[0].get_lines() if ln.get_linestyle() == ":"})
+            assert drawn == lines
+        finally:
+            plt.close(q.axes[0].figure)
     with pytest.raises(OptionError, match="units"):
         plot_static_fields(s, units="imperial")
     with pytest.raises(ParameterError, match="static StateResponse"):

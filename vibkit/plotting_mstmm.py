@@ -265,7 +265,7 @@ def plot_static_fields(response, axes=None, *, units: str = "engineering", n_per
     Rigid bodies are shaded (labelled once, "rigid body"); inside them Y (linear) and Theta
     (constant) are drawn, M and Q are not: a body's internal forces are not states of the
     chain (with :func:`vibkit.mstmm.self_weight` the body's weight sits at its input point).
-    Supports (Support elements and held ends) are dotted vertical lines.
+    Supports (Support elements and ends that hold Y: clamped, pinned) are dotted vertical lines.
 
     Returns
     -------
@@ -314,8 +314,8 @@ def plot_static_fields(response, axes=None, *, units: str = "engineering", n_per
               if type(e).__name__ == "RigidBody" and response.x[i + 1] > response.x[i]]
     held = [response.x[i] for i, e in enumerate(chain.elements) if e.grounding == "rigid"]
     kd = chain.kind_info
-    held += [response.x[0]] if kd.fixed(chain.left) else []
-    held += [response.x[-1]] if kd.fixed(chain.right) else []
+    held += [response.x[0]] if 0 in kd.fixed(chain.left) else []       # ends holding Y
+    held += [response.x[-1]] if 0 in kd.fixed(chain.right) else []
     lines = []
     for k, ax in enumerate(axes):
         (line,) = ax.plot(x, values[k], label=label)
