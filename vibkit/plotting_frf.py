@@ -275,7 +275,7 @@ def _owner(wk: float, circles) -> int | None:
     return int(np.argmin([abs(np.log(wk / c.omega)) if wk > 0 else np.inf for c in circles]))
 
 
-def _label_marks(ax, w, h, idx, circles, color):
+def _label_marks(ax, w, h, idx, circles, color, fmt="ω = {:.3g}"):
     """Dots at h[idx] and labels ``ω = ...`` placed radially outward from the centre of the
     circle each mark belongs to (from the middle of the curve without circles); a label that
     would overlap an earlier one (the natural frequencies and the larger circles first) or
@@ -291,7 +291,7 @@ def _label_marks(ax, w, h, idx, circles, color):
         d = d / abs(d) if abs(d) > 0 else complex(0.7, 0.7)
         ha = "left" if d.real > 0.38 else "right" if d.real < -0.38 else "center"
         va = "bottom" if d.imag > 0.38 else "top" if d.imag < -0.38 else "center"
-        texts.append(ax.annotate(f"ω = {w[k]:.3g}", (h.real[k], h.imag[k]), textcoords="offset points",
+        texts.append(ax.annotate(fmt.format(w[k]), (h.real[k], h.imag[k]), textcoords="offset points",
                                  xytext=(gap * d.real, gap * d.imag), ha=ha, va=va, fontsize="small",
                                  annotation_clip=False))
         at_omega = o is not None and abs(w[k] - circles[o].omega) <= 0.5 * circles[o].zeta * circles[o].omega
@@ -386,7 +386,7 @@ def _nyquist_axes(ax, n_zoom):
 
         zcols = 1 if n_zoom <= 3 else 2
         zrows = -(-n_zoom // zcols)
-        fig, first = subplots(size=(6.4 * (2 + zcols) / 3 * 1.1, max(4.6, 2.6 * zrows)))
+        fig, first = subplots(size=(6.4 * (2 + zcols) / 3, max(4.4, 2.2 * zrows)))
         first.remove()
         gs = fig.add_gridspec(zrows, 1 + zcols, width_ratios=[2.0] + [1.0] * zcols)
         axes = [fig.add_subplot(gs[:, 0])]
@@ -441,8 +441,8 @@ def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "re
         The unit of the axis labels.
     zoom : bool
         Also a panel for each circle smaller than :data:`ZOOM_BELOW` (a third) of the
-        largest, centred on it and 1.9 diameters wide, with its marks labelled there (their
-        dots stay in the overview): the circles of weakly responding modes are often a few
+        largest, centred on it and at least 1.9 diameters wide, with its marks labelled
+        there by the frequency alone (their dots stay in the overview): the circles of weakly responding modes are often a few
         per cent of the largest and unreadable in the overview.  Needs ``circles``; ``ax``
         is then a sequence of the overview and one Axes per such circle (when there is none,
         one Axes as without zoom).
@@ -502,7 +502,7 @@ def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "re
             c = circles[r]
             a.plot(h.real, h.imag, color=line.get_color())
             _draw_circle(a, c)
-            _, zt, zr = _label_marks(a, w, h, idx[owners == r], circles, line.get_color())
+            _, zt, zr = _label_marks(a, w, h, idx[owners == r], circles, line.get_color(), fmt="{:.3g}")
             zoom_texts.append(zt)
             groups.append((a, zt, zr))
             half = 0.95 * c.diameter
