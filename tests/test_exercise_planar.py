@@ -552,3 +552,25 @@ def test_variant_notebook_states_the_data_and_no_answer():
             assert f"{v:.4g}" not in text, v
     single = json.dumps(personalise(nb, name=path.name))
     assert "BEGIN SOLUTION" not in single and "student=" not in single
+
+
+def test_a_solved_chain_travels_to_the_grader():
+    """The grader unpickles answers as vibkit classes and numpy arrays only: a chain that
+    tm.modes has used (its setup cache holds scipy sparse matrices) must come back, without
+    the cache, and pass on the variant it was built for."""
+    import io
+    import pickle
+
+    from vibkit.exercise_data.grading import _Restricted
+    from vibkit.exercise_data.variants import Variant, draw, using
+
+    d = draw(ex, "s123")
+    frame = tm.Chain(_v_members(d), left="clamped", right="free", kind="planar")
+    w = tm.modes(frame, n=4).omega
+    assert frame.setup_cache()
+    back = _Restricted(io.BytesIO(pickle.dumps(frame))).load()
+    assert "_setup" not in vars(back) and back.kind == "planar"
+    # the same frame: identical frequencies from the rebuilt setup (same arithmetic)
+    assert np.array_equal(tm.modes(back, n=4).omega, w)
+    with using(Variant("ex08", d, "s123", graded=True)):
+        _status(ex.PARTS[1].check(back), "correct")

@@ -140,6 +140,10 @@ class Chain:
             object.__setattr__(self, "_setup", cache)
         return cache
 
+    def __getstate__(self):
+        """Pickled without :meth:`setup_cache` (solver objects, rebuilt on first use)."""
+        return {k: v for k, v in self.__dict__.items() if k != "_setup"}
+
     # -- description -------------------------------------------------------------------
     @property
     def kind_info(self):
