@@ -13,6 +13,11 @@ References (none of them vibkit's solver):
 Tolerances: the checker accepts ``2e-3`` relative per frequency (answers typed from 4-digit
 printouts); every slipped frame differs from the right one by at least 1 % in some frequency
 (measured with the reference, asserted below), so the verdicts cannot flip on rounding.
+
+Personal numbers: four students' variants get the same references computed from their own
+data (the mpmath frame, the numpy FEM, the 60-point orthogonality theorem), every slip written
+with their numbers gets its own hint and no other, and their graded sheet carries no answer;
+tests/test_exercises_variants.py checks the separations on 80 ids.
 """
 
 from __future__ import annotations

@@ -29,6 +29,8 @@ its order of convergence.
 Expected answers are computed from :data:`GIVEN` at check time with :func:`vibkit.mstmm.modes`
 and :func:`vibkit.fem.from_chain`; ``tests/test_exercise_planar.py`` checks them against an
 independent exact dynamic-stiffness solution in high precision (``tests/_planar_reference.py``).
+Personal numbers: :func:`draw` (the ranges) and :func:`well_posed`; every hint that names a
+number (the arm's angle, the lengths) is computed from the active data.
 """
 
 from __future__ import annotations
@@ -52,8 +54,9 @@ N = 4                      # modes asked for
 RTOL = 2e-3                # frequencies typed from 4-digit printouts pass (parts.py)
 #: bound on a normalised augmented product off the diagonal: the library's products are
 #: orthogonal to <= 1e-12 and a Gauss rule of 40 points per member integrates these smooth
-#: mode shapes (beta L < 6) to rounding, so 1e-8 leaves >= 1e4 headroom; an approximate mass
-#: operator (a FEM mass matrix, a coarse rule) gives 1e-6 .. 1e-2
+#: mode shapes (beta L up to 7.5 measured on the variants) to rounding (well_posed asks for 1e-11;
+#: measured <= 4e-15), so 1e-8 leaves >= 1e3 headroom; an approximate mass operator (a FEM
+#: mass matrix, a coarse rule) gives 1e-6 .. 1e-2
 ORTHO_BOUND = 1e-8
 _NG = 40                   # Gauss points per member for the products
 
