@@ -310,6 +310,8 @@ def test_nyquist_zoom_panels_show_the_small_circles():
     with vp.context("lecture"):
         p = plot_nyquist(w, H, circles=circles, zoom=True)
     p.line.figure.canvas.draw()
+    assert p.line.figure.get_size_inches() == pytest.approx([6.4 * 1.3, 4.4 * 1.3])   # lecture scale
+    assert all(a.yaxis.get_ticklabels()[0].get_fontsize() == 12.0 for a in p.axes)
     assert len(p.axes) == 3 and len(p.zoom_texts) == 2
     for a, c in zip(p.axes[1:], small):
         (x0, x1), (y0, y1) = a.get_xlim(), a.get_ylim()

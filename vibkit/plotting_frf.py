@@ -8,8 +8,9 @@ given axes only, never calls ``plt.show()`` and returns the artists it drew.
 * :func:`plot_magnification`: |X| / X_st and the phase lag against r for several zeta, each
   peak ``r = sqrt(1 - 2 zeta²)`` marked (:mod:`vibkit.sdof`);
 * :func:`plot_bode`: |H| (log or dB) over the phase in degrees (:func:`vibkit.frf_phase`);
-* :func:`plot_nyquist`: Re H against Im H, frequencies marked along the curve, modal circles
-  (:func:`vibkit.modal_circles`) dashed;
+* :func:`plot_nyquist`: Re H against Im H, frequencies marked along the curve (labels kept
+  clear of each other and inside the axes), modal circles (:func:`vibkit.modal_circles`)
+  dashed, and with ``zoom=True`` a panel for each circle too small to read in the overview;
 * :func:`plot_mac`: a MAC matrix (:func:`vibkit.mac`) as an annotated heat map;
 * :func:`plot_convergence`: relative frequency error against n, log-log, with the closed-form
   rate (:mod:`vibkit.convergence`).
@@ -294,6 +295,7 @@ def _label_marks(ax, w, h, idx, circles, color, fmt="ω = {:.3g}"):
         texts.append(ax.annotate(fmt.format(w[k]), (h.real[k], h.imag[k]), textcoords="offset points",
                                  xytext=(gap * d.real, gap * d.imag), ha=ha, va=va, fontsize="small",
                                  annotation_clip=False))
+        texts[-1].set_in_layout(False)      # the layout engine sizes the axes; labels fit inside
         at_omega = o is not None and abs(w[k] - circles[o].omega) <= 0.5 * circles[o].zeta * circles[o].omega
         rank.append((0 if at_omega else 1, -(circles[o].diameter if o is not None else 0.0)))
     return dots, texts, rank
@@ -357,10 +359,11 @@ def _place_labels(fig, groups) -> None:
                                   np.abs(corners[:, 1] - cy).max())
                 ax.set_xlim(cx - half, cx + half)
                 ax.set_ylim(cy - half, cy + half)
-        if not changed:
+        if not changed:                    # the layout just drawn is final: no redraw
             break
-    fig.draw_without_rendering()
-    renderer = fig._get_renderer()       # any canvas, also a bare Figure()
+    else:
+        fig.draw_without_rendering()
+        renderer = fig._get_renderer()
     for ax, texts, rank in groups:
         kept, boxes = _kept_labels(ax, texts, rank, renderer)
         box = ax.get_window_extent(renderer)
