@@ -152,8 +152,10 @@ def test_plot_magnification_marks_the_peaks():
     np.testing.assert_array_equal(p.peaks.get_xdata(), rp)
     np.testing.assert_array_equal(p.peaks.get_ydata(), hp)
     assert p.axes[0].get_ylim() == (0.0, 6.0)
-    with pytest.raises(ParameterError, match="zeta must be >= 0"):
+    with pytest.raises(ParameterError, match=r"zetas must be >= 0; zetas\[1\]=-0.1"):
         plot_magnification([0.1, -0.1])
+    with pytest.raises(ParameterError, match=r"r must be >= 0; r\[2\]=-2.0"):   # the caller's index
+        plot_magnification([0.1], r=[1.0, 1.0, -2.0])
     with pytest.raises(ParameterError, match="axes must be a pair"):
         plot_magnification([0.1], axes=Figure().add_subplot())
 

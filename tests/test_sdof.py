@@ -3,6 +3,7 @@
 
 import re
 
+import matplotlib.pyplot as plt
 import mpmath
 import numpy as np
 import pytest
@@ -10,6 +11,7 @@ from scipy.optimize import minimize_scalar
 
 import vibkit as vk
 from vibkit.errors import NotFiniteError, ParameterError, ShapeError
+from vibkit.plotting_frf import plot_magnification
 
 EPS = np.finfo(float).eps
 R = np.concatenate([np.linspace(0.0, 3.0, 61), [0.999, 1.001, 1e-8, 50.0, 1e3]])
@@ -146,6 +148,10 @@ SCALAR_CASES = [
     (lambda: vk.resonance_peak(0.0), ParameterError, "zeta=0.0"),
     (lambda: vk.resonance_peak(-0.5), ParameterError, "zeta=-0.5"),
     (lambda: vk.resonance_peak(np.inf), NotFiniteError, "zeta=inf"),
+    (lambda: plot_magnification(-0.1), ParameterError, "zetas=-0.1"),
+    (lambda: plot_magnification(0.1, r=-3), ParameterError, "r=-3.0"),
+    (lambda: vk.harmonic_response(vk.chain([1.0], [1.0], dampers=[0.1]), [1.0], np.nan),
+     NotFiniteError, "Omega=nan"),
 ]
 
 
@@ -156,6 +162,7 @@ def test_scalar_input_is_named_as_a_scalar(call, error, named):
     msg = str(info.value)
     assert named in msg, msg
     assert "()" not in msg and "[]" not in msg and "index" not in msg, msg
+    plt.close("all")
 
 
 from hypothesis import given, strategies as st  # noqa: E402

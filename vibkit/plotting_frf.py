@@ -95,16 +95,21 @@ def plot_magnification(zetas=(0.0, 0.1, 0.2, 0.3, 0.5, 1.0), r=None, axes=None, 
     """
     from .sdof import magnification, phase_lag, resonance_peak
 
-    z = np.atleast_1d(finite_array("zetas", zetas))
+    from ._checks import entry, scalar
+
+    given = [("zetas", finite_array("zetas", zetas))]
+    if r is not None:
+        given.append(("r", finite_array("r", r)))
+    for name, arr in given:                             # a scalar reads as itself (name=value)
+        if np.any(arr < 0):
+            raise ParameterError(f"{name} must be >= 0; {entry(name, arr, arr < 0)}")
+    z = np.atleast_1d(given[0][1])
     if z.ndim != 1 or z.size == 0:
         raise ShapeError(f"zetas must be a non-empty 1-D sequence; got shape {np.shape(zetas)}")
-    rr = np.linspace(0.0, 3.0, 601) if r is None else np.atleast_1d(finite_array("r", r))
+    rr = np.linspace(0.0, 3.0, 601) if r is None else np.atleast_1d(given[1][1])
     if rr.ndim != 1:
         raise ShapeError(f"r must be 1-D; got shape {rr.shape}")
-    from ._checks import scalar
-
     ymax = scalar("ymax", ymax, positive=True)
-    magnification(rr[rr != 1.0], z[:, None])            # checks the values, names bad ones
     ax_m, ax_p = _two_axes(axes, (6.4, 5.2))
     mags, phases = [], []
     for zeta in z:
