@@ -5,8 +5,11 @@ drift, and a finite-element model of the same chain (``vibkit.fem.from_chain``, 
 beams): on a fine mesh (160 elements per beam) the FE equations are solved in closed form in
 this file (scipy eigh of the FE matrices, every FE mode kept, exact responses to step and
 ramp loads), and -- marked slow -- integrated by DOP853 (``vibkit.forced_response(...,
-method="direct")``) on a coarse mesh.  Tolerances are stated per test (FE discretisation and
-modal truncation budgets measured: ~1e-5 and ~1e-6 relative for the fine mesh and 20 modes).
+method="direct")``) on a coarse mesh.  Half-sine pulses on chains of rigid bodies, beams and
+springs: the exact FE solution (all modes, closed form per mode) against the modal truncation
+bound 1.77 F0 G_res(n) (static residual flexibility times the half-sine's shock spectrum
+peak).  Tolerances are stated per test (FE discretisation and modal truncation budgets
+measured: ~1e-5 and ~1e-6 relative for the fine mesh and 20 modes).
 """
 
 from __future__ import annotations
@@ -231,3 +234,64 @@ def test_transient_rejects_bad_input():
         tm.transient_response(SDOF, t, n_modes=0)
     with pytest.raises(ParameterError, match=r"needs real load amplitudes; loads\[0\].F = \(1\+2j\) is complex"):
         tm.transient_response(SDOF, t, loads=[tm.PointLoad(at=1, F=1.0 + 2.0j)])
+
+
+def _half_sine_fe(mdl, f, t, F0, Tp):
+    """Exact FE response to the force ``f F0 sin(pi t / Tp)`` on ``[0, Tp]`` (zero after), from
+    rest, with all FE modes: mode i during the pulse ``q = f_i (sin a t - (a / w) sin w t) /
+    (w^2 - a^2)``, ``a = pi / Tp``, and free vibration from its state at ``Tp`` afterwards."""
+    from scipy.linalg import eigh
+
+    lam, X = eigh(mdl.K, mdl.M)
+    w, a = np.sqrt(lam)[:, None], np.pi / Tp
+    s = np.minimum(t, Tp)[None, :]
+    q = (np.sin(a * s) - (a / w) * np.sin(w * s)) / (w**2 - a**2)
+    v = a * (np.cos(a * s) - np.cos(w * s)) / (w**2 - a**2)
+    after = t[None, :] - Tp
+    q = np.where(after <= 0, q, q * np.cos(w * after) + v / w * np.sin(w * after))
+    return X @ ((X.T @ f)[:, None] * F0 * q)
+
+
+RIGID_FLEXIBLE = {   # chain, loaded point, pulse duration Tp [s], end time [s]
+    "carriage with a payload on a joint": (
+        tm.Chain([tm.Spring(k=2 * np.pi**2), tm.LumpedMass(m=0.5), tm.Beam(EI=0.0547, rhoA=1.0, L=1.0),
+                  tm.RotationalSpring(k=0.2), tm.RigidBody(m=0.1, J=1e-3, L=0.1)]), 1, 0.5, 5.0),
+    "beam - rigid body - joint - beam, pushed at the tip": (
+        tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=0.6), tm.RigidBody(m=0.4, J=0.02, L=0.3),
+                  tm.RotationalSpring(k=20.0), tm.Beam(EI=1.0, rhoA=1.0, L=0.5)]), 4, 0.05, 1.0),
+    "pinned beam on a ground spring, mass, beam and rigid body": (
+        tm.Chain([tm.Beam(EI=2.0, rhoA=1.0, L=0.7), tm.GroundSpring(k=30.0), tm.LumpedMass(m=0.3, J=0.01),
+                  tm.Beam(EI=1.0, rhoA=0.8, L=0.5), tm.RigidBody(m=0.2, J=0.005, L=0.2)],
+                 left="pinned", right="free"), 2, 0.1, 2.0),
+}
+
+
+@pytest.mark.parametrize("name", list(RIGID_FLEXIBLE))
+def test_half_sine_pulse_on_rigid_flexible_chains_within_the_truncation_bound(name):
+    """A half-sine pulse F0 sin(pi t / Tp) at a point of a chain of rigid bodies, beams and
+    springs: the n-mode response at the loaded point differs from the exact FE solution (80
+    Hermite elements per beam, all FE modes, closed form per mode) by at most the modal
+    truncation bound 1.77 F0 G_res(n), where G_res(n) = G - sum_{k<=n} Y_k^2 / omega_k^2 is the
+    static flexibility the n modes leave out (G from static_response, the transfer matrices)
+    and 1.77 the largest value of the half-sine's shock response spectrum (every left-out term
+    has the sign of the flexibility at the loaded point).  Measured 0.5-1.64 F0 G_res over n =
+    1 ... 8; from 6 modes on the left-out modes respond quasi-statically, so the error is also
+    at least 0.8 F0 G_res (measured 1.0-1.19): the bound is sharp.  FE budget 1e-6 of the peak
+    (80 elements: discretisation ~1e-8 relative at these modes)."""
+    chain, at, Tp, T = RIGID_FLEXIBLE[name]
+    F0 = 1.0
+    t = np.linspace(0.0, T, 201)
+    mdl = fem.from_chain(chain, elements_per_member=80)
+    Yf = mdl.point_displacements(_half_sine_fe(mdl, mdl.load_vector([tm.PointLoad(at=at, F=1.0)]), t, F0, Tp))[at, 0]
+    G = tm.static_response(chain, loads=[tm.PointLoad(at=at, F=1.0)]).Y[at]
+    am = tm.modes(chain, n=8)
+    Ya = np.array([v.points[at, 0] for v in am])
+    pulse = lambda s: F0 * np.sin(np.pi * s / Tp) if 0.0 <= s <= Tp else 0.0   # noqa: E731
+    for n in (1, 2, 3, 4, 6, 8):
+        r = tm.transient_response(chain, t, loads=[tm.PointLoad(at=at, F=pulse)], n_modes=n, breakpoints=[Tp])
+        G_res = G - np.sum(Ya[:n] ** 2 / am.omega[:n] ** 2)
+        dev = np.abs(r.Y[at] - Yf).max()
+        assert G_res > 0, (name, n)
+        assert dev <= 1.77 * F0 * G_res + 1e-6 * np.abs(Yf).max(), (name, n, dev / (F0 * G_res))
+        if n >= 6:
+            assert dev >= 0.8 * F0 * G_res, (name, n, dev / (F0 * G_res))
