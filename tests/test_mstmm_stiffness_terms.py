@@ -186,3 +186,38 @@ def test_random_chains_split_and_cancel(spec, left, right):
     assert s.asymmetry(s.total) < 1e-10
     assert np.abs(s.total - np.diag(np.asarray(m.omega) ** 2)).max() < 1e-10 * s.scale
     assert np.abs(s.ends).max() < 1e-10 * s.scale
+
+
+_TRANSVERSE = ["cantilever, two beams and a mass", "free-free mixed", "pinned rigid bodies on springs",
+               "beam over a support"]
+
+
+@pytest.mark.parametrize("name", _TRANSVERSE)
+def test_bodies_against_mass_products_of_the_shapes(name):
+    """Each body's S_j + B_j (end terms from the point states) against omega_k^2 <M V^k, V^p>_j
+    computed here from the mode shapes alone: a 40-point Gauss-Legendre rule over each whole
+    Beam on ``v.body(j)(x)`` (exact for the pieces to rounding), ``m u_c^k u_c^p + J Theta^k
+    Theta^p`` for a RigidBody (``u_c = Y_I + a Theta_I``) and ``m Y^k Y^p + J Theta^k Theta^p``
+    for a LumpedMass; zero for springs and supports.  1e-10 of the scale (vectors to ~1e-10;
+    measured <= 3.5e-15); the entries (k, p) and (p, k) of a body are in the ratio
+    omega_k^2 / omega_p^2 wherever the mass product is not small (> 1e-3, ratio to 1e-8)."""
+    chain, n = CHAINS[name]
+    m = tm.modes(chain, n=n)
+    s = tm.stiffness_terms(m)
+    xg, wg = np.polynomial.legendre.leggauss(40)
+    w2 = np.asarray(m.omega) ** 2
+    for j, e in enumerate(chain.elements):
+        if isinstance(e, tm.Beam):
+            x = 0.5 * e.L * (xg + 1.0)
+            Y = np.array([v.body(j)(x) for v in m])
+            M = (Y * (0.5 * e.L * wg * e.rhoA)) @ Y.T
+        elif isinstance(e, (tm.RigidBody, tm.LumpedMass)):
+            Yi, Th = np.array([v.body(j) for v in m]).T
+            u = Yi + e.a * Th if isinstance(e, tm.RigidBody) else Yi
+            M = e.m * np.outer(u, u) + e.J * np.outer(Th, Th)
+        else:
+            M = np.zeros((len(m), len(m)))
+        assert np.abs(s.body[j] - w2[:, None] * M).max() < 1e-10 * s.scale, (name, j)
+        big = np.abs(M) > 1e-3 * np.abs(M).max() if np.any(M) else np.zeros_like(M, bool)
+        k, p = np.nonzero(big & (w2[None, :] > 0) & (w2[:, None] > 0))
+        assert np.allclose(s.body[j][k, p] * w2[p], s.body[j][p, k] * w2[k], rtol=1e-8, atol=0), (name, j)
