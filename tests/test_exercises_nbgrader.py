@@ -111,6 +111,45 @@ def test_annotate_cli_check_and_course_layout(tmp_path, capsys):
     assert (course / "source" / "hw1" / src.name).is_file()
 
 
+def test_require_grades_with_the_submitters_numbers(tmp_path, monkeypatch, capsys):
+    """The hidden test of a part: silent pass for a right answer, AssertionError with the
+    immediate feedback's hint for a wrong one; under nbgrader's autograde (its environment
+    variable, the autograded/<student>/<assignment>/ folder) the submitter's numbers count,
+    as in vibkit-exercises grade.  Reference: the omega of vibkit's modal solver for those
+    numbers (the chain's closed form is pinned in test_exercises_variants.py)."""
+    import numpy as np
+
+    import vibkit as vk
+    from vibkit.exercise_data.nbgrader_course import require
+
+    def omega(sid=None):
+        g = vx.given("ex02") if sid is None else draw(module("ex02"), sid)
+        return vk.modes(vk.models.three_dof_chain(g["m"], g["k"])).omega
+
+    vx.given("ex02")
+    require("ex02.omega", omega())                                 # the single version
+    with pytest.raises(AssertionError, match="not right yet.*Solve det"):
+        require("ex02.omega", 2 * np.pi * omega())
+    with pytest.raises(ParameterError, match="part_id must be a part"):
+        require("ex02.nothing", omega())
+    try:
+        vx.given("ex02", student="s01")
+        require("ex02.omega", omega("s01"))                        # outside nbgrader: s01's
+        folder = tmp_path / "autograded" / "s05" / "ex02"
+        folder.mkdir(parents=True)
+        monkeypatch.chdir(folder)
+        monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
+        capsys.readouterr()
+        with pytest.raises(AssertionError, match="another student's variant: this notebook is s01's"):
+            require("ex02.omega", omega("s01"))
+        require("ex02.omega", omega("s05"))                        # s05's numbers count
+        assert "graded with the data of s05" in capsys.readouterr().out
+        monkeypatch.delenv("NBGRADER_EXECUTION")                   # not nbgrader: the notebook's
+        require("ex02.omega", omega("s01"))
+    finally:
+        vx.given("ex02")
+
+
 # ---------------------------------------------------------------- courses
 def _env(tmp: Path) -> dict:
     env = dict(os.environ)
