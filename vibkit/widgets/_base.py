@@ -216,7 +216,9 @@ class Explorer(widgets.VBox):
         one, drawing again only the groups of axes where something changed (see
         :class:`._frames.Frames`), or a complete draw when that is not possible.  Under
         ipympl the canvas then sends the pixels that changed (at once: no round trip to the
-        browser for a draw request); otherwise the view gets a fresh PNG.
+        browser for a draw request) and the figure is no longer stale, so that pyplot's
+        redraw of stale figures after each message does not draw it again; otherwise the
+        view gets a fresh PNG.
         """
         self.updates += 1
         self._style_axes()
@@ -248,6 +250,11 @@ class Explorer(widgets.VBox):
                 return
         elif self.uses_ipympl:
             canvas.blit(self.figure.bbox)
+            # the composed frame is the figure as it is now (a complete draw would paint the
+            # same pixels): say so, or pyplot, which redraws its stale figures after every
+            # message of the browser (interactive mode), asks the browser for a draw request
+            # and draws the figure again, complete, one round trip later
+            self.figure.stale = False
             return
         self.view.value = _canvas_png(canvas)
 
