@@ -439,3 +439,29 @@ def test_axial_load_arrows_of_a_longitudinal_chain_clear_the_chain():
         for b in arrows[i + 1:]:
             assert np.nanmin(b[:, 0]) > hi[0] or np.nanmax(b[:, 0]) < lo[0]
         assert np.sign(a[1, 0] - a[0, 0]) == np.sign(loads[i].F)       # points the way F acts
+
+
+@settings(max_examples=40)
+@given(angle=st.floats(0.0, 2 * np.pi), body_angle=st.floats(0.0, np.pi), length=st.floats(0.0, 3.0),
+       half=st.floats(0.1, 2.0), power=st.integers(-100, 100))
+def test_entry_is_the_first_crossing_of_a_body_outline(angle, body_angle, length, half, power):
+    """drawing_symbols.entry on bars and blocks of any size, orientation and scale: a ray from
+    far outside towards the centre meets the outline at the returned fraction (on an edge to
+    rounding, 1e-12 of the body's size), outside just before it and inside just after it
+    (reference: matplotlib's point-in-polygon test)."""
+    from vibkit import drawing_symbols as sym
+
+    c = 10.0 ** power
+    a = np.array([0.0, 0.0])
+    b = length * c * np.array([np.cos(body_angle), np.sin(body_angle)])
+    body = sym.bar(a, b, half * c) if length > 0 else sym.rectangle(a, half * c, half * c)
+    target = body.mean(axis=0)
+    far = target - 10 * (length + 2 * half) * c * np.array([np.cos(angle), np.sin(angle)])
+    t = sym.entry(far, target, body)
+    assert t is not None
+    hit = far + t * (target - far)
+    size = (length + half) * c
+    assert _on_boundary(hit, body, 1e-12 * size)
+    step = 1e-6 * (target - far)
+    assert not _inside(hit - step, body) and _inside(hit + step, body)
+    assert sym.entry(far, far + 0.01 * (target - far), body) is None     # stops short of the body
