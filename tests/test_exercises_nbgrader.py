@@ -10,7 +10,7 @@ they are compared exactly.
 
 nbgrader runs as ``python -m nbgrader`` in a course folder under tmp_path with Jupyter's
 config, data and runtime folders and IPython's folder there too (nothing is written outside
-tmp, nothing is fetched); this venv's bin comes first on PATH (nbgrader calls ``alembic``,
+tmp, nothing is fetched: HTTP proxies point to a closed port); this venv's bin comes first on PATH (nbgrader calls ``alembic``,
 the kernelspec calls ``python``).
 """
 
@@ -160,6 +160,10 @@ def _env(tmp: Path) -> dict:
     env.pop("JUPYTER_PATH", None)
     env.pop("JUPYTER_CONFIG_PATH", None)
     env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
+    # nothing may be fetched: an HTTP(S) request through these proxies fails (the kernels talk
+    # over local ZeroMQ sockets, which no proxy touches)
+    for var in ("http_proxy", "https_proxy", "HTTP_PROXY", "HTTPS_PROXY"):
+        env[var] = "http://127.0.0.1:9"
     return env
 
 
@@ -349,7 +353,7 @@ def test_course_of_30_students_graded_by_vibkit_and_nbgrader_with_equal_points(t
     env, courses = _course(tmp_path, src, "ex02", copies=2)
     _hand_in(subs, src.name, tmp_path / "subs", courses, "ex02")
     procs = [_nbgrader(c, env, "autograde", "ex02", wait=False) for c in courses]
-    ours = _vibkit_points(tmp_path, tmp_path / "subs", 1)
+    ours = _vibkit_points(tmp_path, tmp_path / "subs", 2)
     for p in procs:
         _finish(p)
     theirs = {}

@@ -199,7 +199,8 @@ def metadata_problems(nb: dict, *, name: str = "notebook") -> list:
     for i, (have, want) in enumerate(zip(nb["cells"], expected["cells"])):
         if have != want:
             out.append(f"{name}, cell {i}: nbgrader metadata or hidden test differs from what "
-                       f"annotate writes ({_text(have)[:60]!r})")
+                       f"vibkit-exercises nbgrader-annotate writes ({_text(have)[:60]!r}); run it "
+                       "on the notebook")
     exercise = notebook_exercise(nb)
     graded = {c["metadata"]["nbgrader"]["grade_id"]: c["metadata"]["nbgrader"]["points"]
               for c in expected["cells"] if c.get("metadata", {}).get("nbgrader", {}).get("grade")}
