@@ -109,6 +109,15 @@ def test_annotate_cli_check_and_course_layout(tmp_path, capsys):
     assert "exists" in capsys.readouterr().err
     assert vx.main(["nbgrader-course", str(course), str(src), "--force", "--assignment", "hw1"]) == 0
     assert (course / "source" / "hw1" / src.name).is_file()
+    # bad input: a clear message, and nothing written
+    other = tmp_path / "other"
+    for args, what in ((["--assignment", "bad name"], "assignment must be a folder name"),
+                       (["--timeout", "-1"], "timeout must be a positive number"),
+                       ([str(tmp_path / "missing.ipynb")], "missing.ipynb is not a readable notebook")):
+        assert vx.main(["nbgrader-course", str(other), str(src), *args]) == 1
+        assert what in capsys.readouterr().err and not other.exists()
+    assert vx.main(["nbgrader-annotate", str(tmp_path / "missing.ipynb")]) == 1
+    assert "is not a readable notebook" in capsys.readouterr().err
 
 
 def test_require_grades_with_the_submitters_numbers(tmp_path, monkeypatch, capsys):

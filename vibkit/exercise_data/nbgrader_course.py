@@ -272,11 +272,13 @@ def write_course(folder, notebooks, *, assignment: str | None = None, course: st
     assignment of a notebook is its exercise id (``ex02``), or ``assignment`` for all of them.
     Returns the paths written.  Existing files are replaced only with ``overwrite``."""
     from .student import notebook_exercise
-    from .variants import check_student_id
+    from .variants import _ID            # a safe folder name, the rule of student ids
 
     folder = Path(folder)
-    if assignment is not None:
-        check_student_id(assignment, where="assignment")       # the same safe-name rule
+    if assignment is not None and not (isinstance(assignment, str) and _ID.fullmatch(assignment)):
+        raise ParameterError("assignment must be a folder name of letters, digits, '.', '_' or '-' "
+                             f"(starting with a letter or digit, at most 64 characters); got "
+                             f"{assignment!r}")
     if not (isinstance(timeout, (int, float)) and timeout > 0):
         raise ParameterError(f"timeout must be a positive number of seconds; got {timeout!r}")
     todo = []
