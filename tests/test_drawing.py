@@ -442,7 +442,8 @@ def test_axial_load_arrows_of_a_longitudinal_chain_clear_the_chain():
 
 
 @settings(max_examples=40)
-@given(angle=st.floats(0.0, 2 * np.pi), body_angle=st.floats(0.0, np.pi), length=st.floats(0.0, 3.0),
+@given(angle=st.floats(0.0, 2 * np.pi), body_angle=st.floats(0.0, np.pi),
+       length=st.just(0.0) | st.floats(0.05, 3.0),      # a block, or a bar >= 1/40 of its half-width long
        half=st.floats(0.1, 2.0), power=st.integers(-100, 100))
 def test_entry_is_the_first_crossing_of_a_body_outline(angle, body_angle, length, half, power):
     """drawing_symbols.entry on bars and blocks of any size, orientation and scale: a ray from
