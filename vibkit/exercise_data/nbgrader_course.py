@@ -252,12 +252,9 @@ def require(part_id: str, answer) -> None:
         reasons = _variant_reasons(record, variant, has_draw=hasattr(mod, "draw"))
     with using(variant):
         fb = part.check(answer)
-    try:
-        from IPython.display import display
-    except ImportError:              # pragma: no cover - IPython comes with ipykernel
-        print(fb.message)
-    else:
-        display(fb)
+    from IPython.display import display      # IPython comes with ipywidgets and jupyterlab
+
+    display(fb)
     for r in reasons:
         print(r)
     if not fb.correct:
