@@ -1,33 +1,36 @@
-"""Browser round trip of the explorers: where the budgets of ``bench_widgets.py`` come from.
+"""Browser latency of every control of every explorer: key press -> changed canvas frame.
 
-Run: ``.venv/bin/python benchmarks/browser_latency.py`` (needs ``/usr/bin/chromium`` and
-playwright, as the browser test; a few minutes).  Not part of ``make bench``: it measures
-the overhead that the widget benchmark's Python-side targets leave room for, not vibkit.
+Run: ``.venv/bin/python benchmarks/browser_latency.py [MOVES [EXPLORER ...]]`` (needs ``/usr/bin/chromium``
+and playwright, as the browser test; about five minutes).  Part of ``make bench``
+(``run_all.py`` runs it after the ``bench_*.py`` scripts; ``make bench BENCH=browser``).
 
-A throw-away JupyterLab (``tests/browser/lab.py``) runs a notebook with three explorers
-under ``%matplotlib widget`` (ipympl), the ones of the browser test: modes (3-mass chain),
-orthogonality (star) and the MSTMM explorer on a planar L-frame.  Before they are built,
-the kernel wraps ``ipywidgets.Widget._handle_msg`` to log the time it spends on every
-message from the front end (the slider or toggle change with its callback, the drawing and
-the diff image ipympl sends, and any ``draw`` request of the front end).  In the page, a keydown
-(or click) listener and a wrapped ``CanvasRenderingContext2D.drawImage`` record when a
-move starts and when its frame reaches the canvas.  Per move:
+A throw-away JupyterLab (``tests/browser/lab.py``) runs the browser test's fixture notebook
+``tests/browser/explorers.ipynb`` (every explorer under ``%matplotlib widget``, ipympl) with
+one cell added after ``%matplotlib widget``: it wraps ``ipywidgets.Widget._handle_msg`` so
+that the kernel logs, for every message of the front end (a control's change with its
+callback, the frame ipympl draws and sends, a ``draw`` request, an ``ack``), its wall-clock
+start, its duration and its CPU time.  Headless Chromium then moves every control of every
+explorer ``MOVES`` times (default 4; rounded up to even, so that each
+control ends where it began and the next one finds the explorer as built) as a user does (``tests/browser/drive.py``: arrow keys
+on a slider's handle or a menu, a click on a toggle or a check box) and waits for the frame.
+Per move:
 
-* ``latency``: from the key press to the last ``drawImage`` of the new frame (what the user
-  waits for);
-* ``kernel``: the kernel's time on that move's messages;
-* ``overhead = latency - kernel``: websockets, ipywidgets and ipympl messages, PNG decode
-  and canvas draws in the browser;
-* ``msgs``: the kernel's messages per move (1: the control's change, answered with the frame;
-  2 or more: also a ``draw`` request of the front end, one more round trip).
+* ``latency``: from the key press to the first ``drawImage`` of a new frame on that
+  explorer's canvas (what the user waits for); ``last``: to the last one (``frames`` > 1:
+  more than one frame per move);
+* ``kernel``: the kernel's wall time on the messages of the move; ``cpu``: their CPU time
+  (this part does not grow with the load of other processes); ``overhead = latency -
+  kernel``: websockets, ipywidgets and ipympl messages, PNG decode and canvas draws;
+* ``msgs``: the kernel's messages per move (2: the change and ipympl's ``ack`` of the
+  frame; more: also a ``draw`` request of the front end, one more round trip).
 
-Also timed, before the server starts and with no browser running: the same moves as
-``bench_widgets.py`` times them (``bench``).  ``latency - bench`` is what the browser adds to
-the benchmark's number, CPU contention included (the kernel shares the cores with Chromium
-and the server): the widget benchmark's targets are the browser budgets of CONTRIBUTING.md
-minus the largest median ``latency - bench`` of their kind of update (blitted drag, full
-redraw), rounded down (see ``bench_widgets.py``).  Printed: medians per control and the
-load average; nothing is asserted.
+Targets (issue "Lectures a lecturer can project", CONTRIBUTING.md "Performance"): on a quiet
+2-core machine the median latency of a slider under 100 ms, of a menu, toggle, check box or
+a slider that changes the model's size (number of masses or of modes computed) under
+250 ms.  The machine this runs on is shared, so a TARGET line compares the median latency
+measured *now* (with the load average printed beside it), not a load-corrected guess; the
+``cpu`` column is what argues the quiet-machine value when the load is high.  Exit status 1
+if a target is missed.
 """
 
 from __future__ import annotations
@@ -43,207 +46,192 @@ from pathlib import Path
 import numpy as np
 
 from _timing import load_average
+from run_all import target
 
 ROOT = Path(__file__).resolve().parent.parent
-MOVES = 9
+BROWSER = ROOT / "tests" / "browser"
+SLIDER_MS, CHOICE_MS = 100.0, 250.0
+
+#: sliders whose move changes the size of the model (masses, modes computed or superposed):
+#: the "choice" target
+SIZE_SLIDERS = {"masses n", "modes", "modes superposed"}
 
 _SETUP = r"""
 import json, time
 import ipywidgets
-KLOG = []
+import matplotlib.layout_engine
+from vibkit.widgets import _frames
+import traceback
+from matplotlib.backends import backend_webagg_core
+# complete draws, axes drawn on their own, layouts computed, draw_idle calls (each asks the
+# browser for a draw request: one more round trip and a complete draw)
+KLOG, COUNTS, IDLE = [], [0, 0, 0, 0], []
+def _counting(cls, name, i):
+    orig = getattr(cls, name)
+    def counted(*args, **kwargs):
+        COUNTS[i] += 1
+        return orig(*args, **kwargs)
+    setattr(cls, name, counted)
+_counting(_frames.Frames, "after_complete_draw", 0)
+_counting(_frames.Frames, "_draw_static", 1)
+_counting(matplotlib.layout_engine.ConstrainedLayoutEngine, "execute", 2)
+_idle = backend_webagg_core.FigureCanvasWebAggCore.draw_idle
+def _draw_idle(self):
+    COUNTS[3] += 1
+    IDLE.append("".join(traceback.format_stack(limit=12)[:-1]))
+    return _idle(self)
+backend_webagg_core.FigureCanvasWebAggCore.draw_idle = _draw_idle
 _orig = ipywidgets.Widget._handle_msg
 def _timed(self, msg):
-    t0 = time.perf_counter()
+    t0, c0, p0, n0 = time.time(), time.process_time(), time.perf_counter(), list(COUNTS)
     try:
         return _orig(self, msg)
     finally:
-        KLOG.append((t0, time.perf_counter() - t0))
+        data = msg["content"]["data"]
+        what = data.get("method", "?") + ":" + (",".join(data.get("state", {})) if "state" in data
+                                                else str(data.get("content", {}).get("type")))
+        KLOG.append((1e3 * t0, 1e3 * (time.perf_counter() - p0), 1e3 * (time.process_time() - c0),
+                     *(b - a for a, b in zip(n0, COUNTS)), type(self).__name__ + " " + what))
+        if COUNTS[3] > n0[3]:
+            IDLE[-1] = what + "\n" + IDLE[-1]
 ipywidgets.Widget._handle_msg = _timed
 """
 
-_CELLS = [
-    "%matplotlib widget",
-    _SETUP,
-    'import vibkit.widgets as vw\nmodes = vw.modes_explorer("chain", n=3)\nmodes',
-    'orth = vw.orthogonality_explorer("star")\north',
-    "import numpy as np\nfrom vibkit import mstmm as tm\n"
-    "beam = dict(EI=2.0, rhoA=1.5, EA=400.0)\n"
-    "frame = tm.Chain([tm.Beam(L=1.0, angle=np.pi / 2, **beam), tm.Beam(L=0.8, **beam)], kind='planar')\n"
-    "planar = vw.mstmm_explorer(chain=frame, n_modes=3)\nplanar",
-    "print('KLOG=' + json.dumps(KLOG))",
-]
-
-_HOOKS = """() => {
-    window.__marks = []; window.__draws = [];
-    const mark = () => window.__marks.push(performance.now());
-    document.addEventListener('keydown', mark, true);
-    document.addEventListener('mousedown', mark, true);
-    const orig = CanvasRenderingContext2D.prototype.drawImage;
-    CanvasRenderingContext2D.prototype.drawImage = function (...args) {
-        if (this.canvas.isConnected) window.__draws.push(performance.now());
-        return orig.apply(this, args);
-    };
-}"""
+def _module(name: str):
+    spec = importlib.util.spec_from_file_location(f"vibkit_browser_{name}", BROWSER / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
 
 
-def _notebook(path: Path) -> None:
+def _notebook(path: Path) -> int:
+    """The fixture notebook with the timing cell after ``%matplotlib widget`` and one that
+    prints the log at the end; the number of explorers it makes."""
     import nbformat
 
-    nb = nbformat.v4.new_notebook()
-    nb.cells = [nbformat.v4.new_code_cell(c) for c in _CELLS]
-    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nb = nbformat.read(BROWSER / "explorers.ipynb", as_version=4)
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    assert code[0].source.strip() == "%matplotlib widget", code[0].source
+    at = nb.cells.index(code[0]) + 1
+    nb.cells.insert(at, nbformat.v4.new_code_cell(_SETUP))
+    # run with the others (nothing printed), then again after the moves
+    nb.cells.append(nbformat.v4.new_code_cell(
+        "_klog_runs = globals().get('_klog_runs', 0) + 1\nif _klog_runs > 1:\n    print('KLOG=' + json.dumps([KLOG, IDLE[-20:]]))"))
+    for c in nb.cells:
+        c.pop("id", None)
+    nb.nbformat_minor = 4
     nbformat.write(nb, path)
+    return len(code) - 1
 
 
-def _lab():
-    spec = importlib.util.spec_from_file_location("vibkit_browser_lab", ROOT / "tests" / "browser" / "lab.py")
-    lab = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(lab)
-    return lab
-
-
-def _settle(page, quiet_ms: float = 600.0, timeout_s: float = 20.0) -> None:
-    """Wait until a frame was drawn after the last mark and nothing was drawn for quiet_ms."""
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        done = page.evaluate(f"""() => {{
-            const m = window.__marks.at(-1), d = window.__draws.at(-1);
-            return d !== undefined && m !== undefined && d > m && performance.now() - d > {quiet_ms};
-        }}""")
-        if done:
-            return
-        time.sleep(0.05)
-    raise TimeoutError("no frame reached the canvas after the move")
-
-
-#: the controls moved (explorer index in the notebook, label, bench attribute, values it
-#: passes through: the browser presses ArrowRight twice, ArrowLeft twice, ...)
-CONTROLS = [
-    (0, "mode", "mode", [2, 3, 2, 1]),
-    (0, "masses n", "n", [4, 5, 4, 3]),
-    (1, "basis angle", "angle", [95.0, 100.0, 95.0, 90.0]),
-    (2, "shape of mode", "mode", [2, 3, 2, 1]),
-    (2, None, "function", ["naive", "scaled"]),
-]
-NAMES = ["modes: mode selector (blit)", "modes: masses n (complete draw)",
-         "orthogonality: basis angle (blit, cell texts)", "mstmm planar: shape of mode (blit)",
-         "mstmm planar: naive/robust (complete draw)"]
-
-
-def bench_side() -> dict:
-    """The same moves timed as ``bench_widgets.py`` times them (no browser running)."""
-    import bench_widgets as bw
-    import matplotlib.pyplot as plt
-    from vibkit import mstmm as tm
-    from vibkit import widgets as vw
-
-    beam = dict(EI=2.0, rhoA=1.5, EA=400.0)
-    frame = tm.Chain([tm.Beam(L=1.0, angle=np.pi / 2, **beam), tm.Beam(L=0.8, **beam)], kind="planar")
-    make = [lambda: vw.modes_explorer("chain", n=3), lambda: vw.orthogonality_explorer("star"),
-            lambda: vw.mstmm_explorer(chain=frame, n_modes=3)]
-    out = {}
-    for name, (ex_i, _, attr, values) in zip(NAMES, CONTROLS):
-        ex = make[ex_i]()
-        ex.frontend = bw.Frontend(ex.figure.canvas)
-        out[name] = bw.measure(ex, attr, values, lambda: None)[0]
-        plt.close("all")
-    return out
-
-
-def main() -> int:
-    bench = bench_side()
-    lab = _lab()
+def main(argv) -> int:
+    moves = 2 * -(-int(argv[0]) // 2) if argv else 4   # even: each control ends where it began
+    only = argv[1:]                                     # names of explorers (default all)
+    lab, drive = _module("lab"), _module("drive")
+    if not os.access(lab.CHROMIUM, os.X_OK):
+        print(f"{lab.CHROMIUM} is missing (make browser-deps)")
+        return 1
     from playwright.sync_api import sync_playwright
 
     with tempfile.TemporaryDirectory(prefix="vibkit-latency-") as tmp:
         tmp = Path(tmp)
         nb = tmp / "latency.ipynb"
-        _notebook(nb)
+        n_explorers = _notebook(nb)
         with lab.jupyterlab(tmp / "lab", [nb]) as url, sync_playwright() as pw:
             context = pw.chromium.launch_persistent_context(
                 str(tmp / "profile"), executable_path=lab.CHROMIUM, headless=True,
                 args=lab.CHROMIUM_FLAGS, viewport={"width": 1400, "height": 1800})
             try:
-                return _measure(context, url, bench)
+                return _measure(context, url, drive, n_explorers, moves, only)
             finally:
                 context.close()
 
 
-def _measure(context, url, bench) -> int:
-    page = context.new_page()
+def _open(page, url, drive, n_explorers):
     page.set_default_timeout(60_000)
     page.goto(f"{url}/lab/tree/latency.ipynb?reset", wait_until="domcontentloaded")
     page.wait_for_function("() => window.jupyterapp && document.querySelector('.jp-Notebook .jp-Cell')")
     page.wait_for_function("""() => { const w = window.jupyterapp.shell.currentWidget;
         const k = w && w.sessionContext && w.sessionContext.session && w.sessionContext.session.kernel;
         return !!k && k.connectionStatus === 'connected' && k.status === 'idle'; }""", timeout=90_000)
-    page.evaluate(_HOOKS)
-    run = "(n) => { const nb = window.jupyterapp.shell.currentWidget.content; nb.activeCellIndex = n; window.jupyterapp.commands.execute('notebook:run-cell'); }"
-    for i in range(len(_CELLS) - 1):
-        page.evaluate(run, i)
-        page.wait_for_function(f"""() => {{ const p = document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')[{i}];
-            return p && /\\[\\d+\\]/.test(p.textContent); }}""", timeout=90_000)
-    page.wait_for_function("() => document.querySelectorAll('.vibkit-explorer').length === 3 &&"
-                           " document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas').length >= 3")
-    time.sleep(3.0)
-    boxes = page.locator(".vibkit-explorer")
+    drive.install(page)
+    cells = page.evaluate("() => window.jupyterapp.shell.currentWidget.content.widgets"
+                          ".filter(c => c.model.type === 'code').length")
+    page.evaluate("() => { window.jupyterapp.commands.execute('notebook:run-all-cells'); }")
+    page.wait_for_function(f"""() => {{ const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')];
+        return p.length === {cells} && p.every(e => /\\[\\d+\\]/.test(e.textContent)); }}""",
+                           timeout=180_000)
+    page.wait_for_function(f"() => document.querySelectorAll('.vibkit-explorer').length === {n_explorers} &&"
+                           f" document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas').length >= {n_explorers}",
+                           timeout=120_000)
+    drive.wait_drawn(page, n_explorers)
 
-    def slider(ex, text):
-        handle = boxes.nth(ex).locator(".widget-slider", has_text=text).first.locator(".noUi-handle").first
-        def move(i):
-            handle.focus()
-            page.keyboard.press("ArrowRight" if (i // 2) % 2 == 0 else "ArrowLeft")
-        return move
 
-    def toggle(ex, names):
-        def move(i):
-            boxes.nth(ex).get_by_role("button", name=names[i % 2]).click()
-        return move
-
-    controls = [(name, slider(i, label) if label else toggle(i, ["naive det U[B, A]", "scaled (robust)"]))
-                for name, (i, label, _, _) in zip(NAMES, CONTROLS)]
-    spans = []                       # (control, browser start, browser end)
-    for name, move in controls:
-        for i in range(MOVES):
-            n0 = page.evaluate("() => window.__marks.length")
-            move(i)
-            page.wait_for_function(f"() => window.__marks.length > {n0}")
-            try:
-                _settle(page)
-            except TimeoutError:
-                body = page.inner_text("body")
-                raise TimeoutError(f"{name}, move {i}: no frame reached the canvas; page says "
-                                   f"{body[-1500:]!r}") from None
-            t0, t1 = page.evaluate("() => [window.__marks.at(-1), window.__draws.at(-1)]")
-            spans.append((name, t0, t1))
-    # the kernel's log, read by the last cell
-    page.evaluate(run, len(_CELLS) - 1)
+def _measure(context, url, drive, n_explorers, moves, only=()) -> int:
+    page = context.new_page()
+    _open(page, url, drive, n_explorers)
+    titles = page.evaluate("() => [...document.querySelectorAll('.jp-CodeCell')].filter(c => "
+                           "c.querySelector('.vibkit-explorer')).map(c => c.querySelector('.jp-InputArea')"
+                           ".innerText.split('\\n').find(l => /=\\s*vw\\./.test(l)))")
+    rows = []
+    for e in range(n_explorers):
+        if only and titles[e].split("=")[0].strip() not in only:
+            continue
+        for c in drive.controls(page, e):
+            for _ in range(moves):
+                drive.step(page, c)
+            rows.append((titles[e], c))
+    # the kernel's log, printed by the last cell
+    page.evaluate("() => { const nb = window.jupyterapp.shell.currentWidget.content;"
+                  " nb.activeCellIndex = nb.widgets.length - 1; window.jupyterapp.commands.execute('notebook:run-cell'); }")
     out = page.wait_for_function("""() => { const o = [...document.querySelectorAll('.jp-OutputArea-output')]
         .map(e => e.textContent).find(t => t.startsWith('KLOG=')); return o || false; }""").json_value()
-    klog = sorted(json.loads(out[len("KLOG="):]))
-    # assign kernel entries to moves: moves are separated by >= 600 ms of quiet, so group the
-    # kernel entries the same way (gaps > 300 ms start a new group); the last groups are the moves
-    groups, last = [], None
-    for t0, dt in klog:
-        if last is None or t0 - last > 0.3:
-            groups.append([])
-        groups[-1].append(dt)
-        last = t0 + dt
-    groups = groups[-len(spans):]
-    print(f"{'control':46s} {'latency':>8s} {'kernel':>7s} {'overhead':>9s} {'bench':>6s}"
-          f" {'latency-bench':>14s} {'msgs':>5s}  (medians, ms)")
-    by = {}
-    for (name, t0, t1), g in zip(spans, groups):
-        by.setdefault(name, []).append((t1 - t0, 1e3 * sum(g), len(g)))
-    for name, rows in by.items():
-        lat = np.array([r[0] for r in rows])
-        ker = np.array([r[1] for r in rows])
-        msgs = "/".join(map(str, sorted({r[2] for r in rows})))
-        print(f"{name:46s} {np.median(lat):8.1f} {np.median(ker):7.1f} {np.median(lat - ker):9.1f}"
-              f" {bench[name]:6.1f} {np.median(lat) - bench[name]:14.1f} {msgs:>5s}")
-    print(load_average())
-    return 0
+    entries, idle = json.loads(out[len("KLOG="):])
+    entries = sorted(entries)
+    if os.environ.get("VIBKIT_LATENCY_LOG"):
+        Path(os.environ["VIBKIT_LATENCY_LOG"]).write_text(json.dumps(
+            {"klog": entries, "idle": idle, "moves": [(t, c.name, c.records) for t, c in rows]}))
+    klog = np.array([e[:7] for e in entries])
+    return _report(rows, klog)
+
+
+def _report(rows, klog) -> int:
+    marks = sorted(r["mark"] for _, c in rows for r in c.records)
+    nxt = dict(zip(marks, marks[1:] + [np.inf]))
+    load = load_average()
+    print(f"{load}; kernel messages logged: {len(klog)}")
+    print(f"{'explorer: control':58s} {'kind':>6s} {'latency':>8s} {'last':>6s} {'kernel':>7s} {'cpu':>6s}"
+          f" {'overhead':>8s} {'msgs':>5s} {'frames':>6s} {'draws':>5s} {'target':>7s}  (medians over moves, ms)")
+    results = []
+    for title, c in rows:
+        lat, last, ker, cpu, msgs, frames, draws = [], [], [], [], [], [], []
+        for r in c.records:
+            # the kernel's messages from this key press to the next one
+            sel = (klog[:, 0] >= r["mark"] - 2.0) & (klog[:, 0] < nxt[r["mark"]] - 2.0)
+            lat.append(r["first"])
+            last.append(r["last"])
+            ker.append(klog[sel, 1].sum())
+            cpu.append(klog[sel, 2].sum())
+            msgs.append(int(sel.sum()))
+            frames.append(r["frames"])
+            draws.append("%d%d%d%d" % tuple(klog[sel, 3:7].sum(axis=0)))
+        kind = "choice" if c.kind != "slider" or c.label in SIZE_SLIDERS else "slider"
+        limit = CHOICE_MS if kind == "choice" else SLIDER_MS
+        med = float(np.median(lat))
+        name = f"{title.split('=')[0].strip()}: {c.name}"
+        print(f"{name:58s} {kind:>6s} {med:8.1f} {np.median(last):6.1f} {np.median(ker):7.1f}"
+              f" {np.median(cpu):6.1f} {med - np.median(ker):8.1f} {'/'.join(map(str, sorted(set(msgs)))):>5s}"
+              f" {'/'.join(map(str, sorted(set(frames)))):>6s} {max(draws):>5s} {limit:5.0f}ms {'ok' if med < limit else 'MISSED'}",
+              flush=True)
+        results.append((name, kind, limit, med, float(np.median(ker)), float(np.median(cpu))))
+    load = load_average()
+    print(load)
+    ok = [target(f"browser {name}", med < limit,
+                 f"median {med:.1f} ms from key press to frame (kernel {ker:.1f} ms, of it CPU {cpu:.1f} ms;"
+                 f" {kind} target < {limit:.0f} ms on a quiet machine; {load})")
+          for name, kind, limit, med, ker, cpu in results]
+    return 0 if all(ok) else 1
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

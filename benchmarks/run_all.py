@@ -2,7 +2,7 @@
 their targets, met or missed; exit status 1 if any target is missed or any script fails.
 
 Run: ``.venv/bin/python benchmarks/run_all.py [NAME ...]`` (NAME: a part of a script's
-name, e.g. ``widgets``; default every ``bench_*.py``).  The scripts run one after another,
+name, e.g. ``widgets``; default every ``bench_*.py``, then ``browser_latency.py``).  The scripts run one after another,
 each in its own interpreter, their output shown as it comes.
 
 The summary protocol: a script reports each target as one line written by :func:`target`,
@@ -48,7 +48,7 @@ def run(script: Path) -> tuple[int, list[tuple[bool, str]]]:
 
 
 def main(argv: list[str]) -> int:
-    scripts = sorted(HERE.glob("bench_*.py"))
+    scripts = sorted(HERE.glob("bench_*.py")) + [HERE / "browser_latency.py"]   # the browser last
     if argv:
         scripts = [s for s in scripts if any(a in s.name for a in argv)]
         if not scripts:

@@ -2,20 +2,28 @@
 
 Recipe (CONTRIBUTING.md, "Notebooks and widgets"): Debian's /usr/bin/chromium through Python playwright (never
 ``playwright install``), a throw-away JupyterLab on 127.0.0.1 without token, the fixture
-notebook ``tests/browser/explorers.ipynb`` (four explorers under ``%matplotlib widget``:
-modes, orthogonality, the MSTMM explorer on a planar L-frame, and notebook 14's
-``vk.widgets.explore`` of a shear frame with a tuned mass damper) copied to a temporary
-folder, outputs cleared, Run All.  Checks: every code cell ran (all prompts numbered), no
-widget error ("Error displaying widget", "model not found"), every ipympl canvas is drawn,
-then ArrowRight on the "masses n" slider handle moves it, the slider readout and the HTML
-readout change to 4 masses, and the canvas image (``toDataURL()``) changes; then the "mode"
-slider (a blitted, fast update) changes the readout to mode 2 and the canvas again.  On the
-planar explorer the "shape of mode" slider (blitted: the deformed frame) changes its readout
-to mode 2 and its canvas, and the "naive det U[B, A]" toggle (a full redraw: new title and
-curve) changes the canvas again.  On the ``explore`` explorer, ArrowRight on the log slider
-"k" of the user's model function rebuilds the model: the readout's frequency and the canvas
-change.  Everything polls with generous timeouts; the server's process
-group and its kernels are stopped even on failure.
+notebook ``tests/browser/explorers.ipynb`` (every explorer under ``%matplotlib widget``:
+modes, orthogonality, the MSTMM explorer on a planar L-frame, notebook 14's
+``vk.widgets.explore`` of a shear frame with a tuned mass damper, expansion, response, the
+MSTMM explorer of the default tip chain and the MSTMM response of the tip chain and of the
+L-frame) copied to a temporary folder, outputs cleared, Run All.  Checks: every code cell
+ran (all prompts numbered), no widget error ("Error displaying widget", "model not found"),
+every ipympl canvas is drawn, then ArrowRight on the "masses n" slider handle moves it, the
+slider readout and the HTML readout change to 4 masses, and the canvas image
+(``toDataURL()``) changes; then the "mode" slider (a blitted, fast update) changes the
+readout to mode 2 and the canvas again.  On the planar explorer the "shape of mode" slider
+(blitted: the deformed frame) changes its readout to mode 2 and its canvas, and the "naive
+det U[B, A]" toggle (a full redraw: new title and curve) changes the canvas again.  On the
+``explore`` explorer, ArrowRight on the log slider "k" of the user's model function
+rebuilds the model: the readout's frequency and the canvas change.  Then every control of
+every explorer (``tests/browser/drive.py``: each slider, menu, toggle and check box, as a
+user moves it: arrow keys on a slider's handle, the next option of a menu, a click) is
+moved, menus, toggles and check boxes there and back: each move brings a new frame to that
+explorer's canvas, its picture changes, and no error appears (no widget error, no
+traceback or stderr output in the notebook, no "raised" in the readout).  How long each
+move takes is measured by ``benchmarks/browser_latency.py``, not here.  Everything polls
+with generous timeouts; the server's process group and its kernels are stopped even on
+failure.
 """
 
 from __future__ import annotations
@@ -29,9 +37,17 @@ from pathlib import Path
 import pytest
 
 HERE = Path(__file__).resolve().parent
-_spec = importlib.util.spec_from_file_location("vibkit_browser_lab", HERE / "browser" / "lab.py")
-lab = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(lab)
+
+
+def _load(name):
+    spec = importlib.util.spec_from_file_location(f"vibkit_browser_{name}", HERE / "browser" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+lab, drive = _load("lab"), _load("drive")
+N_EXPLORERS = 9
 
 NOTEBOOK = HERE / "browser" / "explorers.ipynb"
 TIMEOUT_MS = 30_000
@@ -81,6 +97,7 @@ def test_explorers_render_and_respond_in_jupyterlab(tmp_path):
             page.set_default_timeout(TIMEOUT_MS)
             page.goto(f"{url}/lab/tree/{NOTEBOOK.name}?reset", wait_until="domcontentloaded")
             page.wait_for_function("() => window.jupyterapp && document.querySelector('.jp-Notebook .jp-Cell')")
+            drive.install(page)
             # wait for the kernel, clear any outputs, run every cell
             page.wait_for_function(
                 _KERNEL_IDLE, timeout=45_000)
@@ -89,15 +106,16 @@ def test_explorers_render_and_respond_in_jupyterlab(tmp_path):
             page.evaluate("() => { window.jupyterapp.commands.execute('notebook:run-all-cells'); }")
             page.wait_for_function(
                 "() => { const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')];"
-                " return p.length === 5 && p.every(e => /\\[\\d+\\]/.test(e.textContent)); }",
-                timeout=45_000)
-            # the four explorers render, with their ipympl canvases drawn
+                " return p.length === 10 && p.every(e => /\\[\\d+\\]/.test(e.textContent)); }",
+                timeout=120_000)
+            # the explorers render, with their ipympl canvases drawn
             page.wait_for_function(
-                "() => document.querySelectorAll('.vibkit-explorer').length === 4 &&"
-                " document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas').length >= 4")
+                f"() => document.querySelectorAll('.vibkit-explorer').length === {N_EXPLORERS} &&"
+                f" document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas').length >= {N_EXPLORERS}")
             page.wait_for_function(
                 "() => [...document.querySelectorAll('.jupyter-matplotlib-canvas-div canvas')]"
                 ".every(c => c.width > 100 && c.height > 100)")
+            drive.wait_drawn(page, N_EXPLORERS)
             body = page.inner_text("body")
             for bad in ("Error displaying widget", "model not found", "Traceback"):
                 assert bad not in body, f"{bad!r} in the page"
@@ -159,6 +177,7 @@ def test_explorers_render_and_respond_in_jupyterlab(tmp_path):
             page.wait_for_function(f"(a) => ({_CANVAS_IN})(a[0]) !== a[1]", arg=[canvas, before])
             assert "raised" not in t_html.inner_text()
             assert "Error displaying widget" not in page.inner_text("body")
+            _every_control(page)
             page.goto("about:blank")
         except Exception:
             with contextlib.suppress(Exception):   # evidence for the failure report
@@ -167,6 +186,34 @@ def test_explorers_render_and_respond_in_jupyterlab(tmp_path):
             raise
         finally:
             context.close()
+
+
+_ERRORS = """() => [...document.querySelectorAll('.jp-OutputArea-output')]
+    .filter(e => e.dataset.mimeType === 'application/vnd.jupyter.stderr'
+                 || /Traceback|Error displaying widget|model not found/.test(e.textContent))
+    .map(e => e.textContent.slice(0, 500))"""
+
+
+def _every_control(page) -> None:
+    """Move every control of every explorer (menus, toggles, check boxes there and back):
+    each move brings its explorer a new, different frame, without an error."""
+    boxes = page.locator(".vibkit-explorer")
+    moved = 0
+    for e in range(N_EXPLORERS):
+        canvas = boxes.nth(e).locator(".jupyter-matplotlib-canvas-div canvas").first.element_handle()
+        readout = boxes.nth(e).locator(".widget-html-content").first
+        found = drive.controls(page, e)
+        assert len(found) >= 2, f"explorer {e}: controls {[c.name for c in found]}"
+        for c in found:
+            for _ in range(1 if c.kind == "slider" else 2):
+                before = page.evaluate(_CANVAS_IN, canvas)
+                drive.step(page, c, quiet_ms=250.0)
+                assert page.evaluate(_CANVAS_IN, canvas) != before, \
+                    f"explorer {e}, {c.name}: the frame drawn is the one before"
+                assert "raised" not in readout.inner_text(), f"explorer {e}, {c.name}: {readout.inner_text()}"
+                moved += 1
+        assert page.evaluate(_ERRORS) == [], f"explorer {e}: errors in the notebook"
+    assert moved >= 40, moved
 
 
 def test_missing_chromium_fails_with_the_install_hint(monkeypatch):
