@@ -269,6 +269,19 @@ class DynamicStiffness:
         self.ell = np.array([p[3] for p in pieces])
         fields = {j: els[j].fields(self.kind) for j in {p[0] for p in pieces}}
         self._rho = np.array([max(f.rho for f in fields[p[0]]) for p in pieces])
+        # equal pieces (equal members, equal lengths: a beam cut evenly, [beam] * 100) share
+        # their frequency-dependent functions: computed once per distinct piece
+        keys, where = {}, []
+        for m, ell in zip(self.members, self.ell.tolist()):
+            try:
+                where.append(keys.setdefault((m, ell), len(keys)))
+            except TypeError:                      # pragma: no cover - unhashable field values
+                where.append(keys.setdefault((id(m), ell), len(keys)))
+        self._u_where = np.array(where, int)
+        rep = np.unique(self._u_where, return_index=True)[1] if where else np.zeros(0, int)
+        self._u_members = [self.members[i] for i in rep]
+        self._u_ell, self._u_rho = self.ell[rep], self._rho[rep]
+        self._u_times = np.bincount(self._u_where, minlength=rep.size).astype(np.int64)
         for (j, _, _, ell) in pieces:
             for f in fields[j]:
                 power = 3 if f.law == "bending" else 1
@@ -355,6 +368,14 @@ class DynamicStiffness:
         self._S_pieces = sparse.csr_matrix((cat(vals, float), (cat(rows, int), cat(cols, int))),
                                            shape=(max(1, len(self._piece_locs)) * mm, size))
         self._S_T = self._S_pieces.T.tocsr()            # band = S_T @ piece entries
+        # the same map from the distinct pieces' entries: entry t of piece p is entry t of
+        # its distinct piece u(p)
+        P = len(self._piece_locs)
+        if P:
+            E = sparse.csr_matrix((np.ones(P * mm), (np.arange(P * mm),
+                                   (self._u_where[:, None] * mm + np.arange(mm)).ravel())),
+                                  shape=(P * mm, self._u_ell.size * mm))
+            self._S_U = (self._S_T @ E).tocsr()
         self._m_max = float(np.abs(self._Mc).max(initial=0.0))
 
     def _rigid_values(self, node) -> list:
@@ -431,8 +452,8 @@ class DynamicStiffness:
         w = np.asarray(w, float)
         out = np.broadcast_to(self._Kc, w.shape + self._Kc.shape) - (w**2)[..., None] * self._Mc
         if self.members:
-            flat = piece_stiffness(self.members, self.ell, w, self.kind).reshape(-1, self._S_pieces.shape[0])
-            out = out + (self._S_T @ flat.T).T.reshape(out.shape)
+            flat = piece_stiffness(self._u_members, self._u_ell, w, self.kind).reshape(-1, self._S_U.shape[1])
+            out = out + (self._S_U @ flat.T).T.reshape(out.shape)
         return out.reshape(w.shape + (self.N, self.b + 1))
 
     def rigid_forces(self, w):
@@ -453,7 +474,7 @@ class DynamicStiffness:
         w = np.asarray(w, float)
         if not self.members:
             return np.zeros(w.shape, np.int64)
-        return piece_clamped_count(self.members, self.ell, w, self.kind).sum(-1).astype(np.int64)
+        return piece_clamped_count(self._u_members, self._u_ell, w, self.kind).astype(np.int64) @ self._u_times
 
     def _factor(self, w):
         """Banded L D L^T of the deflated, bordered K(omega) (:func:`~vibkit.mstmm.inertia.bordered_ldl`).
@@ -491,8 +512,8 @@ class DynamicStiffness:
             m_max = self._m_max
             bad = ~np.isfinite(w**2 * m_max if m_max > 0 else w**2)
             if self.members:
-                lam = piece_phase(self.members, self.ell, w, self.kind)
-                inertia = self._rho * self.ell * (w**2)[..., None]      # rho omega^2 l = S lambda^4 / l^3
+                lam = piece_phase(self._u_members, self._u_ell, w, self.kind)     # distinct pieces
+                inertia = self._u_rho * self._u_ell * (w**2)[..., None]    # rho omega^2 l = S lambda^4 / l^3
                 bad |= ~np.all(np.isfinite(lam) & np.isfinite(inertia), axis=-1)
                 far = ~bad & np.any(lam > MAX_PIECE_LAMBDA, axis=-1)
                 if far.any():

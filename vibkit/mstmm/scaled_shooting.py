@@ -1,10 +1,13 @@
 r"""The wavelength-scaled multiple-shooting matrix of a free chain: determinant, null vectors.
 
 The unknowns are the states at *stations*: the connection points plus cuts inside long
-members.  Consecutive member pieces are grouped into steps whose summed frequency parameter
-(``beta l``, ``kappa l``) is at most :data:`GROUP_CAP` at a design frequency; every point
-element is a step of its own, so a soft spring or a heavy mass never sits inside a
-propagation.  The rows are the left boundary, ``z_{k+1} - U_k z_k = 0`` per step (a support
+members.  Consecutive pieces are grouped into steps whose summed growth is at most
+:data:`GROUP_CAP` at a design frequency: a member piece counts its frequency parameter
+(``beta l``, ``kappa l``), a point element between members ``log sqrt(1 + ||P - I||_F^2)``
+of its scaled transfer matrix ``P`` (the factor it adds to the envelope below).  A point
+element whose growth exceeds :data:`POINT_CAP` (a soft spring or a heavy mass beside the
+members), a support, an element with a ground spring, and every point element of a chain
+without members is a step of its own, so such an element never sits inside a propagation.  The rows are the left boundary, ``z_{k+1} - U_k z_k = 0`` per step (a support
 replaces the rows of the forces conjugate to its held components by ``d_k[c] = 0``) and the
 right boundary.  Every algorithm reads the elements through their protocol
 (:mod:`vibkit.mstmm.base`): pieces from ``is_member`` and ``phase``, step matrices from
@@ -53,10 +56,16 @@ from . import fields as fl
 from .kinds import KIND
 from .members import planned_transfer, rotation, transfer_plan
 
-__all__ = ["GROUP_CAP", "ScaledShooting", "banded_slogdet"]
+__all__ = ["GROUP_CAP", "POINT_CAP", "ScaledShooting", "banded_slogdet"]
 
-#: Largest summed frequency parameter (beta l, kappa l) of one multiple-shooting step.
+#: Largest summed growth of one multiple-shooting step: frequency parameters (beta l,
+#: kappa l) of its member pieces plus the growth of its point elements (module docstring).
 GROUP_CAP = 5.0
+#: Largest growth ``log sqrt(1 + ||P - I||_F^2)`` (P scaled, at the design frequency) of a
+#: point element that shares a step with members; above it the element is a step of its own.
+#: At 1 its scaled matrix has entries below e: it adds no more than a member piece of
+#: ``beta l = 1`` does.
+POINT_CAP = 1.0
 
 
 def banded_slogdet(Ab: np.ndarray, l: int, u: int):
@@ -134,11 +143,14 @@ class ScaledShooting:
         self.s, self.h = kd.s, kd.nc
         self.passive = self._passive_components(passive_supports or {})
         self.undamped = tuple(_undamped(e, self.kind) for e in chain.elements)
+        self._groups = _isotropic_groups(self.kind)
+        # wavelength scaling floor: 1 / (total member length), i.e. the static wavelength
+        self._ltot = float(sum(e.length for e in chain.elements if e.is_member)) or 1.0
+        self._point_reps = self._representatives()
         self.steps = self._group(self._pieces(float(omega_design)))
         self.n_st = len(self.steps) + 1
         self.N = self.s * self.n_st
         self.point_loc = self._point_locations()
-        self._point_reps = self._representatives()
         self._held_rows = [(k, dict((f, c) for c, f in self._held(k)))
                            for k in range(len(self.steps)) if self._held(k)]
         self.ref = self._station_members()
@@ -147,10 +159,7 @@ class ScaledShooting:
         self._ref_unique = list(first)
         self._envelope_points = self._envelope_groups()
         self._plan = None                    # step_matrices' batching, on first use
-        self._groups = _isotropic_groups(self.kind)
         self._point_ref = _point_references(chain)
-        # wavelength scaling floor: 1 / (total member length), i.e. the static wavelength
-        self._ltot = float(sum(e.length for e in chain.elements if e.is_member)) or 1.0
         # sum of the bending fields' lambda = this times sqrt(omega) (fields.phase)
         self._bending_rate = float(sum(e.length * (f.rho ** 0.25 / f.S ** 0.25)
                                        for e in chain.elements if e.is_member
@@ -163,26 +172,49 @@ class ScaledShooting:
         return frozenset((j, c) for j, comps in dict(passive).items() for c in comps)
 
     def _pieces(self, wd):
-        """(element, x0, length, lambda at design) of every piece, members cut at GROUP_CAP."""
-        pieces, lams = [], {}
-        for j, e in enumerate(self.chain.elements):
+        """(element, x0, length, growth at design) of every piece, members cut at GROUP_CAP:
+        a member piece's growth is its lambda, a point element's that of :meth:`_point_growth`
+        (``inf``: a step of its own)."""
+        pieces, lams, grow = [], {}, {}
+        els = self.chain.elements
+        cont = [i for i, e in enumerate(els) if e.is_member]
+        for j, e in enumerate(els):
             if e.is_member:
                 if e not in lams:                  # equal members: one phase
                     lams[e] = float(e.phase(wd, self.kind))
                 lam = lams[e]
                 n = max(1, int(np.ceil(lam / GROUP_CAP)))
                 pieces += [(j, p * e.length / n, e.length / n, lam / n) for p in range(n)]
-            else:
-                pieces.append((j, 0.0, 0.0, 0.0))
+                continue
+            g = np.inf
+            # a support, and a ground spring (the free rigid motions the mode shapes are
+            # refined with are propagated through a step at omega = 0: a ground spring
+            # would add its force to them), keep a step of their own
+            grounded = any(ground and k > 0 for _, k, _, ground in e.springs(self.kind))
+            if cont and not e.fixed_components(self.kind) and not grounded:
+                ref = els[min(cont, key=lambda c: abs(c - j))]
+                key = (self._point_reps[j], ref)
+                if key not in grow:                # equal elements beside equal members: once
+                    grow[key] = self._point_growth(j, ref, wd)
+                g = grow[key]
+            pieces.append((j, 0.0, 0.0, g if g <= POINT_CAP else np.inf))
         return pieces
+
+    def _point_growth(self, j, ref, wd):
+        """``log sqrt(1 + ||P - I||_F^2)`` of point element ``j``'s transfer matrix scaled by
+        the fields of member ``ref`` at ``wd`` (its factor in :meth:`log_envelope`)."""
+        w = np.array([wd])
+        sig = self._member_scales(ref, w)[0]
+        P = sig[:, None] * self.point_transfer(j, w)[0] / sig[None, :]
+        return float(0.5 * np.log1p(((P - np.eye(self.s)) ** 2).sum()))
 
     @staticmethod
     def _group(pieces):
-        """Member pieces grouped up to GROUP_CAP; every point element is its own step."""
+        """Pieces grouped while their summed growth stays within GROUP_CAP; a point element
+        of infinite growth (above POINT_CAP, a support, no members) is its own step."""
         steps, cur, acc = [], [], 0.0
         for pc in pieces:
-            member = pc[2] > 0
-            if cur and (not member or not cur[-1][2] or acc + pc[3] > GROUP_CAP):
+            if cur and (acc + pc[3] > GROUP_CAP or not np.isfinite(acc)):
                 steps.append(cur)
                 cur, acc = [], 0.0
             cur.append(pc)
@@ -200,12 +232,16 @@ class ScaledShooting:
         return loc
 
     def _station_members(self):
-        """The member whose fields scale each station (the nearest by element index), or None."""
+        """The member whose fields scale each station (the nearest by element index to the
+        element the station starts, the last station: to the last element), or None.  The
+        end stations' scales do not cancel from the determinant, so they depend on the chain
+        alone, never on how its pieces are grouped into steps (which changes with the design
+        frequency): the characteristic function stays a function of omega alone."""
         els = self.chain.elements
         cont = [i for i, e in enumerate(els) if e.is_member]
         out = []
         for k in range(self.n_st):
-            j = self.steps[min(k, len(self.steps) - 1)][0][0]
+            j = self.steps[k][0][0] if k < len(self.steps) else len(els) - 1
             out.append(els[min(cont, key=lambda c: abs(c - j))] if cont else None)
         return out
 
@@ -399,23 +435,39 @@ class ScaledShooting:
         if sig is None:
             sig = self.scales(w)
         eye = np.eye(self.s)
-        for k, j, times in self._envelope_points:
-            P = sig[..., k, :, None] * points[j] / sig[..., k, None, :]
+        for k, ref, j, times in self._envelope_points:
+            sc = sig[..., k, :] if k is not None else self._member_scales(ref, w)
+            P = sc[..., :, None] * points[j] / sc[..., None, :]
             g = g + times * (0.5 * np.log1p(((P - eye) ** 2).sum(axis=(-2, -1))))
         return g
 
     def _envelope_groups(self):
-        """``(station, element, times)`` of the point elements in the envelope: equal
-        elements at equally scaled stations are one entry, counted ``times``."""
+        """``(station, member, element, times)`` of the point elements in the envelope, each
+        scaled by the fields of its nearest member (by element index; None without members:
+        the element's own station): ``station`` is a station scaled alike (its scales are
+        those numbers), or None when no station is (then the member's scales are computed).
+        Equal elements scaled alike are one entry, counted ``times``."""
+        els = self.chain.elements
+        cont = [i for i, e in enumerate(els) if e.is_member]
+        unique = {e: u for u, e in enumerate(self._ref_unique)}
+        station_of = {}
+        for k, u in enumerate(self._ref_index):
+            station_of.setdefault(int(u), k)
         groups = {}
         for k, st in enumerate(self.steps):
-            j, _, ell, _ = st[0]
-            e = self.undamped[j]
-            if ell or e is None or e.fixed_components(self.kind):
-                continue
-            key = (self._point_reps[j], int(self._ref_index[k]))
-            k0, j0, n = groups.get(key, (k, j, 0))
-            groups[key] = (k0, j0, n + 1)
+            for j, _, ell, _ in st:
+                e = self.undamped[j]
+                if ell or e is None or e.fixed_components(self.kind):
+                    continue
+                if cont:
+                    ref = els[min(cont, key=lambda c: abs(c - j))]
+                    u = unique.get(ref)
+                    at = station_of.get(u) if u is not None else None
+                else:                              # every point element has its own station
+                    ref, at = None, k
+                key = (self._point_reps[j], at if at is not None else ref)
+                k0, r0, j0, n = groups.get(key, (at, ref, j, 0))
+                groups[key] = (k0, r0, j0, n + 1)
         return list(groups.values())
 
     # -- null vectors ---------------------------------------------------------------------
