@@ -54,6 +54,16 @@ from .errors import ParameterError, ShapeError
 from .modal import Expansion, truncated_expansion  # noqa: F401  (re-exported)
 from .mstmm.sampling import DeflectionLine, PlanarDeflection, deflection_line  # noqa: F401  (re-exported)
 from .animation import animate_mode, animate_response  # noqa: F401  (re-exported)
+from .plotting_frf import (  # noqa: F401  (re-exported)
+    BodePlot,
+    MagnificationPlot,
+    NyquistPlot,
+    plot_bode,
+    plot_convergence,
+    plot_mac,
+    plot_magnification,
+    plot_nyquist,
+)
 from .plotting_mstmm import (  # noqa: F401  (re-exported)
     PLANAR_SCALE_FRACTION,
     CharacteristicPlot,
@@ -68,6 +78,8 @@ from .plotting_mstmm import (  # noqa: F401  (re-exported)
 )
 
 __all__ = ["plot_modes", "plot_response", "plot_orthogonality", "plot_frf", "plot_expansion",
+           "plot_magnification", "plot_bode", "plot_nyquist", "plot_mac", "plot_convergence",
+           "MagnificationPlot", "BodePlot", "NyquistPlot", "StaticFieldsPlot",
            "plot_characteristic", "plot_deflection", "plot_static_fields", "plot_planar_shape", "planar_scale",
            "deflection_line", "truncated_expansion", "normalized_matrix", "Expansion", "ExpansionPlot",
            "CharacteristicPlot", "DeflectionPlot", "PlanarShapePlot", "DeflectionLine", "PlanarDeflection",
