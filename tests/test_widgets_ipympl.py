@@ -15,10 +15,13 @@ the kernel sends).
 
 from __future__ import annotations
 
+import io
+
 import ipywidgets as widgets
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from PIL import Image
 
 import vibkit as vk
 from vibkit import mstmm as tm
@@ -96,10 +99,13 @@ def other_value(w):
 
 
 class Front:
-    """Records what the kernel sends one canvas: ``draw`` events and frames."""
+    """Records what the kernel sends one canvas: ``draw`` events and frames; ``pixels``:
+    the picture a browser shows, each frame drawn as ipympl's front end draws it (a "full"
+    frame replaces the picture, a "diff" frame is drawn over it: its transparent pixels keep
+    the ones below)."""
 
     def __init__(self, canvas):
-        self.events, self.frames = [], 0
+        self.events, self.frames, self.pixels = [], 0, None
         send_event, send_binary = canvas.send_event, canvas.send_binary
 
         def event(event_type, **kw):
@@ -108,6 +114,11 @@ class Front:
 
         def binary(data):
             self.frames += 1
+            img = np.asarray(Image.open(io.BytesIO(data)).convert("RGBA"))
+            if canvas._current_image_mode == "full" or self.pixels is None:
+                self.pixels = img.copy()
+            else:
+                self.pixels = np.where(img[..., 3:] > 0, img, self.pixels)
             return send_binary(data)
 
         canvas.send_event, canvas.send_binary = event, binary
@@ -145,6 +156,9 @@ def test_every_move_sends_one_frame_and_no_draw_request(name, widget_backend):
             assert ex.updates > updates, f"{name}: {w.description!r} did not update the figure"
             assert "draw" not in front.events, f"{name}: {w.description!r} asked the browser for a draw"
             assert front.frames - frames == 1, f"{name}: {w.description!r} sent {front.frames - frames} frames"
+            # the browser's picture is the canvas, pixel for pixel (PNG is lossless)
+            np.testing.assert_array_equal(front.pixels, np.asarray(ex.figure.canvas.buffer_rgba()),
+                                          err_msg=f"{name}: {w.description!r}")
 
 
 def test_the_stub_sees_pyplots_draw_request(widget_backend):

@@ -76,6 +76,7 @@ def new_figure(figsize=(8.0, 4.0), ctx=None):
                 fig = plt.figure(figsize=size, dpi=ctx.dpi, layout="constrained")
             if isinstance(fig.canvas, widgets.DOMWidget):
                 hide_ipympl_chrome(fig)
+                _fast_frames(fig.canvas)
                 return fig, fig.canvas
             plt.close(fig)
         from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -88,14 +89,49 @@ def new_figure(figsize=(8.0, 4.0), ctx=None):
     return fig, view
 
 
-def _canvas_png(canvas) -> bytes:
-    """The canvas' current pixels as PNG (fast compression)."""
+def _fast_frames(canvas) -> None:
+    """Let the ipympl ``canvas`` encode the frames it sends with fast PNG compression.
+
+    The canvas sends each frame as a PNG of the pixels that changed (the others
+    transparent), encoded at zlib's default level 6 by matplotlib's
+    ``FigureCanvasWebAggCore.get_diff_image``; level 1 takes 40 % less time (about 6 ms
+    less per frame of an explorer: 7-9 instead of 12-16 ms) for a PNG up to twice as large
+    (10-40 kB, on a local connection).  The same frame, pixel for pixel; left as it is if
+    this matplotlib's canvas does not keep the state this relies on.
+    """
+    if not all(hasattr(canvas, a) for a in ("_png_is_old", "_force_full", "_last_buff", "set_image_mode")):
+        return
+
+    def get_diff_image():
+        if not canvas._png_is_old:
+            return None
+        pixels = np.asarray(canvas.get_renderer().buffer_rgba())
+        buff = pixels.view(np.uint32).squeeze(2)          # one word per pixel
+        if canvas._force_full or buff.shape != canvas._last_buff.shape or (pixels[:, :, 3] != 255).any():
+            canvas.set_image_mode("full")                 # transparency cannot be overlaid
+            output = buff
+        else:
+            canvas.set_image_mode("diff")
+            output = np.where(buff != canvas._last_buff, buff, 0)
+        canvas._last_buff = buff.copy()
+        canvas._force_full = canvas._png_is_old = False
+        return _png(output.view(np.uint8).reshape((*output.shape, 4)))
+
+    canvas.get_diff_image = get_diff_image
+
+
+def _png(rgba) -> bytes:
+    """PNG of an RGBA array (fast compression)."""
     from PIL import Image
 
     buf = io.BytesIO()
-    Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1).save(
-        buf, "png", compress_level=1)
+    Image.fromarray(rgba).save(buf, "png", compress_level=1)
     return buf.getvalue()
+
+
+def _canvas_png(canvas) -> bytes:
+    """The canvas' current pixels as PNG (fast compression)."""
+    return _png(np.asarray(canvas.buffer_rgba()))
 
 
 def index_ticks(axis, n: int, names=None) -> None:
@@ -277,7 +313,15 @@ class Explorer(widgets.VBox):
         for ax in self.figure.axes:
             if ax.get_aspect() != "auto":
                 ax.apply_aspect()     # the ticks a draw shows depend on the box it draws
-            key += [id(ax), ax.get_visible(), ax.get_title(), ax.get_xlabel(), ax.get_ylabel()]
+            # the axes by what they are and where their grid puts them, not by identity: a
+            # figure cleared and built again alike (another system of the same size, and back)
+            # finds the positions found before
+            spec = ax.get_subplotspec()
+            grid = spec.get_gridspec() if spec is not None else None
+            where = ((spec.get_geometry(), tuple(grid.get_width_ratios() or ()),
+                      tuple(grid.get_height_ratios() or ())) if spec is not None else ax.get_label())
+            key += [type(ax).__name__, where, ax.get_visible(), ax.get_title(), ax.get_xlabel(),
+                    ax.get_ylabel()]
             for axis, outer in ((ax.xaxis, True), (ax.yaxis, False)):
                 locs = np.asarray(axis.get_majorticklocs(), float)
                 lo, hi = sorted(axis.get_view_interval())
