@@ -14,12 +14,15 @@ import importlib.util
 import json
 import sys
 
+import nbformat
 import pytest
+from nbgrader.nbgraderformat import MetadataValidator
 
 import vibkit.exercise_data as data_pkg
 from vibkit import exercises as vx
 from vibkit.errors import ParameterError
 from vibkit.exercise_data.student import personalise, strip_notebook
+from vibkit.exercise_data.nbgrader_course import metadata_problems
 from vibkit.exercise_data.template import create
 
 
@@ -51,6 +54,9 @@ def _run(nb) -> dict:
 
 def test_template_exercise_passes_the_exercise_tests(template, capsys):
     mod, nb, root = template
+    # an nbgrader source notebook as written: what nbgrader-annotate would write, and valid
+    assert metadata_problems(nb, name="99_two_masses.ipynb") == []
+    MetadataValidator().validate_nb(nbformat.reads(json.dumps(nb), as_version=4))
     ns = _run(nb)                                     # the hidden tests assert the closed form
     assert ns["report"].correct and "2 of 2 parts correct" in capsys.readouterr().out
     for part in mod.PARTS:

@@ -119,9 +119,11 @@ def _hidden_block(part_id: str, expr: str) -> str:
     return "\n".join([_HIDDEN[0], _REQUIRE_IMPORT, f'require("{part_id}", {expr})', _HIDDEN[1]])
 
 
-def annotate(nb: dict, *, name: str = "notebook") -> dict:
+def annotate(nb: dict, *, name: str = "notebook", parts=None) -> dict:
     """The solved notebook ``nb`` with nbgrader cell metadata and the hidden test of each check
-    cell (a new dict; running it on its own result changes nothing).
+    cell (a new dict; running it on its own result changes nothing).  ``parts``: the parts
+    ``{id: Part}`` to grade by (default: every registered exercise's; ``vibkit-exercises new``
+    passes the parts of the module it has just written).
 
     Raises
     ------
@@ -139,7 +141,8 @@ def annotate(nb: dict, *, name: str = "notebook") -> dict:
     if exercise is None:
         raise ParameterError(f"{name} has no setup cell with vx.given(\"exNN\"); nbgrader metadata "
                              "is written for exercise notebooks only")
-    parts = registry()
+    if parts is None:
+        parts = registry()
     nb = copy.deepcopy(nb)
     for i, cell in enumerate(nb["cells"]):
         where = f"{name}, cell {i}"

@@ -15,6 +15,7 @@ import re
 from pathlib import Path
 
 from ..errors import ParameterError
+from .nbgrader_course import annotate
 
 __all__ = ["create", "module_text", "notebook"]
 
@@ -182,6 +183,19 @@ def create(name: str, root=".") -> list:
     if nb.exists():
         raise ParameterError(f"{nb} exists already")
     nb_dir.mkdir(exist_ok=True)
-    mod.write_text(module_text(ex, num, title), encoding="utf-8")
-    nb.write_text(json.dumps(notebook(ex, num, title), indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    text = module_text(ex, num, title)
+    annotated = annotate(notebook(ex, num, title), name=nb.name, parts=_parts_of(text, name))
+    mod.write_text(text, encoding="utf-8")
+    nb.write_text(json.dumps(annotated, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
     return [mod, nb]
+
+
+def _parts_of(text: str, name: str) -> dict:
+    """``{id: Part}`` of a data module's source (run in a module of its own, not registered):
+    the template's notebook gets its nbgrader metadata from the parts it is written with."""
+    import types
+
+    mod = types.ModuleType(f"vibkit.exercise_data.{name}")
+    mod.__package__ = "vibkit.exercise_data"
+    exec(compile(text, f"{name}.py", "exec"), mod.__dict__)      # noqa: S102 - our own template
+    return {part.id: part for part in mod.PARTS}
