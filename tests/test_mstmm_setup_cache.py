@@ -13,7 +13,7 @@ dynamic stiffness with its numbering and rest check, the shooting system designe
 * the cache is frequency independent: after ``modes(chain, n=5)`` and ``modes(chain, n=20)``
   it holds setup objects only (no arrays of results);
 * a chain with a filled cache is freed when the user drops it (no reference from a module
-  level cache keeps it alive).
+  level cache keeps it alive); pickles and deep copies carry the chain without the cache.
 """
 
 from __future__ import annotations
@@ -99,3 +99,15 @@ def test_chain_with_cache_is_freed():
     del c
     gc.collect()
     assert ref() is None
+
+
+def test_pickle_and_deepcopy_carry_the_chain_not_its_cache():
+    import copy
+    import pickle
+
+    c = _mixed()
+    m = tm.modes(c, n=5)
+    for twin in (pickle.loads(pickle.dumps(c)), copy.deepcopy(c)):
+        assert "_setup" not in twin.__dict__
+        assert (twin.elements, twin.left, twin.right, twin.kind) == (c.elements, c.left, c.right, c.kind)
+        np.testing.assert_array_equal(tm.modes(twin, n=5).omega, m.omega)

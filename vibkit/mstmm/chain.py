@@ -128,6 +128,12 @@ class Chain:
         object.__setattr__(self, "elements", elements)
         object.__setattr__(self, "kind", kind)
 
+    def __getstate__(self):
+        # pickles and deep copies carry the chain, not its setup cache (rebuilt on first use)
+        state = self.__dict__.copy()
+        state.pop("_setup", None)
+        return state
+
     def setup_cache(self) -> dict:
         """The chain's cache of frequency-independent setup (DOF numbering, the count's
         dynamic stiffness, shooting layouts), filled by the solvers on first use and kept
