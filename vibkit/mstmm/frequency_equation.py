@@ -193,7 +193,8 @@ def characteristic(chain, omega) -> np.ndarray:
     Notes
     -----
     ``A z = 0`` collects the boundary rows and ``z_{k+1} - U_k z_k = 0`` for steps whose
-    frequency parameter is at most :data:`~vibkit.mstmm.scaled_shooting.GROUP_CAP`, states
+    summed growth (the members' frequency parameters, plus that of the light point elements
+    between them) is at most :data:`~vibkit.mstmm.scaled_shooting.GROUP_CAP`, states
     scaled field by field (:mod:`vibkit.mstmm.scaled_shooting`), e.g. bending
     ``[Y, Theta/beta, M/(EI beta^2), Q/(EI beta^3)]`` with the smooth wavelength
     ``beta = (rhoA omega^2 / EI + L_total^-4)^(1/4)`` (never the segment length).  Each
@@ -210,9 +211,9 @@ def characteristic(chain, omega) -> np.ndarray:
     .. math::  G(\omega) = \tfrac12 \cosh\Big(\sum_{\text{bending fields}} \lambda_j\Big)
                \prod_{\text{point elements}} \sqrt{1 + \lVert P_j - I\rVert_F^2}
 
-    (``lambda_j = beta_j L_j``; ``P_j`` the scaled transfer matrix of a spring, mass, rigid
-    body ... at its station) removes the exponential growth of the beam solutions and the
-    polynomial growth of the point-element couplings; wave fields (rods, shafts, the axial
+    (``lambda_j = beta_j L_j``; ``P_j`` the transfer matrix of a spring, mass, rigid body
+    ..., scaled by the fields of its nearest member) removes the exponential growth of the
+    beam solutions and the polynomial growth of the point-element couplings; wave fields (rods, shafts, the axial
     part of a planar beam: oscillatory, no growth) need no factor.  Dampers ``c`` are ignored (natural frequencies of the undamped
     chain).
 
