@@ -201,10 +201,11 @@ def _report(rows, klog) -> int:
     load = load_average()
     print(f"{load}; kernel messages logged: {len(klog)}")
     print(f"{'explorer: control':58s} {'kind':>6s} {'latency':>8s} {'last':>6s} {'kernel':>7s} {'cpu':>6s}"
-          f" {'overhead':>8s} {'msgs':>5s} {'frames':>6s} {'draws':>5s} {'target':>7s}  (medians over moves, ms)")
+          f" {'overhead':>8s} {'page':>5s} {'in':>5s} {'out':>5s} {'msgs':>5s} {'frames':>6s} {'draws':>5s} {'target':>7s}"
+          "  (medians over moves, ms)")
     results = []
     for title, c in rows:
-        lat, last, ker, cpu, msgs, frames, draws = [], [], [], [], [], [], []
+        lat, last, ker, cpu, msgs, frames, draws, legs = [], [], [], [], [], [], [], []
         for r in c.records:
             # the kernel's messages from this key press to the next one
             sel = (klog[:, 0] >= r["mark"] - 2.0) & (klog[:, 0] < nxt[r["mark"]] - 2.0)
@@ -215,12 +216,18 @@ def _report(rows, klog) -> int:
             msgs.append(int(sel.sum()))
             frames.append(r["frames"])
             draws.append("%d%d%d%d" % tuple(klog[sel, 3:7].sum(axis=0)))
+            # the overhead's legs: key press -> message sent (page), sent -> kernel starts
+            # (transport in), kernel done -> first frame drawn (transport out, decode, draw)
+            if sel.any() and r["sent"] is not None:
+                k0, k1 = klog[sel, 0][0], (klog[sel, 0] + klog[sel, 1])[0]
+                legs.append((r["sent"] - r["mark"], k0 - r["sent"], r["mark"] + r["first"] - k1))
+        legs = np.median(np.array(legs), axis=0) if legs else np.full(3, np.nan)
         kind = "choice" if c.kind != "slider" or c.label in SIZE_SLIDERS else "slider"
         limit = CHOICE_MS if kind == "choice" else SLIDER_MS
         med = float(np.median(lat))
         name = f"{title.split('=')[0].strip()}: {c.name}"
         print(f"{name:58s} {kind:>6s} {med:8.1f} {np.median(last):6.1f} {np.median(ker):7.1f}"
-              f" {np.median(cpu):6.1f} {med - np.median(ker):8.1f} {'/'.join(map(str, sorted(set(msgs)))):>5s}"
+              f" {np.median(cpu):6.1f} {med - np.median(ker):8.1f} {legs[0]:5.1f} {legs[1]:5.1f} {legs[2]:5.1f} {'/'.join(map(str, sorted(set(msgs)))):>5s}"
               f" {'/'.join(map(str, sorted(set(frames)))):>6s} {max(draws):>5s} {limit:5.0f}ms {'ok' if med < limit else 'MISSED'}",
               flush=True)
         results.append((name, kind, limit, med, float(np.median(ker)), float(np.median(cpu))))

@@ -9,6 +9,8 @@ The page is a JupyterLab tab (``tests/browser/lab.py``) of the fixture notebook
 
 * ``window.__marks``: the wall-clock time [ms] of every ``keydown`` and ``mousedown``, the
   start of a move;
+* ``window.__sends``: the time of every message the page sends on a websocket (to the
+  kernel: the first one after a key press carries the control's change);
 * ``window.__draws``: ``[time, explorer]`` of every ``drawImage`` on a canvas in the page
   (ipympl draws each frame it receives on its canvas with ``drawImage``), ``explorer`` being
   the index of the ``.vibkit-explorer`` box holding the canvas (-1: none).
@@ -22,7 +24,8 @@ move as a user would: a slider's handle gets the focus and ``ArrowRight`` / ``Ar
 (alternately; the move starts when the element fires ``change``), a toggle's other button or the check box is
 clicked.  :func:`settle` waits until a frame was drawn on that explorer's canvas after the
 move and nothing more for ``quiet_ms``; it returns the move's record (times in ms from the
-key press to the first and to the last frame, and the number of frames).
+key press to the first and to the last frame, the number of frames, and when the first
+message after the key press left the page).
 """
 
 from __future__ import annotations
@@ -36,6 +39,12 @@ HOOKS = """() => {
     const mark = () => window.__marks.push(now());
     document.addEventListener('keydown', mark, true);
     document.addEventListener('mousedown', mark, true);
+    window.__sends = [];
+    const send = WebSocket.prototype.send;
+    WebSocket.prototype.send = function (...args) {
+        window.__sends.push(now());
+        return send.apply(this, args);
+    };
     const orig = CanvasRenderingContext2D.prototype.drawImage;
     CanvasRenderingContext2D.prototype.drawImage = function (...args) {
         const c = this.canvas;
@@ -147,12 +156,13 @@ def settle(page, c: Control, n_marks: int, *, quiet_ms: float = 500.0, timeout_s
             const m = window.__marks.at(-1);
             const d = window.__draws.filter(x => x[1] === a[0] && x[0] > m).map(x => x[0]);
             const t = performance.timeOrigin + performance.now();
-            return {mark: m, draws: d, quiet: d.length ? t - d.at(-1) : 0};
+            const sent = window.__sends.find(x => x >= m);
+            return {mark: m, draws: d, quiet: d.length ? t - d.at(-1) : 0, sent: sent === undefined ? null : sent};
         }""", [c.explorer, n_marks])
         if state is not None and state["draws"] and state["quiet"] > quiet_ms:
             d = state["draws"]
             rec = {"mark": state["mark"], "first": d[0] - state["mark"], "last": d[-1] - state["mark"],
-                   "end": d[-1], "frames": len(d)}
+                   "end": d[-1], "frames": len(d), "sent": state["sent"]}
             c.records.append(rec)
             return rec
         time.sleep(0.03)
