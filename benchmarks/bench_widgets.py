@@ -15,11 +15,13 @@ one line, drawn and sent (Agg draw + diff image): the floor of a complete draw.
 
 Targets: the browser budgets of CONTRIBUTING.md ("Performance": a slider under 100 ms
 median, a menu or toggle under 250 ms) minus what the browser adds to the kernel time this
-script measures.  ``benchmarks/browser_latency.py`` measured that in a real JupyterLab
-(headless Chromium, same machine): from the key press to the frame on the canvas, minus the
-kernel's time for the move, 19-39 ms per control (median of 9 moves, two runs at load
-3.0-5.7; every move is one message to the kernel and one frame back), and minus this
-script's time for the same moves 9-53 ms.  With 50 ms for the browser:
+script measures.  ``benchmarks/browser_latency.py`` measures that in a real JupyterLab
+(headless Chromium, same machine) for every control of every explorer: from the key press
+to the first frame on the canvas, minus the kernel's time for the move, 16-75 ms per control
+(median of 4 moves, load 1.7-2.6; every move is one message to the kernel and one frame
+back): under 1 ms in the page before the message leaves, 3-10 ms to the kernel, 18-44 ms
+from the kernel's frame to the canvas (transport, ipympl's front end, PNG decode, draw).
+With 50 ms for the browser:
 
 * ``drag``, a slider dragged through a continuous parameter: 100 - 50 -> ``DRAG_MS`` = 50 ms;
 * ``choice``, a menu, a toggle or a slider stepping through a few discrete choices (mode

@@ -177,3 +177,29 @@ def test_a_figure_with_artists_of_its_own_is_one_group():
     note.set_text("changed")
     ex.mode.value = 3
     assert ex.frames.complete_draws == drawn + 3
+
+
+@pytest.mark.parametrize("make", [lambda: mstmm_explorer(n_modes=3),
+                                  lambda: mstmm_explorer(chain=_l_frame(), n_modes=3)])
+def test_more_modes_of_the_same_chain_leave_the_shape_axes_alone(make):
+    # the number of modes changes the count, the roots and the map, not the chain: the
+    # shape axes (structure, limits) are not drawn again, and the frame is still the one a
+    # complete draw paints; a new chain (the tip mass) sets them again
+    ex = make()
+    ex.n_modes.value = 4
+    ex.n_modes.value = 3                   # both states laid out once
+    drawn = []
+    draw = ex.shape_ax.draw
+    ex.shape_ax.draw = lambda renderer: (drawn.append(1), draw(renderer))[1]
+    complete = ex.frames.complete_draws
+    ex.n_modes.value = 4
+    assert drawn == [] and ex.frames.complete_draws == complete
+    composed = _frame(ex)
+    ex.redraw(full=True)
+    np.testing.assert_array_equal(composed, _frame(ex))
+    if "mass_ratio" in ex.parameters:
+        calls = []
+        set_chain = ex.shape.set_chain
+        ex.shape.set_chain = lambda *a: (calls.append(1), set_chain(*a))[1]
+        ex.mass_ratio.value = 0.7
+        assert calls == [1]

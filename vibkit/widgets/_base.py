@@ -312,7 +312,12 @@ class Explorer(widgets.VBox):
         key = []
         for ax in self.figure.axes:
             if ax.get_aspect() != "auto":
-                ax.apply_aspect()     # the ticks a draw shows depend on the box it draws
+                # the ticks a draw shows depend on the box it draws; applying the aspect marks
+                # the axes stale even where the box stays: then they are not (nothing to draw)
+                was, box = ax.stale, ax.get_position().frozen()
+                ax.apply_aspect()
+                if not was and ax.get_position().bounds == box.bounds:
+                    ax.stale = False
             # the axes by what they are and where their grid puts them, not by identity: a
             # figure cleared and built again alike (another system of the same size, and back)
             # finds the positions found before

@@ -281,6 +281,7 @@ class MstmmExplorer(Explorer):
         self._key = None
         self._n_drawn = None
         self._new_chain = True
+        self._chain_shown = None         # (chain key, reach) the shape axes were set for
         self.error = self.function_note = None
         self._observe(self._on_model, *self.parameters.values(), self.n_modes, self.function)
         self._observe(self._on_mode, self.mode)
@@ -390,7 +391,12 @@ class MstmmExplorer(Explorer):
         m = self.characteristic.modes
         d = self.deflection = deflection_line(m[k])
         if self._new_chain:
-            self.shape.set_chain(d, self._reach(m, d))
+            # the same chain with more or fewer modes keeps its structure and, unless the
+            # reach of its modes changed, its limits: nothing static to draw again
+            shown = (self._key[0], self._reach(m, d))
+            if shown != self._chain_shown:
+                self.shape.set_chain(d, shown[1])
+                self._chain_shown = shown
             self._new_chain = False
         if self.shape.planar:
             scale = self.shape_scale = planar_scale(d)
