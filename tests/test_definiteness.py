@@ -50,6 +50,8 @@ def test_inverted_pendulum_grows_at_sqrt_g_over_l():
     assert s.verdict == "unstable" and s.n_unstable == 1 and not s.is_stable
     assert s.growth_rates[0] == pytest.approx(np.sqrt(g / l), rel=4 * np.finfo(float).eps)
     assert "1 divergent mode" in str(s)
+    # the text prints the notebook's symbol and the rate to 4 digits: sqrt(19.62) = 4.429...
+    assert str(s).endswith(f"e^(σt), σ = {np.sqrt(g / l):.4g} 1/s")
 
 
 def test_two_dof_negative_spring_closed_form_and_state_space():

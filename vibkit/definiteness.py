@@ -77,7 +77,7 @@ class Stability:
                     "mode(s) that drift at constant speed (neutrally stable)")
         rates = ", ".join(f"{s:.4g}" for s in self.growth_rates)
         return (f"unstable: K is indefinite, {self.n_unstable} divergent mode(s) growing like "
-                f"e^(sigma t), sigma = {rates} 1/s")
+                f"e^(σt), σ = {rates} 1/s")
 
     __repr__ = __str__
 
