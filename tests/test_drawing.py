@@ -466,3 +466,97 @@ def test_entry_is_the_first_crossing_of_a_body_outline(angle, body_angle, length
     step = 1e-6 * (target - far)
     assert not _inside(hit - step, body) and _inside(hit + step, body)
     assert sym.entry(far, far + 0.01 * (target - far), body) is None     # stops short of the body
+
+
+# -- hinge springs clear of the bodies beside them; names of an MSTMM chain's elements --------
+
+HINGED = {     # chain, index of the RotationalSpring
+    "beam, hinge, rigid body at the root of the body": (
+        lambda: tm.Chain([_beam(), tm.RotationalSpring(k=0.2), tm.RigidBody(m=0.1, J=1e-3, L=0.1)]), 1),
+    "rigid body, hinge, beam": (
+        lambda: tm.Chain([_beam(), tm.RigidBody(m=1.0, J=0.1, L=0.5), tm.RotationalSpring(k=2.0), _beam()]), 2),
+    "clamp, hinge, long rigid body": (
+        lambda: tm.Chain([tm.RotationalSpring(k=1.0), tm.RigidBody(m=1.0, J=0.1, L=1.0)]), 0),
+    "mass, hinge, point body, short beam": (
+        lambda: tm.Chain([_beam(), tm.LumpedMass(m=1.0), tm.RotationalSpring(k=1.0),
+                          tm.RigidBody(m=1.0, J=0.1, L=0.0), _beam(0.05)]), 2),
+    "carriage chain with a payload on a flexible joint": (
+        lambda: tm.Chain([tm.Spring(k=20.0), tm.LumpedMass(m=0.5), tm.Beam(EI=0.0547, rhoA=1.0, L=1.0),
+                          tm.RotationalSpring(k=0.2), tm.RigidBody(m=0.1, J=1e-3, L=0.1)]), 3),
+}
+
+
+@pytest.mark.parametrize("deformed", [False, True])
+@pytest.mark.parametrize("name", sorted(HINGED))
+def test_hinge_spring_coil_clears_the_bodies_beside_it(name, deformed):
+    """Every vertex of a transverse chain's hinge-spring symbol lies outside every block and
+    body polygon (matplotlib's point-in-polygon test; the defect: the coil drawn about the
+    joint point, over the payload block at the root of a rigid body), undeformed and on the
+    first mode; the symbol joins its two points (its first and last vertex are the drawn
+    points: on a body's outline where a body begins there)."""
+    make, j = HINGED[name]
+    c = make()
+    ax = draw(c, _axes(), displacement=tm.modes(c, n=1)[0] if deformed else None)
+    hinge = next(a for a in ax.lines if a.get_gid() == f"spring {j}").get_xydata()
+    hinge = hinge[np.all(np.isfinite(hinge), axis=1)]          # NaN rows split the polyline
+    bodies = [a.get_xy()[:-1] for a in ax.patches if (a.get_gid() or "").split(" ")[0] in ("body", "mass")]
+    assert bodies
+    for poly in bodies:
+        for v in hinge[1:-1]:                        # the coil and the middle of its leads
+            assert not _inside(v, poly), (v, poly)
+    u = 0.04 * sum(e.length for e in c.elements if e.is_member or isinstance(e, tm.RigidBody))
+    if not deformed:                                 # the gap of 5 u, the coil 1 u about its middle
+        assert abs(np.hypot(*(hinge[-1] - hinge[0])) - 5 * u) < 1e-12
+        mid = 0.5 * (hinge[0] + hinge[-1])
+        assert np.max(np.hypot(*(hinge[1:-1] - mid).T)) < u + 1e-12
+
+
+def test_chain_element_names_sit_clear_above_or_below_their_symbols():
+    """labels={index: name} on an MSTMM chain: each name's display box is at least 1 px clear
+    of its own element's symbols and on the requested side of them; names of neighbours do
+    not overlap (display coordinates, the notebook's 5 x 1.4 in axes)."""
+    import matplotlib.pyplot as plt
+
+    c = HINGED["carriage chain with a payload on a flexible joint"][0]()
+    names = {0: "$K$", 1: "$m$", 2: "$EI$", 3: r"$k_\theta$", 4: ("payload", "below")}
+    fig, ax = vk.plotting.subplots(size=(5.0, 1.4))
+    try:
+        draw(c, ax, loads=[tm.PointLoad(at=1, F=1.0)], labels=names)
+        fig.canvas.draw()
+        labels, symbols = _display_boxes(ax)
+        assert [t for t, _ in labels] == ["$K$", "$m$", "$EI$", r"$k_\theta$", "payload"]
+        own = {0: ["spring 0"], 1: ["mass 1"], 2: ["beam 2"], 3: ["spring 3"], 4: ["body 4"]}
+        for (text, box), j in zip(labels, range(5)):
+            for gid, other in symbols:
+                if gid in own[j]:
+                    assert _gap(box, other) >= 1.0, (text, gid)
+                    if j == 4:
+                        assert box.y1 < other.y0
+                    else:
+                        assert box.y0 > other.y1
+        for i, (t1, b1) in enumerate(labels):
+            for t2, b2 in labels[i + 1:]:
+                assert _gap(b1, b2) >= 1.0, (t1, t2)
+    finally:
+        plt.close(fig)
+
+
+@pytest.mark.parametrize("labels", [{5: "x"}, {-1: "x"}, {"0": "x"}, {True: "x"}, {0: 3.0},
+                                    {0: ("x", "left")}, ["K"], "K"])
+def test_bad_chain_labels_raise_before_anything_is_drawn(labels):
+    from vibkit.errors import OptionError
+
+    c = tm.Chain([tm.Spring(k=1.0), tm.LumpedMass(m=1.0), _beam(), tm.RotationalSpring(k=1.0), _beam()])
+    ax = _axes()
+    with pytest.raises(OptionError, match="labels"):
+        draw(c, ax, labels=labels)
+    assert not ax.lines and not ax.patches and not ax.texts
+
+
+def test_lumped_chain_labels_must_be_a_bool():
+    from vibkit.errors import OptionError
+
+    ax = _axes()
+    with pytest.raises(OptionError, match="labels must be a bool"):
+        draw(vk.chain([1.0, 1.0], [1.0, 1.0]), ax, labels={0: "m"})
+    assert not ax.patches

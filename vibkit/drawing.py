@@ -244,7 +244,7 @@ class _LumpedScene(Scene):
         return target / top if top > 0 else 1.0
 
 
-def scene(model, ax=None, *, loads=(), labels: bool = True, n_per_member: int = 24) -> Scene:
+def scene(model, ax=None, *, loads=(), labels=True, n_per_member: int = 24) -> Scene:
     """The :class:`Scene` of ``model`` (undeformed), drawn into ``ax`` (a new figure in the
     figure context of :mod:`vibkit.plotting` if None, sized to the drawing)."""
     from .mstmm.chain import Chain
@@ -261,6 +261,11 @@ def scene(model, ax=None, *, loads=(), labels: bool = True, n_per_member: int = 
                 "record what they are made of; this one was built from matrices")
         if loads:
             raise ModelError("loads= applies to MSTMM chains; a lumped System takes none")
+        if not isinstance(labels, (bool, np.bool_)):
+            from .errors import OptionError
+
+            raise OptionError("labels must be a bool for a lumped System (names of the masses, springs "
+                              f"and dampers on or off); got {type(labels).__name__}")
     elif not isinstance(model, Chain):
         raise ModelError(f"model must be a vibkit System made by the builders or a vibkit.mstmm.Chain; "
                          f"got {type(model).__name__}")
@@ -268,7 +273,10 @@ def scene(model, ax=None, *, loads=(), labels: bool = True, n_per_member: int = 
         from ._checks import positive_int
         from .mstmm.loads import check_loads
 
+        from .drawing_chain import check_labels
+
         loads = check_loads(model, loads)
+        check_labels(model, labels)
         positive_int("n_per_member", n_per_member)
         if model.kind_info.planar and not np.any(np.ptp(model.point_positions(), axis=0)):
             raise ModelError("model has no extent to draw: the points of the planar chain all coincide")
@@ -282,7 +290,7 @@ def scene(model, ax=None, *, loads=(), labels: bool = True, n_per_member: int = 
         return ChainScene(ax, model, loads=loads, labels=labels, n_per_member=n_per_member, own_figure=own)
 
 
-def draw(model, ax=None, *, displacement=None, scale=None, loads=(), labels: bool = True):
+def draw(model, ax=None, *, displacement=None, scale=None, loads=(), labels=True):
     """Draw a lumped chain or an MSTMM chain as a mechanical sketch; return the Axes.
 
     Parameters
@@ -300,13 +308,19 @@ def draw(model, ax=None, *, displacement=None, scale=None, loads=(), labels: boo
         Drawing units per unit of displacement (module docstring); default automatic.
     loads : sequence of PointLoad / UniformLoad, optional
         MSTMM chains: drawn as arrows (a moment as a curved arrow).
-    labels : bool
-        Name the masses, springs and dampers (lumped chains).
+    labels : bool or dict
+        A lumped chain: True names the masses, springs and dampers (m₁, k₁, c₁, ...).  An MSTMM
+        chain: a mapping {element index: name} writes each name just above its element's symbol
+        (e.g. ``{0: "K", 1: "m", 2: "EI"}``; mathtext is fine), a value ``(name, "below")``
+        just below it; a bool names nothing.
 
     Raises
     ------
     ModelError
         ``model`` is neither (or a System without a schematic), or ``loads`` do not fit it.
+    OptionError
+        ``labels`` is not a bool (a lumped chain), or not a bool or a mapping of element indices
+        to str (an MSTMM chain).
     ShapeError, NotFiniteError
         ``displacement`` does not match the model.
     ParameterError

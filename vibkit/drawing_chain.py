@@ -16,12 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import drawing_symbols as sym
-from .drawing import BODY_COLOR, DEFORM_FRACTION, TWIST_ANGLE, Scene
+from .drawing import BODY_COLOR, DEFORM_FRACTION, TWIST_ANGLE, Scene, scaled
 from .errors import ModelError, ShapeError
 from .mstmm.elements import Disk, GroundSpring, LumpedMass, RigidBody, RotationalSpring, Spring, Support
 from .mstmm.loads import PointLoad, check_loads
 
-__all__ = ["ChainField", "ChainScene", "check_source"]
+__all__ = ["ChainField", "ChainScene", "check_source", "check_labels"]
 
 
 @dataclass(frozen=True)
@@ -54,6 +54,32 @@ def check_source(chain, obj) -> np.ndarray:
     return pts
 
 
+def check_labels(chain, labels) -> dict | None:
+    """The names to write on a drawing of ``chain`` as {element index: (text, below)}:
+    ``labels`` a mapping {element index: text or (text, "above" | "below")} (a bool names
+    nothing on an MSTMM chain); raise on anything else."""
+    from .errors import OptionError
+
+    if isinstance(labels, (bool, np.bool_)):
+        return None
+    if not hasattr(labels, "items"):
+        raise OptionError("labels must be a bool or, for an MSTMM chain, a mapping {element index: name}; "
+                          f"got {type(labels).__name__}")
+    n = len(chain.elements)
+    out = {}
+    for j, text in labels.items():
+        if isinstance(j, (bool, np.bool_)) or not isinstance(j, (int, np.integer)) or not 0 <= j < n:
+            raise OptionError(f"labels keys must be element indices 0..{n - 1} of the chain; got {j!r}")
+        where = "above"
+        if isinstance(text, tuple) and len(text) == 2:
+            text, where = text
+        if not isinstance(text, str) or where not in ("above", "below"):
+            raise OptionError(f"labels[{j}] must be a str (the element's name) or a pair (name, 'above' or "
+                              f"'below'); got {labels[j]!r}")
+        out[int(j)] = (text, where == "below")
+    return out
+
+
 def _direction(name: str | None, kind: str) -> np.ndarray:
     if kind == "transverse":
         return np.array([0.0, 1.0])
@@ -65,7 +91,7 @@ def _direction(name: str | None, kind: str) -> np.ndarray:
 class ChainScene(Scene):
     """An MSTMM chain, its supports and loads."""
 
-    def __init__(self, ax, chain, *, loads=(), labels: bool = True, n_per_member: int = 24,
+    def __init__(self, ax, chain, *, loads=(), labels=True, n_per_member: int = 24,
                  own_figure: bool = False):
         super().__init__(ax, own_figure)
         from ._checks import positive_int
@@ -85,7 +111,7 @@ class ChainScene(Scene):
             self.u = 0.04 * members if members > 0 else 0.15
             gap = 5 * self.u
             spans = [e.span(chain.kind)[0] if (e.is_member or isinstance(e, RigidBody)) else
-                     (gap if self._in_line_spring(e) else 0.0) for e in els]
+                     (gap if self._gapped(e) else 0.0) for e in els]
             x = np.concatenate([[0.0], np.cumsum(spans)])
             self.P = np.column_stack([x, np.zeros_like(x)])
             extent = float(max(x[-1], 1e-300))
@@ -97,8 +123,13 @@ class ChainScene(Scene):
                 xi = np.linspace(0.0, e.length, self.n_per_member + 2)[1:-1]
                 t = xi / e.length
                 self._samples[j] = (xi, self.P[j] + np.outer(t, self.P[j + 1] - self.P[j]))
+        self._artists = {}          # element -> the artists drawn for it (where its name goes)
         for j, e in enumerate(els):
+            before = {id(a) for a in list(self.ax.lines) + list(self.ax.patches)}
             self._element(j, e)
+            self._artists[j] = [a for a in list(self.ax.lines) + list(self.ax.patches) if id(a) not in before]
+        for j, (text, below) in (check_labels(chain, labels) or {}).items():
+            self._name(j, text, below)
         self._boundary("left", 0)
         self._boundary("right", chain.n_points - 1)
         for i, ld in enumerate(self.loads):
@@ -110,6 +141,20 @@ class ChainScene(Scene):
     # -- geometry -------------------------------------------------------------------------
     def _in_line_spring(self, e) -> bool:
         return isinstance(e, Spring) or (isinstance(e, RotationalSpring) and self.kind == "torsional")
+
+    def _gapped(self, e) -> bool:
+        """A zero-length spring of a 1-D chain, drawn in a gap of its own (a hinge spring's coil
+        would otherwise lie over the body or block beside it)."""
+        return isinstance(e, (Spring, RotationalSpring))
+
+    def hinge(self, d, j: int) -> np.ndarray:
+        """A hinge spring between points ``j`` and ``j + 1`` of a 1-D chain: a line from point
+        ``j`` to the middle of the gap, a coil about it and a line from its outer end to point
+        ``j + 1``.  Its radius, 1.0 u, keeps it clear of the largest block or body that can sit
+        at either end (a point body, 1.3 u from its point) across half the gap (2.5 u)."""
+        a, b = self.at(d, j), self.at(d, j + 1)
+        c = 0.5 * (a + b)
+        return sym.join([a, c], sym.coil(c, self.u), [c + [self.u, 0.0], b])
 
     def at(self, d, j) -> np.ndarray:
         """Drawn position of point ``j``."""
@@ -164,7 +209,9 @@ class ChainScene(Scene):
                            facecolor=BODY_COLOR, hatch="//")
         elif self._in_line_spring(e):
             self._spring(j, e)
-        elif isinstance(e, RotationalSpring):
+        elif isinstance(e, RotationalSpring) and not self.planar:
+            self.line(f"spring {j}", lambda d, j=j: self.hinge(d, j), zorder=4)
+        elif isinstance(e, RotationalSpring):    # planar: at its true (single) point
             self.line(f"spring {j}", lambda d, j=j: sym.coil(at(d, j), 1.4 * u), zorder=4)
         elif isinstance(e, GroundSpring):
             self._ground_spring(j, e)
@@ -172,6 +219,17 @@ class ChainScene(Scene):
             self._support(j, e)
         else:                                 # pragma: no cover - every element class above
             raise ModelError(f"element {j} ({type(e).__name__}) has no drawing")
+
+    def _name(self, j: int, text: str, below: bool) -> None:
+        """``text`` just above (``below``: below) what is drawn for element ``j`` (the top or
+        bottom of its artists, at the middle of their extent), clear of the symbol by the gap
+        of :meth:`Scene.label`."""
+        arts = self._artists[j]
+        xy = np.vstack([np.asarray(a.get_xy() if hasattr(a, "get_xy") else a.get_xydata(), float) for a in arts])
+        xy = xy[np.all(np.isfinite(xy), axis=1)]
+        lw = max(a.get_linewidth() for a in arts) / scaled(1.0)      # back in notebook points
+        y = xy[:, 1].min() if below else xy[:, 1].max()
+        self.label(text, (0.5 * (xy[:, 0].min() + xy[:, 0].max()), y), below=below, lw=lw)
 
     def _body(self, j: int, geometry):
         """Record the corners ``geometry(d)`` of the block or body of element ``j`` at both its
