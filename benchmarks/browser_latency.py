@@ -1,28 +1,35 @@
 """Browser latency of every control of every explorer: key press -> changed canvas frame.
 
-Run: ``.venv/bin/python benchmarks/browser_latency.py [MOVES [EXPLORER ...]]`` (needs ``/usr/bin/chromium``
-and playwright, as the browser test; about five minutes).  Part of ``make bench``
-(``run_all.py`` runs it after the ``bench_*.py`` scripts; ``make bench BENCH=browser``).
+Run: ``.venv/bin/python benchmarks/browser_latency.py [MOVES [EXPLORER ...]]`` (needs
+``/usr/bin/chromium`` and playwright, as the browser test; about four minutes; EXPLORER: the
+names the fixture gives them, e.g. ``modes planar``).  Part of ``make bench`` (``run_all.py``
+runs it after the ``bench_*.py`` scripts; ``make bench BENCH=browser``).  With
+``VIBKIT_LATENCY_LOG=path`` the raw log (every kernel message, every move) is written there.
 
 A throw-away JupyterLab (``tests/browser/lab.py``) runs the browser test's fixture notebook
 ``tests/browser/explorers.ipynb`` (every explorer under ``%matplotlib widget``, ipympl) with
 one cell added after ``%matplotlib widget``: it wraps ``ipywidgets.Widget._handle_msg`` so
 that the kernel logs, for every message of the front end (a control's change with its
-callback, the frame ipympl draws and sends, a ``draw`` request, an ``ack``), its wall-clock
-start, its duration and its CPU time.  Headless Chromium then moves every control of every
-explorer ``MOVES`` times (default 4; rounded up to even, so that each
-control ends where it began and the next one finds the explorer as built) as a user does (``tests/browser/drive.py``: arrow keys
-on a slider's handle or a menu, a click on a toggle or a check box) and waits for the frame.
-Per move:
+callback, a ``draw`` request of ipympl's front end, ...), its wall-clock start, its duration,
+its CPU time, and the complete draws, axes drawn on their own, constrained layouts and
+``draw_idle`` calls it made.  Once every canvas has its first frame, headless Chromium
+moves every control of every explorer ``MOVES`` times (default 4, rounded up to even, so
+that each control ends where it began) as a user does (``tests/browser/drive.py``: arrow
+keys on a slider's handle, the next option of a menu, a click on a toggle or a check box)
+and waits for the frame.  Per control, medians over its moves:
 
 * ``latency``: from the key press to the first ``drawImage`` of a new frame on that
   explorer's canvas (what the user waits for); ``last``: to the last one (``frames`` > 1:
   more than one frame per move);
 * ``kernel``: the kernel's wall time on the messages of the move; ``cpu``: their CPU time
-  (this part does not grow with the load of other processes); ``overhead = latency -
-  kernel``: websockets, ipywidgets and ipympl messages, PNG decode and canvas draws;
-* ``msgs``: the kernel's messages per move (2: the change and ipympl's ``ack`` of the
-  frame; more: also a ``draw`` request of the front end, one more round trip).
+  (this part does not grow with the load of other processes, only through contention for
+  caches); ``overhead = latency - kernel``, split into ``page`` (key press -> the message
+  leaves the page), ``in`` (-> the kernel starts on it) and ``out`` (the kernel is done ->
+  the first frame is drawn: transport, ipympl's front end, PNG decode, canvas draw);
+* ``msgs``: the kernel's messages per move (1: the control's change, answered with the
+  frame; more: also a ``draw`` request of the front end, one more round trip and a complete
+  draw); ``draws``: the largest counts of one move, as four digits (complete draws, axes
+  drawn on their own, layouts computed, ``draw_idle`` calls).
 
 Targets (issue "Lectures a lecturer can project", CONTRIBUTING.md "Performance"): on a quiet
 2-core machine the median latency of a slider under 100 ms, of a menu, toggle, check box or
@@ -40,7 +47,6 @@ import json
 import os
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
