@@ -63,8 +63,9 @@ _LIST = """(box) => [...box.querySelectorAll('%s')].map(el => {
     const kind = el.classList.contains('widget-slider') ? 'slider'
         : el.classList.contains('widget-dropdown') ? 'menu'
         : el.classList.contains('widget-toggle-buttons') ? 'toggle' : 'checkbox';
-    const lab = el.querySelector('.widget-label') || el.querySelector('label');
-    return [kind, lab ? lab.textContent.trim() : ''];
+    // a check box says what it is beside its box (its left label holds a zero-width space)
+    const text = (sel) => { const l = el.querySelector(sel); return l ? l.textContent.replace('\u200b', '').trim() : ''; };
+    return [kind, text('.widget-label') || text('.widget-label-basic') || text('label')];
 })""" % _SELECTOR
 
 _SLIDER_NOW = "(el) => el.getAttribute('aria-valuetext')"   # aria-valuenow is rounded
