@@ -50,7 +50,7 @@ def test_string_error_is_the_series_of_the_closed_form():
 
 
 def test_beam_lumped_equals_closed_form_and_a_second_method():
-    """Reference 1: omega_j(n)² = 12 EI (1 - cos theta)² / (m a³ (2 + cos theta)); tolerance
+    """Reference 1: omega_j(n)² = 12 EI (1 - cos theta)² / (m h³ (2 + cos theta)); tolerance
     1e-12 relative (eigvalsh of m F: eps of the largest eigenvalue, and the k lowest modes are
     the largest; measured 3.2e-15).  Reference 2: vk.modes of System(m I, F⁻¹) for small n
     (stiffness form), tolerance 1e-10 (F⁻¹ costs cond(F) ~ n⁴ eps: measured 5e-14 for n = 10)."""
@@ -144,7 +144,9 @@ def test_plot_convergence_lines_and_slope():
     assert ax.get_xscale() == ax.get_yscale() == "log"
     np.testing.assert_array_equal(p.errors[1].get_ydata(), np.abs(c.error[:, 1]))
     np.testing.assert_array_equal(p.predicted[0].get_ydata(), np.abs(c.predicted[:, 0]))
-    assert ax.get_title() == "beam: |ω_j(n) / ω_j − 1| ~ (n + 1)⁻⁴"
+    # the symbols as mathtext (subscripts typeset), and matplotlib can parse it
+    assert ax.get_title() == r"beam: $|\omega_j(n)\,/\,\omega_j - 1| \sim (n + 1)^{-4}$"
+    ax.figure.canvas.draw()
     assert [t.get_text() for t in ax.get_xticklabels()] == ["4", "8", "16", "32"]
     with pytest.raises(ParameterError, match="conv must be a vibkit Convergence"):
         plot_convergence(c.error)

@@ -2,7 +2,7 @@
 massless simply supported Euler-Bernoulli beam.
 
 String (tension T [N], mass per length mu [kg/m], length L, fixed ends): n beads of mass
-m = mu a at spacing a = L / (n + 1), each segment a transverse spring k = T / a, i.e.
+m = mu h at spacing h = L / (n + 1), each segment a transverse spring k = T / h, i.e.
 ``vk.chain([m] * n, [k] * (n + 1), left="fixed", right="fixed")``.  Closed forms, with
 theta_j = j pi / (n + 1)::
 
@@ -15,11 +15,11 @@ negative (the lumped string is too soft).  A uniform rod in axial vibration (EA,
 the same matrices and numbers.
 
 Beam (bending stiffness EI [N m²], mass per length rho A [kg/m], simply supported, length L):
-n masses m = rho A a at x_i = i a, a = L / (n + 1), on a massless beam whose flexibility is
+n masses m = rho A h at x_i = i h, h = L / (n + 1), on a massless beam whose flexibility is
 the static deflection under a unit load (for x <= b, load at b:
 ``(L - b) x (L² - (L - b)² - x²) / (6 EI L)``).  Closed forms::
 
-    omega_j(n)² = 12 EI (1 - cos theta_j)² / (m a³ (2 + cos theta_j))      (lumped)
+    omega_j(n)² = 12 EI (1 - cos theta_j)² / (m h³ (2 + cos theta_j))      (lumped)
     omega_j     = (j pi / L)² sqrt(EI / (rho A))                            (continuous)
     omega_j(n) / omega_j - 1 = -theta_j⁴ / 1440 + O(theta⁶)
 
@@ -163,8 +163,8 @@ def string_convergence(ns, k: int = 3, *, tension: float = 1.0, density: float =
     j = np.arange(1, k + 1)
     lumped, closed = [], []
     for n in n_list:
-        a = L / (n + 1)
-        m, kk = mu * a, T / a
+        h = L / (n + 1)                                    # spacing
+        m, kk = mu * h, T / h
         lumped.append(modes(chain([m] * n, [kk] * (n + 1), left="fixed", right="fixed"), n=k).omega)
         closed.append(2 * np.sqrt(kk / m) * np.sin(j * np.pi / (2 * (n + 1))))
     cont = j * np.pi / L * np.sqrt(T / mu)
@@ -229,13 +229,13 @@ def beam_convergence(ns, k: int = 3, *, EI: float = 1.0, density: float = 1.0,
     j = np.arange(1, k + 1)
     lumped, closed = [], []
     for n in n_list:
-        a = L / (n + 1)
-        m = rho * a
+        h = L / (n + 1)                                    # spacing
+        m = rho * h
         # D = F M = m F: its largest eigenvalues 1 / omega² are the lowest modes, to rounding
         lam = np.linalg.eigvalsh(m * beam_flexibility(n, EI=EI, length=L))[::-1][:k]
         lumped.append(1.0 / np.sqrt(lam))
         th = j * np.pi / (n + 1)
         c = 2 * np.sin(th / 2) ** 2                        # 1 - cos theta without cancellation
-        closed.append(np.sqrt(12 * EI / (m * a**3 * (3 - c))) * c)
+        closed.append(np.sqrt(12 * EI / (m * h**3 * (3 - c))) * c)
     cont = (j * np.pi / L) ** 2 * np.sqrt(EI / rho)
     return _result("beam", n_list, lumped, closed, cont, 4, -((j * np.pi) ** 4) / 1440)

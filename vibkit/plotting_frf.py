@@ -483,7 +483,7 @@ def plot_convergence(conv, ax=None):
     >>> from vibkit.plotting_frf import plot_convergence
     >>> p = plot_convergence(vk.string_convergence([4, 8, 16, 32], k=2))
     >>> print(p.errors[0].axes.get_title())
-    string: |ω_j(n) / ω_j − 1| ~ (n + 1)⁻²
+    string: $|\\omega_j(n)\\,/\\,\\omega_j - 1| \\sim (n + 1)^{-2}$
     >>> plt.close("all")
     """
     from .convergence import Convergence
@@ -509,7 +509,6 @@ def plot_convergence(conv, ax=None):
     ax.set_xticks(n, [str(v) for v in n])
     ax.set_xlabel("number of masses n")
     ax.set_ylabel("relative frequency error")
-    sup = str(conv.rate).translate(str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹"))
-    ax.set_title(f"{conv.model}: |ω_j(n) / ω_j − 1| ~ (n + 1)⁻{sup}")
+    ax.set_title(rf"{conv.model}: $|\omega_j(n)\,/\,\omega_j - 1| \sim (n + 1)^{{-{conv.rate}}}$")
     ax.legend()
     return ConvergencePlot(errors=errors, predicted=predicted)
