@@ -152,6 +152,13 @@ def test_plot_magnification_marks_the_peaks():
     np.testing.assert_array_equal(p.peaks.get_xdata(), rp)
     np.testing.assert_array_equal(p.peaks.get_ydata(), hp)
     assert p.axes[0].get_ylim() == (0.0, 6.0)
+    # the symbols typeset as mathtext (subscripts, Greek as in the lecture's formulas); matplotlib
+    # parses every label when the figure is drawn
+    assert p.axes[0].get_ylabel() == r"$|X|\,/\,X_{st}$"
+    assert p.axes[1].get_xlabel() == r"frequency ratio $r = \Omega\,/\,\omega_n$"
+    assert p.axes[1].get_ylabel() == r"phase lag $\varphi$ [°]"
+    assert [t.get_text() for t in p.axes[0].get_legend().get_texts()][:2] == [r"$\zeta$ = 0", r"$\zeta$ = 0.05"]
+    p.axes[0].figure.canvas.draw()
     with pytest.raises(ParameterError, match=r"zetas must be >= 0; zetas\[1\]=-0.1"):
         plot_magnification([0.1, -0.1])
     with pytest.raises(ParameterError, match=r"r must be >= 0; r\[2\]=-2.0"):   # the caller's index
@@ -192,11 +199,11 @@ def test_plot_nyquist_circles_and_marks():
     assert [c.get_radius() for c in p.circles] == [c.radius for c in circles]
     at = [f for c in circles for f in (c.half_power[0], c.omega, c.half_power[1])]
     near = np.unique(np.abs(w[None, :] - np.array(at)[:, None]).argmin(axis=1))
-    assert [t.get_text() for t in p.mark_texts] == [f"ω = {w[k]:.3g}" for k in near]
+    assert [t.get_text() for t in p.mark_texts] == [f"ω = {w[k]:.3g} rad/s" for k in near]
     np.testing.assert_array_equal(p.marks.get_xdata(), H.real[near])
     assert p.line.axes.get_aspect() == 1.0
     q = plot_nyquist(w, H, Figure().add_subplot(), marks=[1.0, 2.0])
-    assert [t.get_text() for t in q.mark_texts] == ["ω = 1", "ω = 2"]
+    assert [t.get_text() for t in q.mark_texts] == ["ω = 1 rad/s", "ω = 2 rad/s"]
     with pytest.raises(ParameterError, match="circles must be ModalCircle"):
         plot_nyquist(w, H, circles=[1.0])
     with pytest.raises(ShapeError, match="one FRF"):
@@ -261,6 +268,36 @@ def _extents(texts, renderer):
     return [t.get_window_extent(renderer) for t in texts if t.get_visible()]
 
 
+def _curve_points(ax, per_segment=16):
+    """The FRF curves of ax in display pixels, each segment sampled at per_segment points
+    (an independent check of the library's exact segment/box test: the samples are < 2 px
+    apart here, less than the 2 px padding the library keeps around a label)."""
+    pts = []
+    for ln in ax.lines:
+        if ln.get_gid() == "nyquist-curve":
+            p = ax.transData.transform(np.column_stack([ln.get_xdata(), ln.get_ydata()]))
+            u = np.linspace(0.0, 1.0, per_segment, endpoint=False)[None, :, None]
+            pts.append((p[:-1, None, :] + u * (p[1:, None, :] - p[:-1, None, :])).reshape(-1, 2))
+    return np.concatenate(pts)
+
+
+def _rings(ax):
+    """(centre, radius) of every modal circle patch of ax in display pixels."""
+    out = []
+    for c in ax.patches:
+        if c.get_gid() == "nyquist-circle":
+            (cx, cy), (ex, _) = ax.transData.transform([c.center, (c.center[0] + c.get_radius(), c.center[1])])
+            out.append((np.array([cx, cy]), abs(ex - cx)))
+    return out
+
+
+def _box_radii(e, centre):
+    """Nearest and farthest distance of the box e from a point (corners for the farthest)."""
+    near = np.hypot(*(centre - np.clip(centre, [e.x0, e.y0], [e.x1, e.y1])))
+    far = max(np.hypot(x - centre[0], y - centre[1]) for x in (e.x0, e.x1) for y in (e.y0, e.y1))
+    return near, far
+
+
 @pytest.mark.parametrize("ctx", ["notebook", "lecture"])
 @pytest.mark.parametrize("zoom", [False, True])
 @pytest.mark.parametrize("case", range(len(NYQUIST_CASES)))
@@ -284,16 +321,54 @@ def test_nyquist_labels_do_not_overlap(ctx, zoom, case):
         box = ax.get_window_extent(r)
         dots = [ln for ln in ax.lines if ln.get_gid() == "nyquist-marks"]
         dot_px = ax.transData.transform(np.column_stack([dots[0].get_xdata(), dots[0].get_ydata()]))
+        curve = _curve_points(ax)
         for a, e in enumerate(boxes):
             assert box.x0 <= e.x0 and e.x1 <= box.x1 and box.y0 <= e.y0 and e.y1 <= box.y1
             assert not any(e.overlaps(f) for f in boxes[a + 1:])
             assert not any(e.contains(x, y) for x, y in dot_px)
+            # neither the FRF curve nor a circle's dashed outline runs through a label
+            assert not np.any((curve[:, 0] >= e.x0) & (curve[:, 0] <= e.x1)
+                              & (curve[:, 1] >= e.y0) & (curve[:, 1] <= e.y1))
+            for centre, rad in _rings(ax):
+                near, far = _box_radii(e, centre)
+                assert not near <= rad <= far
     if marks is None:
         big = int(np.argmax([c.diameter for c in circles]))
         k = int(np.abs(w - circles[big].omega).argmin())
-        assert any(t.get_visible() and t.get_text() == f"ω = {w[k]:.3g}" for t in p.mark_texts)
+        assert any(t.get_visible() and t.get_text() == f"ω = {w[k]:.3g} rad/s" for t in p.mark_texts)
         for texts in p.zoom_texts:
             assert sum(t.get_visible() for t in texts) >= 1
+    plt.close("all")
+
+
+@pytest.mark.parametrize("ctx", ["notebook", "lecture"])
+def test_nyquist_label_outside_its_circle_when_the_sample_is_inside(ctx):
+    """Mode 3 of H33 (lecture 07's chain) is not dominant: the curve leaves its circle and the
+    half-power sample at 1.71 rad/s lies inside it (0.12 of 0.165 m/N from the centre).  Every
+    label of the panel, that one included, lies wholly outside the circle's disk, each is
+    shown, and the overview's labels carry the unit."""
+    s = _rayleigh_chain()
+    w = np.linspace(0.01, 2.5, 3001)
+    H = vk.frf(s, w)[2, 2]
+    circles = vk.modal_circles(s, 2, 2)
+    c3 = circles[2]
+    k = int(np.abs(w - c3.half_power[0]).argmin())
+    assert abs(H[k] - c3.center) < 0.8 * c3.radius             # the case: the sample is inside
+    with vp.context(ctx):
+        p = plot_nyquist(w, H, circles=circles, zoom=True)
+    fig = p.line.figure
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    ax = p.axes[2]
+    assert [t.get_text() for t in p.zoom_texts[1]] == [f"{w[q]:.3g}" for q in
+                                                    np.abs(w[None, :] - np.array([[c3.half_power[0]], [c3.omega],
+                                                                                  [c3.half_power[1]]])).argmin(1)]
+    assert all(t.get_visible() for t in p.zoom_texts[1])
+    (centre, rad), = _rings(ax)
+    for e in _extents(p.zoom_texts[1], r):
+        assert _box_radii(e, centre)[0] > rad
+    assert "rad/s" in ax.get_title()
+    assert all(t.get_text().endswith(" rad/s") for t in p.mark_texts)
     plt.close("all")
 
 

@@ -119,7 +119,7 @@ def plot_magnification(zetas=(0.0, 0.1, 0.2, 0.3, 0.5, 1.0), r=None, axes=None, 
         yp = np.full(rr.size, np.nan)      # a gap in the drawn line at the undamped resonance
         ym[keep] = magnification(rr[keep], zeta)
         yp[keep] = phase_lag(rr[keep], zeta, deg=True)
-        label = f"ζ = {zeta:g}"
+        label = f"$\\zeta$ = {zeta:g}"
         (lm,) = ax_m.plot(rr, ym, label=label)
         (lp,) = ax_p.plot(rr, yp, color=lm.get_color(), label=label)
         mags.append(lm)
@@ -130,15 +130,15 @@ def plot_magnification(zetas=(0.0, 0.1, 0.2, 0.3, 0.5, 1.0), r=None, axes=None, 
     else:
         rp = hp = np.array([])
     (peaks,) = ax_m.plot(rp, hp, ls="none", marker="o", ms=scaled(5.0), color="k", zorder=3,
-                         label="peak r = √(1 − 2ζ²)")
+                         label=r"peak $r = \sqrt{1 - 2\zeta^2}$")
     ax_m.set_ylim(0.0, ymax)
     ax_m.set_xlim(float(rr.min()), float(rr.max()))
-    ax_m.set_ylabel("|X| / X_st")
+    ax_m.set_ylabel(r"$|X|\,/\,X_{st}$")
     ax_m.legend(ncols=2)
     ax_p.set_ylim(-5.0, 185.0)          # the undamped 0° and 180° stay in view
     ax_p.set_yticks([0, 45, 90, 135, 180])
-    ax_p.set_ylabel("phase lag φ [°]")
-    ax_p.set_xlabel("frequency ratio r = Ω / ωn")
+    ax_p.set_ylabel(r"phase lag $\varphi$ [°]")
+    ax_p.set_xlabel(r"frequency ratio $r = \Omega\,/\,\omega_n$")
     for ax in (ax_m, ax_p):
         ax.axvline(1.0, color="0.6", ls=":", lw=scaled(0.8))
     return MagnificationPlot(magnitude=mags, phase=phases, peaks=peaks, axes=(ax_m, ax_p))
@@ -292,7 +292,8 @@ def _nyquist_axes(ax, n_zoom):
 def _draw_circle(ax, c):
     from matplotlib.patches import Circle
 
-    p = Circle((c.center.real, c.center.imag), c.radius, fill=False, ls="--", lw=scaled(1.0), color="0.4")
+    p = Circle((c.center.real, c.center.imag), c.radius, fill=False, ls="--", lw=scaled(1.0), color="0.4",
+               gid="nyquist-circle")
     ax.add_patch(p)
     ax.plot([c.center.real], [c.center.imag], marker="+", color="0.4", ms=scaled(6.0))
     return p
@@ -329,7 +330,7 @@ def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "re
     zoom : bool
         Also a panel for each circle smaller than :data:`ZOOM_BELOW` (a third) of the
         largest, centred on it and at least 1.9 diameters wide, with its marks labelled
-        there by the frequency alone (their dots stay in the overview): the circles of weakly responding modes are often a few
+        there by the frequency alone, the unit in the panel's title (their dots stay in the overview): the circles of weakly responding modes are often a few
         per cent of the largest and unreadable in the overview.  Needs ``circles``; ``ax``
         is then a sequence of the overview and one Axes per such circle (when there is none,
         one Axes as without zoom).
@@ -346,7 +347,7 @@ def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "re
     >>> w = np.linspace(1.5, 2.5, 801)
     >>> p = plot_nyquist(w, vk.frf(s, w)[0, 0], circles=vk.modal_circles(s, 0, 0))
     >>> print(p.circles[0].get_radius(), [t.get_text() for t in p.mark_texts])
-    6.25 ['ω = 1.98', 'ω = 2', 'ω = 2.02']
+    6.25 ['ω = 1.98 rad/s', 'ω = 2 rad/s', 'ω = 2.02 rad/s']
     >>> plt.close("all")
     """
     from ._checks import option
@@ -372,7 +373,7 @@ def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "re
     unit = _UNITS[kind]
     ax0 = axes[0]
     owners = np.array([-1 if (o := owner(w[k], circles)) is None else o for k in idx], dtype=int)
-    (line,) = ax0.plot(h.real, h.imag)
+    (line,) = ax0.plot(h.real, h.imag, gid="nyquist-curve")
     dots, texts, rank = label_marks(ax0, w, h, idx, circles, line.get_color())
     for t, o in zip(texts, owners):
         if o in zoomed:                    # labelled in its own panel
@@ -387,7 +388,7 @@ def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "re
         ax0.set_title("overview")
         for r, a in zip(zoomed, axes[1:]):
             c = circles[r]
-            a.plot(h.real, h.imag, color=line.get_color())
+            a.plot(h.real, h.imag, color=line.get_color(), gid="nyquist-curve")
             _draw_circle(a, c)
             _, zt, zr = label_marks(a, w, h, idx[owners == r], circles, line.get_color(), fmt="{:.3g}")
             zoom_texts.append(zt)
@@ -399,7 +400,7 @@ def plot_nyquist(omega, H, ax=None, *, marks=None, circles=None, kind: str = "re
             a.set_aspect("equal", adjustable="box")
             for axis in (a.xaxis, a.yaxis):
                 axis.set_major_locator(MaxNLocator(3))
-            a.set_title(f"mode {c.mode + 1} (D = {c.diameter:.2g} {unit})")
+            a.set_title(f"mode {c.mode + 1} (D = {c.diameter:.2g} {unit})\nmarks: ω [rad/s]")
     place_labels(ax0.figure, groups)
     return NyquistPlot(line=line, marks=dots, mark_texts=texts, circles=patches, modal_circles=circles,
                        axes=tuple(axes), zoom_texts=zoom_texts)
