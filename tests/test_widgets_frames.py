@@ -151,13 +151,40 @@ def test_regions_are_cleared_to_the_figure_colour(colour):
 
 
 def test_a_new_layout_takes_a_complete_draw():
-    # the naive determinant's tick labels are wider: the axes move, everything is drawn
+    # a title of three lines over the characteristic function: the axes move, all is drawn
     ex = mstmm_explorer(chain=_l_frame(), n_modes=3)
     complete = ex.frames.complete_draws
-    ex.function.value = "naive"
+    before = [ax.get_position().bounds for ax in ex.figure.axes]
+    ex.char_ax.set_title("one\ntwo\nthree", y=1.0)
+    ex.redraw(full=False)
     assert ex.frames.complete_draws == complete + 1
+    assert [ax.get_position().bounds for ax in ex.figure.axes] != before
     ex.mode.value = 2
     assert ex.frames.complete_draws == complete + 1
+
+
+@pytest.mark.parametrize("chain", [None, _l_frame()], ids=["tip", "planar"])
+def test_function_toggle_keeps_the_layout(chain):
+    # the naive determinant's tick labels (10^4) and the scaled function's (10^-1) differ in
+    # width; the y label sits where the widest of them leaves room: no axes moves, only the
+    # characteristic function's axes are drawn again, the frame equals a complete draw
+    # (pixel for pixel), and the y label never overlaps a tick label
+    ex = mstmm_explorer(chain=chain, n_modes=3)
+    renderer = ex.figure.canvas.get_renderer()
+    before = [ax.get_position().bounds for ax in ex.figure.axes]
+    complete = ex.frames.complete_draws
+    for f in ("naive", "scaled", "naive"):
+        ex.function.value = f
+        assert ex.characteristic.function == f
+        assert [ax.get_position().bounds for ax in ex.figure.axes] == before
+        assert ex.frames.complete_draws == complete
+        label = ex.char_ax.yaxis.label.get_window_extent(renderer)
+        ticks = [t.get_window_extent(renderer) for t in ex.char_ax.get_yticklabels() if t.get_text()]
+        assert ticks and label.x1 <= min(b.x0 for b in ticks)
+        composed = _frame(ex)
+        ex.redraw(full=True)
+        complete = ex.frames.complete_draws
+        np.testing.assert_array_equal(composed, _frame(ex))
 
 
 def test_a_figure_with_artists_of_its_own_is_one_group():

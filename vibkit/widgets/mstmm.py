@@ -24,7 +24,7 @@ import ipywidgets as widgets
 import numpy as np
 
 from .._checks import option, positive_int, scalar
-from .._plot_context import scaled
+from .._plot_context import scaled, style_axes
 from ..errors import ModelError, ParameterError, VibkitError
 from ..mstmm.sampling import deflection_line
 from ..plotting import (
@@ -259,6 +259,7 @@ class MstmmExplorer(Explorer):
         ax_c.set_xlabel("ω [rad/s]")
         ax_c.set_ylabel("f(ω) (symlog)")
         self._linthresh = self._top = None
+        self._label_room = 0.0           # points between the y spine and the y label
         name = self.chain.state_names[0]
         self.shape = ShapeAxes(self, ax_s, planar, {"shape": dict(color="C0", lw=scaled(2)),
                                                     "points": dict(ls="", marker="s", color="C1", ms=scaled(6))},
@@ -287,6 +288,32 @@ class MstmmExplorer(Explorer):
         self._observe(self._on_mode, self.mode)
         self._rebuild(strict=True)       # a first chain without modes is refused, by its error
         self._on_model()
+
+    #: The widest symlog tick label the y label leaves room for at least (two-digit exponents).
+    WIDEST_TICK = r"$\mathdefault{-10^{-10}}$"
+
+    def _reserve_label_room(self) -> None:
+        """Put the y label of the characteristic function at a fixed distance from the spine,
+        room for the widest of ``WIDEST_TICK`` and the tick labels shown (growing only): tick
+        labels of another width (10^4 or 10^-1: the scaled and the naive function) then leave
+        the margins, the layout and the other axes as they are."""
+        from matplotlib.text import Text
+        from matplotlib.transforms import ScaledTranslation
+
+        ax, fig = self.char_ax, self.figure
+        style_axes(ax, self.figure_context)   # the tick size of the context, as drawn
+        tick = ax.yaxis.get_major_ticks()[0]
+        props = tick.label1.get_fontproperties()
+        renderer = fig.canvas.get_renderer()
+        locs = [t for t in ax.yaxis.get_majorticklocs()]
+        texts = [self.WIDEST_TICK] + list(ax.yaxis.get_major_formatter().format_ticks(locs))
+        width = max(Text(0, 0, t, fontproperties=props, figure=fig).get_window_extent(renderer).width
+                    for t in texts) * 72.0 / fig.dpi
+        room = tick.get_tick_padding() + tick.get_pad() + width + ax.yaxis.labelpad
+        if room > self._label_room:
+            self._label_room = room
+            ax.yaxis.set_label_coords(0.0, 0.5, transform=ax.transAxes + ScaledTranslation(
+                -room / 72.0, 0.0, fig.dpi_scale_trans))
 
     def _rebuild(self, strict: bool = False) -> bool:
         """New chain, modes and orthogonality when the parameters or the number of modes
@@ -343,6 +370,7 @@ class MstmmExplorer(Explorer):
                 self._linthresh, self._top = lt, big
                 set_symlog(self.char_ax, lt, big)
                 self.char_ax.set_ylim(-big, big)
+                self._reserve_label_room()
         # the grid's end rounded up to 6 digits: a chain with the same frequencies to rounding
         # (a rotated planar chain) asks for the same limits and keeps them
         top = float(v.omega[-1])
