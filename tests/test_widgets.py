@@ -39,6 +39,7 @@ from vibkit.widgets.modes import PHASE_STEPS, chain_system  # noqa: E402
 from vibkit.widgets.mstmm import characteristic_view, tip_chain  # noqa: E402
 from vibkit.widgets.mstmm_response import mstmm_response_explorer, released_response  # noqa: E402
 from vibkit.widgets.orthogonality import candidate_vectors, star_system  # noqa: E402
+from vibkit.widgets.response import explorer_response  # noqa: E402
 from vibkit.widgets.response import damped_system, explorer_response  # noqa: E402
 
 
@@ -287,6 +288,27 @@ def test_response_explorer_forced_modal_vs_library_and_direct():
     assert "direct integration" in ex.readout.value
     ex.compare.value = False
     assert ex.direct is None and "direct integration" not in ex.readout.value
+
+
+def test_response_explorer_direct_kept_for_the_values_compared():
+    # the check box off and on again shows the direct response of the same values without
+    # integrating again; any other value (force, damping: a new system) integrates again.
+    # Reference: a fresh direct integration (the library call), equal to the digit
+    ex = response_explorer(t_end=5.0, nt=201)
+    ex.F0.value = 0.5
+    ex.compare.value = True
+    first = ex.direct
+    ex.compare.value = False
+    ex.compare.value = True
+    assert ex.direct is first
+    for name, value in (("Omega", 0.7), ("zeta", 0.1), ("x0", 0.5), ("v0", 0.3), ("F0", 0.2)):
+        getattr(ex, name).value = value
+        assert ex.direct is not first
+        first = ex.direct
+        kw = dict(x0=ex.x0.value * ex._shape, v0=np.r_[0.0, 0.0, ex.v0.value], F0=ex.F0.value,
+                  Omega=ex.Omega.value)
+        ref = explorer_response(ex.system, ex.t, method="direct", **kw)
+        np.testing.assert_array_equal(ex.direct.x, ref.x)
 
 
 def test_response_explorer_frf_single_dof_closed_form():

@@ -178,7 +178,7 @@ def _probe_times(t: np.ndarray, edges: np.ndarray, hmax) -> np.ndarray:
 
 
 def integrate(accel, t: np.ndarray, y0: np.ndarray, *, omega_max: float, breakpoints=(),
-              follow_spacing: bool = True) -> np.ndarray:
+              follow_spacing: bool = True, rhs=None) -> np.ndarray:
     """Integrate y = [x, x'] with x'' = accel(tau, x, x') by DOP853 in two passes; (2p, nt).
 
     The a-priori size of the solution (only for first-pass tolerances) comes from x0, v0 and
@@ -190,13 +190,18 @@ def integrate(accel, t: np.ndarray, y0: np.ndarray, *, omega_max: float, breakpo
     ``breakpoints``.  If the probes see no load and the state is zero, pass 1 starts with
     pure relative control; if it then meets a load (one the probes missed), it restarts
     with that load's size.  If nothing is seen at all, the result is zero.
+
+    ``rhs(tau, y)``, if given, is the same right-hand side [x', accel(tau, x, x')] computed
+    at once (a linear system's one matrix product: the same equations, the same
+    integration, to rounding); ``accel`` still gives the load's size.
     """
     p = y0.size // 2
     if t.size == 1:
         return y0[:, None].copy()
 
-    def rhs(tau, y):
-        return np.concatenate([y[p:], accel(tau, y[:p], y[p:])])
+    if rhs is None:
+        def rhs(tau, y):
+            return np.concatenate([y[p:], accel(tau, y[:p], y[p:])])
 
     edges = _edges(t, np.asarray(breakpoints, float))
     hmax = max_step_rule(t, omega_max, follow_spacing)

@@ -131,6 +131,7 @@ class ResponseExplorer(Explorer):
         self.parameters = self.source.sliders
         self.error = None
         self._busy = False
+        self._direct_cache = None        # ((system, x0, v0, F0, Omega), direct response)
         base = self.source.system
         self.base = base.undamped()
         #: the readout says so when the given system's own damping is replaced
@@ -250,7 +251,15 @@ class ResponseExplorer(Explorer):
             line.set_ydata(row)
         self.direct = self.difference = None
         if self.compare.value:
-            d = self.direct = explorer_response(self.system, self.t, method="direct", **kw)
+            # the direct integration of the last values is kept: the check box off and on
+            # again, or back to the values compared, integrates nothing again
+            key = (self.system, self.x0.value, self.v0.value, self.F0.value, self.Omega.value)
+            cached = self._direct_cache
+            if cached is not None and cached[0][0] is key[0] and cached[0][1:] == key[1:]:
+                d = self.direct = cached[1]
+            else:
+                d = self.direct = explorer_response(self.system, self.t, method="direct", **kw)
+                self._direct_cache = (key, d)
             self.difference = float(np.max(np.abs(r.x - d.x)) / max(np.max(np.abs(d.x)), 1e-300))
             for line, row in zip(self.direct_lines, d.x):
                 line.set_data(self.t, row)
