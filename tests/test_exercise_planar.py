@@ -579,3 +579,43 @@ def test_a_solved_chain_travels_to_the_grader():
     assert np.array_equal(tm.modes(back, n=4).omega, w)
     with using(Variant("ex08", d, "s123", graded=True)):
         _status(ex.PARTS[1].check(back), "correct")
+
+
+# Corners of draw()'s box: the largest 16-element errors (3.1e-5 on mode 4, beyond the former
+# fixed tolerance 3e-5 of the notebook's hidden check), and a 16-element mode 1 that rounding
+# puts 9e-11 below the exact frequency (beyond the former "fine >= omega")
+CORNERS = [dict(EI=200.0, EA=2.0e6, rhoA=3.0, L1=1.8, L2=0.5, arm_deg=15.0, m=1.0, J=0.01),
+           dict(EI=200.0, EA=8.0e6, rhoA=3.0, L1=1.8, L2=0.5, arm_deg=15.0, m=1.0, J=0.01),
+           dict(EI=200.0, EA=8.0e6, rhoA=1.0, L1=1.8, L2=0.5, arm_deg=65.0, m=4.0, J=0.01)]
+
+
+@pytest.mark.parametrize("d", CORNERS)
+def test_fine_fem_check_takes_its_bound_from_the_data(d):
+    """Reference: the exact mpmath frequencies and the own numpy FEM on 8 and 16 elements per
+    member. The notebook's hidden check (16-element error of each mode above minus the
+    rounding eps (w_max / w_j)² and below 1 / FINE_FALL of its 8-element error) holds with
+    the margin well_posed asks for (a fall of at least 2 FINE_FALL = 4 wherever the error is
+    above rounding; h^4 gives 16), and vibkit's FEM spectrum gives the same verdict."""
+    from vibkit.exercise_data import variants
+
+    d = dict(d, n_modes=4, meshes=(1, 2, 4, 8))
+    props = dict(EI=d["EI"], EA=d["EA"], rhoA=d["rhoA"])
+    members = [dict(props, L=d["L1"], angle=np.pi / 2),
+               dict(props, L=d["L2"], angle=np.deg2rad(d["arm_deg"]))]
+    exact = _v_exact(_key(d))
+    e8, e16 = (frame_fem(members, ("clamped", "free"), n, joint_mass={2: (d["m"], d["J"])})
+               .frequencies(4) / exact - 1 for n in (8, 16))
+    resolved = e16 > 1e-8                      # modes 2-4; mode 1 is within 1e3 of rounding
+    assert np.all(e16[resolved] * 2 * ex.FINE_FALL < e8[resolved])
+    with variants.using(variants.Variant("ex08", d, "corner", graded=True)):
+        margin = ex.fine_fem_margin()
+        assert np.all(margin > -1.0) and np.all(margin < 0.5), margin
+        assert ex.well_posed(d) is None
+        # vibkit's from_chain FEM against the reference FEM: the same elements, equal to 10 times
+        # the eigensolvers' rounding eps (w_max / w_j)² (measured up to 0.09 of it)
+        w16 = ex._fem_spectrum(16)
+        rounding = np.finfo(float).eps * (w16[-1] / w16[:4]) ** 2
+        assert np.all(np.abs(w16[:4] / exact - 1 - e16) < 10 * rounding)
+        # the former check, fine >= omega and rtol 3e-5, fails on each of these corners
+        omega = ex.frame_modes().omega[:4]
+        assert not (np.all(w16[:4] >= omega) and np.allclose(w16[:4], omega, rtol=3e-5, atol=0))

@@ -388,11 +388,33 @@ def _error_mistakes():
 
 # --------------------------------------------------------------------------- part (d)
 @cache
-def _fem_omega(n: int, mode: int) -> float:
+def _fem_spectrum(n: int) -> np.ndarray:
+    """All natural frequencies [rad/s] of the FEM frame with n elements per member."""
     import vibkit as vk
     from vibkit import fem
 
-    return float(vk.modes(fem.from_chain(frame(), elements_per_member=n).system).omega[mode])
+    return vk.modes(fem.from_chain(frame(), elements_per_member=n).system).omega
+
+
+def _fem_omega(n: int, mode: int) -> float:
+    return float(_fem_spectrum(n)[mode])
+
+
+#: the notebook's hidden check: on 16 elements per member each mode's FEM error is below
+#: 1 / FINE_FALL of its 8-element error (plus rounding). h^4 divides it by 16 per halving;
+#: measured >= 8.1 over 250 variants, box corners included; well_posed asks for 2 FINE_FALL
+FINE_FALL = 2.0
+
+
+def fine_fem_margin() -> np.ndarray:
+    """Per mode, the 16-element FEM error over what the hidden check allows,
+    ``e16 / (e8 / FINE_FALL + noise)`` (< 1 passes; negative errors beyond the rounding
+    ``eps (omega_max / omega_j)**2`` of the 16-element eigensolver give a value below -1)."""
+    exact = frame_modes().omega[:N]
+    w8, w16 = _fem_spectrum(8), _fem_spectrum(16)
+    e8, e16 = w8[:N] / exact - 1.0, w16[:N] / exact - 1.0
+    noise = np.finfo(float).eps * (w16[-1] / w16[:N]) ** 2
+    return np.where(e16 >= 0, e16 / (e8 / FINE_FALL + noise), e16 / noise)
 
 
 def fem_errors(mode: int = N - 1, meshes=None) -> np.ndarray:
@@ -491,13 +513,18 @@ def well_posed(g):
     """The first five frequencies 5 % apart (a skipped root is then another answer); the FEM
     error of mode 4 positive, falling by 12-20 per halving on the last meshes (the answer
     "about 16" of fem_order) and >= 1e-6 on 8 elements (compared at 2e-3 of itself, far above
-    the eigensolvers' rounding); the 40-point products orthogonal to 1e-3 ORTHO_BOUND; every
+    the eigensolvers' rounding); on 16 elements every mode's error within half the notebook's
+    hidden bound (:func:`fine_fem_margin`, a fall by 2 FINE_FALL from 8 elements); the 40-point products orthogonal to 1e-3 ORTHO_BOUND; every
     two slipped frames apart by SLIPS_APART times the tolerance."""
     if spread(_five()) < 0.05:
         return "two of the first five frequencies within 5 %"
     e = fem_errors()
     if not (np.all(e > 0) and 12.0 < e[-2] / e[-1] < 20.0 and e[-1] >= 1e-6):
         return f"FEM errors of mode 4 {e} do not fall like h^4 on the meshes"
+    margin = fine_fem_margin()
+    if not (np.all(margin > -1.0) and np.all(margin < 0.5)):
+        return (f"FEM errors on 16 elements per member {margin} of the hidden check's bound "
+                "(half of it asked for)")
     if np.max(np.abs(_normalised_products() - np.eye(N))) > 1e-3 * ORTHO_BOUND:
         return "the 40-point products are not orthogonal to rounding"
     names = [n for n, _, _ in _member_slips() + _BOUNDARY_SLIPS] + ["straight"]
