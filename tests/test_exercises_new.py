@@ -30,6 +30,8 @@ from vibkit.exercise_data import module as _module
 from vibkit.exercise_data.student import personalise
 from vibkit.exercise_data.variants import Variant, draw, using
 
+from test_exercises_variants import assert_no_answer_in  # the shared check of no answer in a sheet
+
 
 def _status(fb, status, pattern=None):
     assert fb.status == status, fb.message
@@ -379,9 +381,7 @@ def test_variant_notebooks_carry_the_data_and_no_answer(ex, _default_data):
         for p in _module(ex).PARTS:
             if p.kind == "choice":
                 continue
-            for v in np.atleast_1d(np.asarray(p.expected(), dtype=float)).ravel():
-                if abs(v) > 1e-9 and not float(v).is_integer() and not np.any(np.isclose(v, given)):
-                    assert f"{v:.4g}" not in text, (p.id, v)
+            assert_no_answer_in(text, p, given)
 
 
 # ======================================================================= batch grading

@@ -187,6 +187,18 @@ def test_graded_variant_hides_what_would_locate_the_answer():
     assert registry()
 
 
+def assert_no_answer_in(text: str, part, given) -> None:
+    """No expected answer of ``part`` (real and imaginary parts, 4 significant digits) appears
+    in ``text``, except numbers that are given data themselves and answers that are integers
+    up to rounding (a unit entry of a normalised vector is 1 - 2e-16 on some machines and
+    prints as 1, which any text holds)."""
+    for v in np.atleast_1d(np.asarray(part.expected(), dtype=complex)).ravel():
+        for x in (v.real, v.imag):
+            near_int = abs(x - round(x)) <= 1e-9 * max(1.0, abs(x))
+            if abs(x) > 1e-9 and not near_int and not np.any(np.isclose(x, given, rtol=1e-12)):
+                assert f"{x:.4g}" not in text, (part.id, x)
+
+
 @pytest.mark.parametrize("path", sorted(EX_DIR.glob("0[1-7]_*.ipynb")), ids=lambda p: p.name)
 def test_variant_notebooks_state_the_data_and_no_answer(path):
     nb = json.loads(path.read_text(encoding="utf-8"))
@@ -205,10 +217,7 @@ def test_variant_notebooks_state_the_data_and_no_answer(path):
         for p in registry().values():
             if p.exercise != ex or p.kind in ("choice", "flags"):
                 continue
-            for v in np.atleast_1d(np.asarray(p.expected(), dtype=complex)).ravel():
-                for x in (v.real, v.imag):
-                    if abs(x) > 1e-9 and not float(x).is_integer() and not np.any(np.isclose(x, given, rtol=1e-12)):
-                        assert f"{x:.4g}" not in text, (p.id, x)
+            assert_no_answer_in(text, p, given)
     with pytest.raises(ParameterError, match="never carries solutions"):
         personalise(nb, student="s042", self_study=True)
 
