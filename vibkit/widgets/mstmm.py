@@ -271,7 +271,13 @@ class MstmmExplorer(Explorer):
         else:
             ax_s.set_ylim(-1.15, 1.15)
             ax_s.set_title(f"augmented eigenvector\n(max |{name}| = 1)")
-        self.orth_image = ax_o.imshow(np.eye(n), cmap="RdBu_r", vmin=-1.0, vmax=1.0)
+        # an odd number of colours: 0 lies inside the middle one, so that the rounding noise
+        # off the diagonal (+-1e-16, of either sign from one chain to the next) keeps its
+        # colour; with 256 colours 0 is the edge between two, and the cells of every move
+        # were drawn again
+        from matplotlib import colormaps
+
+        self.orth_image = ax_o.imshow(np.eye(n), cmap=colormaps["RdBu_r"].resampled(255), vmin=-1.0, vmax=1.0)
         self.orth_image.texts = []
         # titles at y = 1, where matplotlib puts them when nothing is above the axes (fixed
         # ticks, no offset text): it then does not measure the tick labels on every draw
