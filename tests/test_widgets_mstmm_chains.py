@@ -314,6 +314,26 @@ def test_slider_values_without_a_chain_are_reported_and_change_nothing():
 
 
 # -- response explorer -------------------------------------------------------------------------
+@pytest.mark.parametrize("planar", [False, True], ids=["tip", "L-frame"])
+def test_response_explorer_damping_move_keeps_the_static_state(planar):
+    # a move of zeta alone keeps the chain and its static state (the same objects) and gives
+    # the transient that released_response (a fresh static_response and transient_response)
+    # gives for that zeta, to the digit; a change of the number of modes builds all again
+    from vibkit.widgets.mstmm_response import released_response
+
+    chain = _l_frame_chain()[0] if planar else None
+    ex = mstmm_response_explorer(chain=chain, n_modes=3, nt=41)
+    static, exact = ex.static, ex._exact
+    for z in (0.1, 0.0, 0.05):
+        ex.zeta.value = z
+        assert ex.static is static and ex._exact is exact
+        s, r = released_response(ex.chain, ex.t, n_modes=3, zeta=z)
+        np.testing.assert_array_equal(ex.static.Y, s.Y)
+        np.testing.assert_array_equal(ex.response.Y, r.Y)
+    ex.n_modes.value = 4
+    assert ex.static is not static
+
+
 def test_planar_response_explorer_static_by_castigliano_transient_by_the_library():
     chain, ref = _l_frame_chain()
     ex = mstmm_response_explorer(chain=chain, n_modes=4, nt=61)

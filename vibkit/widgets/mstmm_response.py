@@ -113,9 +113,16 @@ def released_response(chain, t, *, n_modes: int, zeta: float = 0.0, F: float = 1
         raise ModelError(f"loads={load!r} give no static deflection of this chain (they act on fixed "
                          "points only, e.g. a force at a clamped end); pass loads=... acting where "
                          "the chain can move")
-    damping = {"kind": "modal", "zeta": z} if z > 0 else None
-    r = tm.transient_response(chain, t, initial=s, n_modes=n, damping=damping)
-    return s, r
+    return s, _release(chain, t, s, n, z)
+
+
+def _release(chain, t, static, n_modes: int, zeta: float):
+    """The modal transient from the static state ``static`` released at rest (checked
+    arguments; see :func:`released_response`)."""
+    from .. import mstmm as tm
+
+    damping = {"kind": "modal", "zeta": zeta} if zeta > 0 else None
+    return tm.transient_response(chain, t, initial=static, n_modes=n_modes, damping=damping)
 
 
 def damping_text(kind: str, zeta: float) -> str:
@@ -241,20 +248,28 @@ class MstmmResponseExplorer(Explorer):
         if key == self._key:            # back to the chain shown: nothing to rebuild, no error
             self.error = None
             return True
+        # only the damping changed: the chain, its static state and its line are the same
+        same = self._key is not None and key[:2] == self._key[:2]
         try:
-            chain, n = self.source.build_for(self.n_modes.value)
-            s, r = released_response(chain, self.t, n_modes=n, zeta=self.zeta.value,
-                                     loads=self.loads)
+            if same:
+                chain, n, s = self.chain, self._n_used, self.static
+                r = _release(chain, self.t, s, n, scalar("zeta", self.zeta.value, nonnegative=True))
+            else:
+                chain, n = self.source.build_for(self.n_modes.value)
+                s, r = released_response(chain, self.t, n_modes=n, zeta=self.zeta.value,
+                                         loads=self.loads)
         except VibkitError as exc:
             if strict:
                 raise
             self.error = error_text(exc)
             return False
-        self.chain, self.static, self.response, self._key = chain, s, r, key
+        self.chain, self.static, self.response, self._key, self._n_used = chain, s, r, key, n
         self.error = None
         self._sync_points()
         self.deflection = d = deflection_line(r, n_per_member=30)
-        self._exact = exact = deflection_line(s, n_per_member=30)
+        if not same:
+            self._exact = deflection_line(s, n_per_member=30)
+        exact = self._exact
         if self.shape.planar:      # one magnification for the static shape and every snapshot
             self.shape_scale = planar_scale(exact)
             reach = self.shape_scale * max(float(np.max(np.hypot(exact.X, exact.Y))),
