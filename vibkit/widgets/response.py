@@ -102,8 +102,10 @@ class ResponseExplorer(Explorer):
     Artists: ``lines`` (modal x_i(t), one per DOF), ``direct_lines`` (dashed; empty data when
     not compared), ``frf_line`` (|H_nn(omega)| of the last DOF), ``omega_marker`` (the
     forcing frequency) and ``natural_lines`` (stems at the natural frequencies).
-    State: ``system`` (damped), ``response`` (modal), ``direct`` (or None), ``difference``
-    (max |x_modal - x_direct| / max |x_direct|, or None).
+    State: ``system`` (damped), ``response`` (modal), ``direct`` (or None; the direct
+    response of the last values compared is kept, so ``compare`` off and on again with the
+    same values integrates nothing again), ``difference`` (max |x_modal - x_direct| /
+    max |x_direct|, or None).
 
     Your system: any :class:`vibkit.System` (its own damping is replaced by the modal
     damping of the slider, and the readout says so), or a callable ``system(**params)``
