@@ -178,7 +178,7 @@ def _probe_times(t: np.ndarray, edges: np.ndarray, hmax) -> np.ndarray:
 
 
 def integrate(accel, t: np.ndarray, y0: np.ndarray, *, omega_max: float, breakpoints=(),
-              follow_spacing: bool = True, rhs=None) -> np.ndarray:
+              follow_spacing: bool = True, rhs=None, load_accel=None) -> np.ndarray:
     """Integrate y = [x, x'] with x'' = accel(tau, x, x') by DOP853 in two passes; (2p, nt).
 
     The a-priori size of the solution (only for first-pass tolerances) comes from x0, v0 and
@@ -193,7 +193,8 @@ def integrate(accel, t: np.ndarray, y0: np.ndarray, *, omega_max: float, breakpo
 
     ``rhs(tau, y)``, if given, is the same right-hand side [x', accel(tau, x, x')] computed
     at once (a linear system's one matrix product: the same equations, the same
-    integration, to rounding); ``accel`` still gives the load's size.
+    integration, to rounding).  ``load_accel(tau)``, if given, is accel(tau, 0, 0) computed
+    without the zero state (the probes' values, the same numbers).
     """
     p = y0.size // 2
     if t.size == 1:
@@ -205,8 +206,12 @@ def integrate(accel, t: np.ndarray, y0: np.ndarray, *, omega_max: float, breakpo
 
     edges = _edges(t, np.asarray(breakpoints, float))
     hmax = max_step_rule(t, omega_max, follow_spacing)
-    zero = np.zeros(p)
-    amax = max(float(np.max(np.abs(accel(tau, zero, zero)))) for tau in _probe_times(t, edges, hmax))
+    if load_accel is None:
+        zero = np.zeros(p)
+
+        def load_accel(tau):
+            return accel(tau, zero, zero)
+    amax = max(float(np.max(np.abs(load_accel(tau)))) for tau in _probe_times(t, edges, hmax))
     T = float(t[-1] - t[0])
     x0, v0 = y0[:p], y0[p:]
     xm, vm = float(np.max(np.abs(x0))), float(np.max(np.abs(v0)))

@@ -471,7 +471,7 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
         sampled = fun is None   # piecewise linear: restart at every sample, nothing hidden between
         y = integrate(accel, t, np.r_[x0, v0], omega_max=np.sqrt(w2max),
                       breakpoints=t[1:-1] if sampled else bp,
-                      follow_spacing=not sampled, rhs=rhs)
+                      follow_spacing=not sampled, rhs=rhs, load_accel=lambda tau: Minv @ f(tau))
         return _response(t, y[:n], y[n:], system, "direct (DOP853)")
     b = _modal(system, m)
     X = b.X[:, :m]
