@@ -46,14 +46,20 @@ def _status(fb, status, pattern=None):
     return fb
 
 
-def _members(col=np.pi / 2, arm=np.pi / 6, *, EA=True, J=None, lamp="tip", L=None):
-    """Elements as a student writes them."""
-    L1, L2 = (G["L1"], G["L2"]) if L is None else L
-    ea = {"EA": G["EA"]} if EA else {}
-    b1 = tm.Beam(EI=G["EI"], rhoA=G["rhoA"], L=L1, angle=col, **ea)
-    b2 = tm.Beam(EI=G["EI"], rhoA=G["rhoA"], L=L2, angle=arm, **ea)
-    lm = tm.LumpedMass(m=G["m"], J=G["J"] if J is None else J)
+def _v_members(d, col=np.pi / 2, arm=None, *, EA=True, J=None, lamp="tip", L=None):
+    """Elements as a student writes them from the variant's data ``d``."""
+    arm = np.deg2rad(d["arm_deg"]) if arm is None else arm
+    L1, L2 = (d["L1"], d["L2"]) if L is None else L
+    ea = {"EA": d["EA"]} if EA else {}
+    b1 = tm.Beam(EI=d["EI"], rhoA=d["rhoA"], L=L1, angle=col, **ea)
+    b2 = tm.Beam(EI=d["EI"], rhoA=d["rhoA"], L=L2, angle=arm, **ea)
+    lm = tm.LumpedMass(m=d["m"], J=d["J"] if J is None else J)
     return {"tip": [b1, b2, lm], "corner": [b1, lm, b2], "none": [b1, b2]}[lamp]
+
+
+def _members(col=np.pi / 2, arm=np.pi / 6, *, EA=True, J=None, lamp="tip", L=None):
+    """Elements as a student writes them (the default data)."""
+    return _v_members(G, col, arm, EA=EA, J=J, lamp=lamp, L=L)
 
 
 def _frame(members=None, left="clamped", right="free"):
@@ -356,17 +362,6 @@ def variant(request):
     assert d != G
     yield d
     vx.given("ex08")
-
-
-def _v_members(d, col=np.pi / 2, arm=None, *, EA=True, J=None, lamp="tip", L=None):
-    """Elements as a student writes them from the variant's data ``d``."""
-    arm = np.deg2rad(d["arm_deg"]) if arm is None else arm
-    L1, L2 = (d["L1"], d["L2"]) if L is None else L
-    ea = {"EA": d["EA"]} if EA else {}
-    b1 = tm.Beam(EI=d["EI"], rhoA=d["rhoA"], L=L1, angle=col, **ea)
-    b2 = tm.Beam(EI=d["EI"], rhoA=d["rhoA"], L=L2, angle=arm, **ea)
-    lm = tm.LumpedMass(m=d["m"], J=d["J"] if J is None else J)
-    return {"tip": [b1, b2, lm], "corner": [b1, lm, b2], "none": [b1, b2]}[lamp]
 
 
 @functools.cache
