@@ -225,6 +225,11 @@ def test_committed_executed_and_stable(path):
         assert re.search(r"^%matplotlib (inline|widget)", first, re.MULTILINE), \
             "a notebook with figures must select its backend in the first code cell"
     for i, cell in enumerate(_code_cells(nb)):
+        lines = _source(cell).rstrip().splitlines()
+        # Jupyter hides a result after a trailing ';', nbval's kernel (cells run without
+        # history) does not: the stored and the fresh outputs would differ
+        assert not (lines and lines[-1].rstrip().endswith(";")), \
+            f"code cell {i} ends in ';': write `_ = ...` to hide its result"
         for out in cell.get("outputs", []):
             assert out["output_type"] != "error", f"code cell {i} stored an error: {out.get('ename')}"
             assert "image/svg+xml" not in out.get("data", {}), f"code cell {i} has SVG output"
