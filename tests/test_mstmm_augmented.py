@@ -25,7 +25,7 @@ import vibkit as vk
 from vibkit import mstmm as tm
 from vibkit.errors import ModelError, ParameterError
 
-mp.dps = 40
+MP_DPS = mp.dps = 40  # each test runs at this precision (tests/conftest.py)
 LAM = [findroot(lambda x: cos(x) + 1 / cosh(x), (k - 0.5) * pi) for k in range(1, 9)]
 
 

@@ -22,7 +22,7 @@ from vibkit import fem
 from vibkit import mstmm as tm
 from vibkit.errors import ModelError, ParameterError
 
-mp.dps = 40
+MP_DPS = mp.dps = 40  # each test runs at this precision (tests/conftest.py)
 
 
 def _roots(f, guesses):

@@ -34,7 +34,7 @@ from vibkit import mstmm as tm
 from vibkit.errors import NotFiniteError, OptionError, ParameterError, ShapeError
 from vibkit.mstmm.damping_operator import damping_matrix
 
-mp.dps = 30
+MP_DPS = mp.dps = 30  # each test runs at this precision (tests/conftest.py)
 LAM1 = float(findroot(lambda x: cos(x) + 1 / cosh(x), 0.5 * pi))
 
 

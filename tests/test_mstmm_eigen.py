@@ -26,7 +26,7 @@ from vibkit import fem
 from vibkit import mstmm as tm
 from vibkit.errors import ModelError, ParameterError
 
-mp.dps = 40
+MP_DPS = mp.dps = 40  # each test runs at this precision (tests/conftest.py)
 CANTILEVER = np.array([float(findroot(lambda x: cos(x) + 1 / cosh(x), (k - 0.5) * pi))
                        for k in range(1, 31)])
 

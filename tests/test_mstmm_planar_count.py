@@ -28,7 +28,7 @@ from vibkit.errors import ModelError
 from vibkit.mstmm.dofs import PointDofs, redundant_supports
 from vibkit.mstmm.dynamic_stiffness import DynamicStiffness
 
-mp.dps = 40
+MP_DPS = mp.dps = 40  # each test runs at this precision (tests/conftest.py)
 CANTILEVER = np.array([float(findroot(lambda x: cos(x) + 1 / cosh(x), (k - 0.5) * pi)) for k in range(1, 31)])
 FREE_FREE = np.array([float(findroot(lambda x: cos(x) - 1 / cosh(x), (k + 0.5) * pi)) for k in range(1, 31)])
 EI, EA, RHOA, L = 2.0, 400.0, 1.5, 1.0

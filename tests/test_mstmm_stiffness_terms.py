@@ -26,7 +26,7 @@ from mpmath import cos, cosh, diff, findroot, mp, mpf, pi, quad, sin, sinh
 from vibkit import mstmm as tm
 from vibkit.errors import ModelError, ParameterError
 
-mp.dps = 40
+MP_DPS = mp.dps = 40  # each test runs at this precision (tests/conftest.py)
 
 CHAINS = {
     "cantilever, two beams and a mass": (tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=0.5), tm.LumpedMass(m=0.2),
