@@ -24,6 +24,8 @@ times the block's norm, with no ``1 / p`` in it).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 __all__ = ["bordered_ldl", "BORDER_GROWTH"]
@@ -146,11 +148,56 @@ def bordered_ldl(Kb, Bm, S, n_rigid: int, w):
 
 def _band_ldl(Kb):
     """:func:`bordered_ldl` without a border (no free rigid motion): the same pivots, by the
-    same arithmetic, without the deferral bookkeeping."""
+    same arithmetic, without the deferral bookkeeping.
+
+    The band is factorised in place, row by row, touching only the ``b (b + 1) / 2`` entries
+    a pivot updates (the count's cost is this loop); a frequency that meets an exact zero
+    pivot is factorised again by :func:`_band_ldl_zero`, which counts it as positive."""
+    nw, N, width = Kb.shape
+    b = width - 1
+    # frequencies last: every entry of the band is a contiguous vector over them
+    A = np.zeros((N + b, width, nw))
+    A[:N] = np.moveaxis(Kb, 0, -1)
+    A[N:, 0] = 1.0                                      # identity rows past the end
+    F = A.reshape(-1, nw)
+    col_at, tgt, rr, cc = _update_plan(b)
+    piv = np.empty((N, nw))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for i in range(N):
+            base = i * width
+            p = F[base]
+            piv[i] = p
+            if b:
+                col = F[base + col_at]                      # K[i + t, i], t = 1 .. b
+                F[base + tgt] -= col[rr] * (col[cc] / p)
+    piv = piv.T
+    zero = np.any(piv == 0, axis=1)
+    if zero.any():
+        piv[zero] = _band_ldl_zero(Kb[zero])
+    return np.sum(piv < 0, axis=1), piv, Kb[:, :, 0].copy()
+
+
+@lru_cache(maxsize=32)
+def _update_plan(b: int):
+    """Flat offsets (from a pivot's own entry, band row length ``b + 1``) of the column below
+    the pivot and of the entries its elimination updates, with the (row, column) of the
+    column's outer product that each update takes."""
+    width = b + 1
+    col_at = np.array([t * width + t for t in range(1, b + 1)], int)
+    pairs = [(r, c) for r in range(1, b + 1) for c in range(1, r + 1)]
+    tgt = np.array([r * width + (r - c) for r, c in pairs], int)
+    rr = np.array([r - 1 for r, _ in pairs], int)
+    cc = np.array([c - 1 for _, c in pairs], int)
+    return col_at, tgt, rr, cc
+
+
+def _band_ldl_zero(Kb):
+    """Pivots of :func:`_band_ldl` for frequencies with an exact zero pivot: the window form,
+    which replaces such a pivot by a tiny positive one (an eigenvalue at omega itself is
+    counted as the value just below omega)."""
     nw, N, width = Kb.shape
     b = width - 1
     piv = np.zeros((nw, N))
-    diag = Kb[:, :, 0].copy()
     W = _first_window(Kb)
     last = np.eye(b + 1)[b][None, :].repeat(nw, 0)
     eps, tiny = np.finfo(float).eps, np.finfo(float).tiny
@@ -170,7 +217,7 @@ def _band_ldl(Kb):
         Wn[:, b, :] = row
         Wn[:, :, b] = row
         W = Wn
-    return np.sum(piv < 0, axis=1), piv, diag
+    return piv
 
 
 def _first_window(Kb):

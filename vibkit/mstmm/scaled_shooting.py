@@ -76,19 +76,17 @@ def banded_slogdet(Ab: np.ndarray, l: int, u: int):
     """
     from scipy.linalg import get_lapack_funcs
 
+    from .mode_vectors import lapack_band
+
     nw, N, _ = Ab.shape
-    # LAPACK layout with l extra rows for the fill: ab[2l + u - k, r - l + k] = Ab[r, k]
-    src, dst = _lapack_layout(N, l, u)
-    ab = np.zeros((nw, (2 * l + u + 1) * N))
-    ab[:, dst] = Ab.reshape(nw, -1)[:, src]
-    ab = ab.reshape(nw, 2 * l + u + 1, N)
+    # one factorisation of the block-diagonal stack (the blocks do not couple, so partial
+    # pivoting never leaves a block: its rows have zeros in the other blocks' columns)
+    ab = lapack_band(Ab, l, u)
     (gbtrf,) = get_lapack_funcs(("gbtrf",), (ab,))
-    diag = np.empty((nw, N))
-    piv = np.empty((nw, N), np.int32)
-    for i in range(nw):
-        lu, piv[i], _ = gbtrf(ab[i], l, u, overwrite_ab=True)
-        diag[i] = lu[l + u]
-    swaps = np.count_nonzero(piv != np.arange(N, dtype=np.int32), axis=1)   # one call, not nw
+    lu, piv, _ = gbtrf(ab, l, u, overwrite_ab=True)
+    diag = lu[l + u].reshape(nw, N)
+    piv = piv.reshape(nw, N) - N * np.arange(nw, dtype=piv.dtype)[:, None]
+    swaps = np.count_nonzero(piv != np.arange(N, dtype=piv.dtype), axis=1)
     zero = np.any(diag == 0.0, axis=1)
     sgn = np.where(swaps % 2, -1.0, 1.0) * np.prod(np.sign(diag), axis=1)
     with np.errstate(divide="ignore"):
@@ -96,18 +94,6 @@ def banded_slogdet(Ab: np.ndarray, l: int, u: int):
     sgn[zero] = 0.0
     logd[zero] = -np.inf
     return sgn, logd
-
-
-@lru_cache(maxsize=64)
-def _lapack_layout(N: int, l: int, u: int):
-    """Flat source (``Ab``) and destination (LAPACK ``ab`` with fill rows) indices."""
-    r = np.arange(N)[:, None]
-    k = np.arange(l + u + 1)[None, :]
-    c = r - l + k
-    ok = (c >= 0) & (c < N)
-    src = (r * (l + u + 1) + k)[ok]
-    dst = ((2 * l + u - k) * N + c)[ok]
-    return src, dst
 
 
 class ScaledShooting:
