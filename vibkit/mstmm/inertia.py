@@ -24,8 +24,6 @@ times the block's norm, with no ``1 / p`` in it).
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numpy as np
 
 __all__ = ["bordered_ldl", "BORDER_GROWTH"]
@@ -150,8 +148,8 @@ def _band_ldl(Kb):
     """:func:`bordered_ldl` without a border (no free rigid motion): the same pivots, by the
     same arithmetic, without the deferral bookkeeping.
 
-    The band is factorised in place, row by row, touching only the ``b (b + 1) / 2`` entries
-    a pivot updates (the count's cost is this loop); a frequency that meets an exact zero
+    The band is factorised in place, row by row, with frequencies as the contiguous axis and
+    a constant number of array operations per row (the count's cost is this loop); a frequency that meets an exact zero
     pivot is factorised again by :func:`_band_ldl_zero`, which counts it as positive."""
     nw, N, width = Kb.shape
     b = width - 1
@@ -160,35 +158,26 @@ def _band_ldl(Kb):
     A[:N] = np.moveaxis(Kb, 0, -1)
     A[N:, 0] = 1.0                                      # identity rows past the end
     F = A.reshape(-1, nw)
-    col_at, tgt, rr, cc = _update_plan(b)
+    # entry (r, d) of the b rows below pivot i (flat rows (i + r) width + d, one contiguous
+    # block) takes col[r] col[r - d] / p; where r - d <= 0 it lies in column i or left of it,
+    # never read again, so the whole block is updated (the index clipped to 0 there)
+    gidx = np.maximum(np.subtract.outer(np.arange(1, b + 1), np.arange(width)), 0)
     piv = np.empty((N, nw))
+    step = width + 1
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for i in range(N):
             base = i * width
-            p = F[base]
+            v = F[base:base + b * step + 1:step]            # K[i + t, i], t = 0 .. b
+            p = v[0]
             piv[i] = p
             if b:
-                col = F[base + col_at]                      # K[i + t, i], t = 1 .. b
-                F[base + tgt] -= col[rr] * (col[cc] / p)
+                rect = F[base + width:base + width + b * width].reshape(b, width, nw)
+                rect -= v[1:, None, :] * (v / p)[gidx]
     piv = piv.T
     zero = np.any(piv == 0, axis=1)
     if zero.any():
         piv[zero] = _band_ldl_zero(Kb[zero])
     return np.sum(piv < 0, axis=1), piv, Kb[:, :, 0].copy()
-
-
-@lru_cache(maxsize=32)
-def _update_plan(b: int):
-    """Flat offsets (from a pivot's own entry, band row length ``b + 1``) of the column below
-    the pivot and of the entries its elimination updates, with the (row, column) of the
-    column's outer product that each update takes."""
-    width = b + 1
-    col_at = np.array([t * width + t for t in range(1, b + 1)], int)
-    pairs = [(r, c) for r in range(1, b + 1) for c in range(1, r + 1)]
-    tgt = np.array([r * width + (r - c) for r, c in pairs], int)
-    rr = np.array([r - 1 for r, _ in pairs], int)
-    cc = np.array([c - 1 for _, c in pairs], int)
-    return col_at, tgt, rr, cc
 
 
 def _band_ldl_zero(Kb):
