@@ -230,3 +230,21 @@ def test_more_modes_of_the_same_chain_leave_the_shape_axes_alone(make):
         ex.shape.set_chain = lambda *a: (calls.append(1), set_chain(*a))[1]
         ex.mass_ratio.value = 0.7
         assert calls == [1]
+
+
+def test_response_limits_keep_headroom_while_the_force_grows():
+    """Stepping F0 up and down about 0.5 (the forced part dominates, the peak grows ~10 % a
+    step), as the browser benchmark moves it: the time axis keeps its limits (each change is a
+    complete draw), where limits fitted to the data alone change on both steps up; the data
+    never leave the limits."""
+    ex = response_explorer()
+    ex.F0.value = 0.5
+    changes = 0
+    for v in (0.55, 0.6, 0.55, 0.5):
+        before = ex.time_ax.get_ylim()
+        ex.F0.value = v
+        lo, hi = ex.time_ax.get_ylim()
+        peak = float(np.max(np.abs(ex.response.x)))
+        assert lo <= -peak and peak <= hi
+        changes += (lo, hi) != before
+    assert changes == 0

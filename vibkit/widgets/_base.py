@@ -373,11 +373,14 @@ class Explorer(widgets.VBox):
         return moved
 
     def fit_limits(self, ax, axis: str, lo: float, hi: float, *, shrink: float = 0.5,
-                   log: bool = False) -> None:
+                   log: bool = False, grow: float = 1.0) -> None:
         """Set the x or y limits of ``ax`` to (lo, hi) only if the data left the current ones or
         fill less than ``shrink`` of them (in log10 for ``log``).
 
-        Keeping limits (hysteresis) lets most slider moves redraw no axes.
+        Keeping limits (hysteresis) lets most slider moves redraw no axes.  ``grow`` (linear
+        axes): limits that the data left are set to ``grow`` times the data's span about its
+        middle, so that a slider dragged on while the data still grow keeps them for the next
+        moves (new limits are new ticks: a complete draw).
         """
         get, put = (ax.get_xlim, ax.set_xlim) if axis == "x" else (ax.get_ylim, ax.set_ylim)
         c0, c1 = get()
@@ -385,6 +388,9 @@ class Explorer(widgets.VBox):
         inside = c0 <= lo and hi <= c1
         if inside and (f(hi) - f(lo)) >= shrink * (f(c1) - f(c0)):
             return
+        if not inside and grow > 1.0 and not log:
+            mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo) * grow
+            lo, hi = mid - half, mid + half
         put(lo, hi)
 
     def _style_axes(self) -> None:

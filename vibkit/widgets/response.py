@@ -269,7 +269,8 @@ class ResponseExplorer(Explorer):
             for line in self.direct_lines:
                 line.set_data([], [])
         peak = float(np.max(np.abs(r.x))) or 1.0
-        self.fit_limits(self.time_ax, "y", -1.15 * peak, 1.15 * peak, shrink=0.4)
+        # the force's amplitude scales the response: headroom for the next steps of a drag
+        self.fit_limits(self.time_ax, "y", -1.15 * peak, 1.15 * peak, shrink=0.4, grow=1.3)
         W = self.Omega.value
         self.omega_marker.set_data([W], [np.interp(W, self._w, self._H)])
         text = (f"ζ = {self.zeta.value:.2f}, force {self.F0.value:.2f} sin({W:.2f} t) N; "
