@@ -248,3 +248,18 @@ def test_response_limits_keep_headroom_while_the_force_grows():
         assert lo <= -peak and peak <= hi
         changes += (lo, hi) != before
     assert changes == 0
+
+
+def test_tip_frequency_axis_keeps_room_while_the_spring_stiffens():
+    """The tip explorer's spring slider moved as the browser benchmark moves it (+ + - -):
+    the frequency axis keeps its limits (new limits are a complete draw; fitted to 1.15
+    omega_n alone they changed on both steps up), and the characteristic curve and the count
+    still reach its end and lie past 1.15 omega_n."""
+    ex = mstmm_explorer()
+    lims = ex.char_ax.get_xlim()
+    for k in (1, 2, 1, 0):
+        ex.spring.value = k * ex.spring.step
+        assert ex.char_ax.get_xlim() == lims
+        v = ex.characteristic
+        assert v.omega[-1] == pytest.approx(lims[1], rel=1e-12)
+        assert v.omega[-1] >= 1.15 * v.modes.omega[-1]

@@ -352,12 +352,24 @@ class MstmmExplorer(Explorer):
         n = len(self._modes)
         o = self.orthogonality
         self.function_note = None
+        # the frequency axis: from 0 to 1.15 omega_n (rounded up to 6 digits, so that a chain
+        # with the same frequencies to rounding, a rotated planar chain, keeps the limits), with
+        # hysteresis and room to grow (new limits are a complete draw); the curve is computed
+        # to the axis' end
+        w_top = float(self._modes.omega[-1])
+        margin = 1.15
+        if w_top > 0:
+            unit = 10.0 ** (np.floor(np.log10(margin * w_top)) - 5)
+            self.fit_limits(self.char_ax, "x", 0.0, unit * np.ceil(margin * w_top / unit),
+                            shrink=0.75, grow=1.2)
+            margin = max(margin, self.char_ax.get_xlim()[1] / w_top)
         try:
             v = characteristic_view(self.chain, n, function=self.function.value, n_grid=300,
-                                    modes=self._modes)
+                                    modes=self._modes, margin=margin)
         except ModelError as exc:           # the naive determinant does not exist here: say why
             self.function_note = str(exc)
-            v = characteristic_view(self.chain, n, function="scaled", n_grid=300, modes=self._modes)
+            v = characteristic_view(self.chain, n, function="scaled", n_grid=300, modes=self._modes,
+                                    margin=margin)
         self.characteristic = v
         if self.function_note is None:
             self.char_line.set_data(v.omega, v.values)
@@ -377,11 +389,10 @@ class MstmmExplorer(Explorer):
                 set_symlog(self.char_ax, lt, big)
                 self.char_ax.set_ylim(-big, big)
                 self._reserve_label_room()
-        # the grid's end rounded up to 6 digits: a chain with the same frequencies to rounding
-        # (a rotated planar chain) asks for the same limits and keeps them
-        top = float(v.omega[-1])
-        unit = 10.0 ** (np.floor(np.log10(top)) - 5) if top > 0 else 1.0
-        self.fit_limits(self.char_ax, "x", 0.0, unit * np.ceil(top / unit), shrink=0.75)
+        if w_top <= 0:                     # only rigid-body modes: the grid ends at omega_top
+            top = float(v.omega[-1])
+            unit = 10.0 ** (np.floor(np.log10(top)) - 5) if top > 0 else 1.0
+            self.fit_limits(self.char_ax, "x", 0.0, unit * np.ceil(top / unit), shrink=0.75)
         if self.function_note is not None:
             title = "naive determinant: not defined here (see below)"
         elif v.function == "scaled":
