@@ -1,6 +1,8 @@
 """FRF phase (vk.frf_phase), modal circles (vk.modal_circles) and the plots of
 vibkit.plotting_frf: magnification, Bode, Nyquist, MAC heat map."""
 
+import re
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
@@ -223,6 +225,19 @@ def test_plot_mac_annotations_legible_or_left_out():
     assert big.texts == [] and big.numbers_left_out and "numbers left out" in big.axes.get_title()
     with pytest.raises(ShapeError, match="values must be a non-empty"):
         plot_mac(np.ones(3))
+
+
+@pytest.mark.parametrize("bad, where", [(2.0, "values[0, 1]=2.0"), (-0.5, "values[0, 1]=-0.5"),
+                                        (1.0 + 1e-6, "values[0, 1]=1.000001")])
+def test_plot_mac_refuses_values_outside_zero_one(bad, where):
+    """A MAC lies in [0, 1] (Cauchy-Schwarz); values outside (beyond rounding, MAC_SLACK)
+    are not a MAC and are refused with the first one named, before any axes are made."""
+    A = np.eye(2)
+    A[0, 1] = bad
+    with pytest.raises(ParameterError, match=re.escape(where)):
+        plot_mac(A)
+    # the rounding of vk.mac (a few eps above 1 on the diagonal) is a MAC
+    plot_mac(np.eye(2) * (1.0 + 4e-16), Figure().add_subplot())
 
 
 def test_figures_honour_the_figure_context():

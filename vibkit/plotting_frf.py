@@ -31,6 +31,8 @@ from .errors import ParameterError, ShapeError
 __all__ = ["plot_magnification", "MagnificationPlot", "plot_bode", "BodePlot", "plot_nyquist",
            "NyquistPlot", "plot_mac", "plot_convergence", "ConvergencePlot"]
 
+#: How far outside [0, 1] a value given to :func:`plot_mac` may lie (rounding of a MAC).
+MAC_SLACK = 1e-9
 _UNITS = {"receptance": "m/N", "mobility": "m/(N s)", "accelerance": "m/(N s²)"}
 
 
@@ -442,6 +444,13 @@ def plot_mac(values, ax=None, *, annotate: bool | None = None, colorbar: bool = 
     A = finite_array("values", values)
     if A.ndim != 2 or A.size == 0:
         raise ShapeError(f"values must be a non-empty (p, q) matrix; got shape {A.shape}")
+    # a MAC lies in [0, 1] (Cauchy-Schwarz); vk.mac's rounding stays within a few eps of it
+    out = (A < -MAC_SLACK) | (A > 1.0 + MAC_SLACK)
+    if out.any():
+        from ._checks import entry
+
+        raise ParameterError("values must be MAC values, which lie in [0, 1] (as vk.mac computes "
+                             f"them); {entry('values', A, out)}")
     ax = _axes(ax)
     im = ax.imshow(A, cmap="viridis", vmin=0.0, vmax=1.0)
     ax.set_xticks(np.arange(A.shape[1]), [str(i + 1) for i in range(A.shape[1])])
