@@ -162,18 +162,15 @@ def _band_ldl(Kb):
     # block) takes col[r] col[r - d] / p; where r - d <= 0 it lies in column i or left of it,
     # never read again, so the whole block is updated (the index clipped to 0 there)
     gidx = np.maximum(np.subtract.outer(np.arange(1, b + 1), np.arange(width)), 0)
-    piv = np.empty((N, nw))
     step = width + 1
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for i in range(N):
             base = i * width
             v = F[base:base + b * step + 1:step]            # K[i + t, i], t = 0 .. b
-            p = v[0]
-            piv[i] = p
-            if b:
-                rect = F[base + width:base + width + b * width].reshape(b, width, nw)
-                rect -= v[1:, None, :] * (v / p)[gidx]
-    piv = piv.T
+            rect = F[base + width:base + width + b * width].reshape(b, width, nw)
+            rect -= v[1:, None, :] * (v / v[0])[gidx]
+    # the pivots: no later row touches a row's diagonal entry
+    piv = A[:N, 0].T.copy()
     zero = np.any(piv == 0, axis=1)
     if zero.any():
         piv[zero] = _band_ldl_zero(Kb[zero])
