@@ -303,13 +303,20 @@ def member_transfer(members, x, kind, w):
 
 def planned_transfer(plan, kind, w):
     """:func:`member_transfer` of the pieces a :func:`transfer_plan` describes."""
+    return unique_transfer(plan, kind, w)[..., plan[0], :, :]
+
+
+def unique_transfer(plan, kind, w):
+    """The distinct matrices of a :func:`transfer_plan`, ``w.shape + (n_unique, s, s)``:
+    piece ``p`` has matrix ``plan[0][p]`` (a caller that needs a few pieces indexes these
+    instead of copying one matrix per piece)."""
     w = np.asarray(w, float)
     s = KIND[kind].s
-    where, n_unique, batches = plan
+    _, n_unique, batches = plan
     Uu = np.empty(w.shape + (n_unique, s, s))
     for us, ms, xs in batches:
         Uu[..., us, :, :] = piece_transfer(ms, xs, kind, w=w)
-    return Uu[..., where, :, :]
+    return Uu
 
 
 def piece_stiffness(members, ell, w, kind):

@@ -54,7 +54,7 @@ import numpy as np
 from ..errors import ModelError
 from . import fields as fl
 from .kinds import KIND
-from .members import planned_transfer, rotation, transfer_plan
+from .members import rotation, transfer_plan, unique_transfer
 
 __all__ = ["GROUP_CAP", "POINT_CAP", "ScaledShooting", "banded_slogdet"]
 
@@ -309,15 +309,17 @@ class ScaledShooting:
             self._plan = self._step_plan()
         plan, single, multi, at_points = self._plan
         out = np.empty(w.shape + (len(self.steps), self.s, self.s))
-        Ue = planned_transfer(plan, self.kind, w) if plan else None
+        # the distinct member matrices (a chain of equal beams: one), indexed per piece
+        Uu = unique_transfer(plan, self.kind, w) if plan else None
+        where = plan[0] if plan else None
         if single[0].size:                              # steps of one member piece
-            out[..., single[0], :, :] = Ue[..., single[1], :, :]
+            out[..., single[0], :, :] = Uu[..., where[single[1]], :, :]
         for k, j in at_points:
             out[..., k, :, :] = points[j]
         for ks, parts in multi:                         # steps of several pieces, each
             U = None                                    # distinct sequence once
             for i, j in parts:
-                Uj = Ue[..., i, :, :] if i is not None else points[j]
+                Uj = Uu[..., where[i], :, :] if i is not None else points[j]
                 U = Uj if U is None else Uj @ U
             out[..., ks, :, :] = U[..., None, :, :]
         return out
