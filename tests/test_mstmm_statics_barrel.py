@@ -136,7 +136,7 @@ def test_barrel_deflection_and_rotation_match_fem():
     assert s.Y[1] == 0.0 and s.Y[3] == 0.0 and s.Y[-1] < 0
 
 
-def test_self_weight_lists_every_mass_and_refuses_other_kinds():
+def test_self_weight_lists_every_mass_and_refuses_chains_without_a_down():
     c = tm.Chain([tm.Beam(EI=1.0, rhoA=2.0, L=1.0), tm.LumpedMass(m=3.0, J=0.5), tm.Spring(k=10.0),
                   tm.RigidBody(m=4.0, J=0.2, L=0.5, a=0.2), tm.GroundSpring(k=5.0)])
     loads = tm.self_weight(c, g=2.0)
@@ -147,7 +147,7 @@ def test_self_weight_lists_every_mass_and_refuses_other_kinds():
     with pytest.raises(NotFiniteError, match="g must be finite"):
         tm.self_weight(c, g=float("nan"))
     rod = tm.Chain([tm.Rod(EA=1.0, rhoA=1.0, L=1.0)], kind="longitudinal")
-    with pytest.raises(ModelError, match="transverse chain"):
+    with pytest.raises(ModelError, match="transverse or planar chain"):
         tm.self_weight(rod)
     with pytest.raises(ModelError):
         tm.self_weight("not a chain")

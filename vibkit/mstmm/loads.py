@@ -243,44 +243,74 @@ def check_loads(chain, loads) -> tuple:
 
 
 def self_weight(chain, *, g: float = 9.81) -> tuple:
-    """Loads of the own weight of a horizontal transverse chain, gravity ``g`` [m/s^2] along -y.
+    """Loads of the own weight of a transverse or planar chain, gravity ``g`` [m/s^2] along -y.
 
-    Every Beam carries ``UniformLoad(j, q=-rhoA g)``.  Every element with point mass
-    (:meth:`~vibkit.mstmm.base.Element.mass_factors` ``W, C``: the translation of its centre of
-    mass is ``C[0] @ [Y_I, Theta_I]``) carries its weight ``-W[0] g`` as the generalised force
-    ``-W[0] g C[0]`` on its input point: ``PointLoad(at=j, F=-m g)`` for a LumpedMass, and for
-    a RigidBody whose centre of mass lies ``a`` in front of its input point also the moment
-    ``M = -m g a`` (counter-clockwise) of the weight about that point.  Springs and supports
-    weigh nothing.  The states at the connection points are those of the weight at the
-    centre of mass; inside a rigid body the chain has no states.
+    Transverse chains (horizontal axis): every Beam carries ``UniformLoad(j, q=-rhoA g)``.
+    Planar chains: a member at ``angle`` a (its axis ``u = (cos a, sin a)``, ``v = (-sin a,
+    cos a)``) carries the components of its weight per length in its own axes,
+    ``UniformLoad(j, q=-rhoA g sin a, direction="axial")`` and ``UniformLoad(j, q=-rhoA g cos a,
+    direction="transverse")`` (a component whose direction cosine is below ``4 eps``, the
+    rounding of an axis along x or y, is left out).
+
+    Every element with point mass (:meth:`~vibkit.mstmm.base.Element.mass_factors` ``W, C``:
+    the vertical translation of its centre of mass is the row of ``C`` for y on the input
+    displacements) carries its weight ``-W g`` as the generalised force ``-W g C[y]`` on its
+    input point: ``PointLoad(at=j, F=-m g)`` for a LumpedMass (planar: ``F=(0, -m g)``), and
+    for a RigidBody whose centre of mass lies ``cx`` in front of its input point also the
+    moment ``M = -m g cx`` (counter-clockwise) of the weight about that point.  Springs and
+    supports weigh nothing.  The states at the connection points are those of the weight at
+    the centre of mass; inside a rigid body the chain has no states.
 
     Raises
     ------
     ModelError
-        A chain that is not transverse (the weight of an inclined planar member has an axial
-        part; build those loads by hand).
+        A chain that is neither transverse nor planar (the axis of a longitudinal or
+        torsional chain has no "down").
     ParameterError, NotFiniteError
         ``g`` not a number > 0, or not finite.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vibkit import mstmm as tm
+    >>> post = tm.Chain([tm.Beam(EI=1.0, rhoA=2.0, L=1.0, EA=10.0, angle=np.pi / 2),
+    ...                  tm.LumpedMass(m=3.0)], kind="planar")
+    >>> tm.self_weight(post, g=10.0)
+    (UniformLoad(element=0, q=-20.0, direction='axial'), PointLoad(at=1, F=(0.0, -30.0), M=0.0))
     """
     from .._checks import scalar
     from .chain import check_chain
 
     chain = check_chain(chain)
     g = scalar("g", g, positive=True)
-    if chain.kind != "transverse":
-        raise ModelError(f"self_weight needs a transverse chain (horizontal axis, gravity along -y); "
-                         f"got a {chain.kind} chain")
+    if chain.kind not in ("transverse", "planar"):
+        raise ModelError(f"self_weight needs a transverse or planar chain (gravity along -y); got a "
+                         f"{chain.kind} chain, whose axis has no 'down'")
+    planar = chain.kind == "planar"
+    tiny = 4 * np.finfo(float).eps
     loads = []
     for j, e in enumerate(chain.elements):
         if e.is_member:
-            loads.append(UniformLoad(element=j, q=-e.rhoA * g))
+            w = e.rhoA * g
+            if not planar:
+                loads.append(UniformLoad(element=j, q=-w))
+                continue
+            a = e.angle_in(chain.kind)
+            for direction, cosine in (("axial", np.sin(a)), ("transverse", np.cos(a))):
+                if abs(cosine) > tiny:
+                    loads.append(UniformLoad(element=j, q=-w * float(cosine), direction=direction))
             continue
         factors = e.mass_factors(chain.kind)
         if factors is None:
             continue
         W, C = factors
-        F = -float(W[0]) * g
-        loads.append(PointLoad(at=j, F=F * float(C[0, 0]), M=F * float(C[0, 1]) + 0.0))
+        y = 1 if planar else 0                     # the row of the vertical translation
+        F = -float(W[y]) * g
+        if planar:
+            loads.append(PointLoad(at=j, F=(F * float(C[y, 0]) + 0.0, F * float(C[y, 1])),
+                                   M=F * float(C[y, 2]) + 0.0))
+        else:
+            loads.append(PointLoad(at=j, F=F * float(C[y, 0]), M=F * float(C[y, 1]) + 0.0))
     return tuple(loads)
 
 
