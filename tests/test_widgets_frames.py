@@ -263,3 +263,30 @@ def test_tip_frequency_axis_keeps_room_while_the_spring_stiffens():
         v = ex.characteristic
         assert v.omega[-1] == pytest.approx(lims[1], rel=1e-12)
         assert v.omega[-1] >= 1.15 * v.modes.omega[-1]
+
+
+def test_fit_limits_room_to_grow_goes_to_the_sides_the_data_left():
+    """grow=1.3: data leaving both limits get a span 1.3 times theirs about their middle;
+    data from 0 leaving the top keep the 0; data inside (filling enough) change nothing."""
+    ex = response_explorer()
+    ax = ex.time_ax
+    ax.set_ylim(-1.0, 1.0)
+    ex.fit_limits(ax, "y", -2.0, 2.0, shrink=0.4, grow=1.3)
+    assert ax.get_ylim() == pytest.approx((-2.6, 2.6), rel=1e-12)
+    ax.set_ylim(0.0, 1.0)
+    ex.fit_limits(ax, "y", 0.0, 2.0, shrink=0.4, grow=1.3)
+    assert ax.get_ylim() == pytest.approx((0.0, 2.6), rel=1e-12)
+    ex.fit_limits(ax, "y", 0.0, 2.5, shrink=0.4, grow=1.3)
+    assert ax.get_ylim() == pytest.approx((0.0, 2.6), rel=1e-12)
+
+
+def test_mstmm_curve_and_count_stop_at_the_next_mode():
+    """The grid reaches the axis' end (up to 1.15 / 0.75 omega_n); the drawn curve and count
+    stop before the root of mode n + 1, which has no marker (8 modes of the cantilever:
+    omega_9 / omega_8 = 1.27 lies inside such a grid)."""
+    ex = mstmm_explorer()
+    ex.n_modes.value = 8
+    n = len(ex.characteristic.modes)
+    assert int(ex.count_line.get_ydata().max()) == n
+    assert ex.characteristic.counts.max() > n                 # the grid passes omega_{n+1}
+    assert ex.char_line.get_xdata()[-1] < tm.modes(ex.chain, n=n + 1).omega[-1]

@@ -28,7 +28,7 @@ from ._plot_context import drawn_in_context, scaled, subplots
 from ._plot_labels import label_marks, mark_indices, owner, place_labels
 from .errors import ParameterError, ShapeError
 
-__all__ = ["plot_magnification", "MagnificationPlot", "plot_bode", "BodePlot", "plot_nyquist",
+__all__ = ["MAC_SLACK", "plot_magnification", "MagnificationPlot", "plot_bode", "BodePlot", "plot_nyquist",
            "NyquistPlot", "plot_mac", "plot_convergence", "ConvergencePlot"]
 
 #: How far outside [0, 1] a value given to :func:`plot_mac` may lie (rounding of a MAC).
@@ -429,6 +429,13 @@ def plot_mac(values, ax=None, *, annotate: bool | None = None, colorbar: bool = 
     -------
     matplotlib.image.AxesImage
         ``im.get_array()`` is the matrix; the cell texts are in ``im.texts``.
+
+    Raises
+    ------
+    ShapeError
+        ``values`` not a non-empty 2-D matrix.
+    ParameterError
+        A value outside [0, 1] by more than :data:`MAC_SLACK` (not a MAC), named with its place.
 
     Examples
     --------

@@ -157,7 +157,7 @@ def _band_ldl(Kb):
     A = np.zeros((N + b, width, nw))
     A[:N] = np.moveaxis(Kb, 0, -1)
     A[N:, 0] = 1.0                                      # identity rows past the end
-    F = A.reshape(-1, nw)
+    F = A.reshape((N + b) * width, nw)
     # entry (r, d) of the b rows below pivot i (flat rows (i + r) width + d, one contiguous
     # block) takes col[r] col[r - d] / p; where r - d <= 0 it lies in column i or left of it,
     # never read again, so the whole block is updated (the index clipped to 0 there)

@@ -32,9 +32,10 @@ UniformLoad(element=0, q=-76.518)
 >>> tm.UniformLoad(element=1, q=3.0, direction="axial")
 UniformLoad(element=1, q=3.0, direction='axial')
 
-:func:`self_weight` lists the loads of a horizontal transverse chain's own weight (gravity
-along -y): ``-rhoA g`` on every beam, ``-m g`` on every mass and rigid body, the latter at
-its centre of mass, i.e. a force and a moment at its input point:
+:func:`self_weight` lists the loads of a chain's own weight (gravity along -y): on a
+horizontal transverse chain ``-rhoA g`` on every beam, ``-m g`` on every mass and rigid body,
+the latter at its centre of mass, i.e. a force and a moment at its input point (a planar
+chain's members carry the components of their weight in their own axes):
 
 >>> c = tm.Chain([tm.Beam(EI=1.0, rhoA=2.0, L=1.0), tm.RigidBody(m=3.0, J=0.1, L=0.4, a=0.1)])
 >>> for ld in tm.self_weight(c, g=10.0):

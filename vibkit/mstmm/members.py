@@ -278,8 +278,9 @@ def piece_transfer(members, x, kind, *, w, aligned: bool = False):
 
 
 def transfer_plan(members, x, kind):
-    """How :func:`member_transfer` batches pieces: ``(where, batches)`` -- equal pieces (a
-    beam cut into equal elements) share one matrix, pieces of one field layout one call."""
+    """How :func:`member_transfer` batches pieces: ``(where, n_unique, batches)`` -- equal
+    pieces (a beam cut into equal elements) share one matrix (piece ``p`` has distinct matrix
+    ``where[p]``), pieces of one field layout one call."""
     x = np.asarray(x, float)
     unique, where = {}, np.empty(x.size, int)
     for p, m in enumerate(members):

@@ -40,6 +40,8 @@ Examples
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..errors import ModelError
@@ -79,17 +81,27 @@ def null_states(sysm, omegas, *, rng_seed: int = 0) -> np.ndarray:
 def lapack_band(Ab, l, u):
     """LAPACK ``gbtrf`` storage of the block-diagonal stack of the band matrices ``Ab``
     ``(nb, N, l + u + 1)`` (``Ab[b, r, k] = A_b[r, r - l + k]``): ``(2 l + u + 1, nb N)``,
-    ``l`` extra rows for the fill, ``ab[l + u + r - c, c] = A[r, c]``."""
+    ``l`` extra rows for the fill, ``ab[l + u + r - c, c] = A[r, c]``.  The slots of ``Ab``
+    outside a block's own columns (``r - l + k < 0`` or ``>= N``) are not read: the stacked
+    matrix has zeros there (the blocks do not couple)."""
     nb, N, width = Ab.shape
     NT = nb * N
     ab = np.zeros((2 * l + u + 1, NT))
-    flat = Ab.reshape(NT, width)
-    # band column k of row r is column c = r - l + k; outside a block's own columns Ab holds
-    # zeros, which is what the stacked matrix has there (the blocks do not couple)
+    flat = np.where(_inside(N, l, u), Ab, 0.0).reshape(NT, width)
+    # band column k of row r is column c = r - l + k
     for k in range(width):
         r0, r1 = max(0, l - k), min(NT, NT + l - k)    # rows whose column r - l + k exists
         ab[2 * l + u - k, r0 - l + k:r1 - l + k] = flat[r0:r1, k]
     return ab
+
+
+@functools.lru_cache(maxsize=64)
+def _inside(N: int, l: int, u: int) -> np.ndarray:
+    """Which band slots ``(N, l + u + 1)`` of one block lie inside its columns (read-only)."""
+    c = np.arange(N)[:, None] - l + np.arange(l + u + 1)[None, :]
+    out = (c >= 0) & (c < N)
+    out.setflags(write=False)
+    return out
 
 
 def _null_chunk(sysm, w, rng_seed):

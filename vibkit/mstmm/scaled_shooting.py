@@ -47,7 +47,6 @@ Examples
 from __future__ import annotations
 
 from dataclasses import replace
-from functools import lru_cache
 
 import numpy as np
 
@@ -71,28 +70,38 @@ POINT_CAP = 1.0
 def banded_slogdet(Ab: np.ndarray, l: int, u: int):
     """``(sign, log|det|)`` of banded matrices by LU with partial pivoting (LAPACK ``gbtrf``).
 
-    ``Ab[..., r, k] = A[r, r - l + k]`` (``k = 0 .. l + u``), stacked over the leading axis.
-    ``sign`` is 0 and ``log|det|`` is ``-inf`` where a pivot is exactly zero.
+    ``Ab[..., r, k] = A[r, r - l + k]`` (``k = 0 .. l + u``), stacked over the leading axis;
+    slots outside the matrix are not read.  ``sign`` is 0 and ``log|det|`` is ``-inf`` where a
+    pivot is exactly zero, both NaN for a matrix with a non-finite entry.  Each matrix's
+    result is its own (the same as factorised alone).
     """
     from scipy.linalg import get_lapack_funcs
 
     from .mode_vectors import lapack_band
 
     nw, N, _ = Ab.shape
-    # one factorisation of the block-diagonal stack (the blocks do not couple, so partial
-    # pivoting never leaves a block: its rows have zeros in the other blocks' columns)
-    ab = lapack_band(Ab, l, u)
+    sgn, logd = np.full(nw, np.nan), np.full(nw, np.nan)
+    ok = np.isfinite(Ab).all(axis=(1, 2))
+    if not ok.any():
+        return sgn, logd
+    fin = Ab if ok.all() else Ab[ok]
+    n = fin.shape[0]
+    # one factorisation of the block-diagonal stack of the finite matrices: partial pivoting
+    # never leaves a block (its rows have zeros in the other blocks' columns, and every
+    # multiplier across a block's end is 0 / a finite or zero pivot: 0, or skipped)
+    ab = lapack_band(fin, l, u)
     (gbtrf,) = get_lapack_funcs(("gbtrf",), (ab,))
     lu, piv, _ = gbtrf(ab, l, u, overwrite_ab=True)
-    diag = lu[l + u].reshape(nw, N)
-    piv = piv.reshape(nw, N) - N * np.arange(nw, dtype=piv.dtype)[:, None]
+    diag = lu[l + u].reshape(n, N)
+    piv = piv.reshape(n, N) - N * np.arange(n, dtype=piv.dtype)[:, None]
     swaps = np.count_nonzero(piv != np.arange(N, dtype=piv.dtype), axis=1)
     zero = np.any(diag == 0.0, axis=1)
-    sgn = np.where(swaps % 2, -1.0, 1.0) * np.prod(np.sign(diag), axis=1)
+    s = np.where(swaps % 2, -1.0, 1.0) * np.prod(np.sign(diag), axis=1)
     with np.errstate(divide="ignore"):
-        logd = np.sum(np.log(np.abs(diag)), axis=1)
-    sgn[zero] = 0.0
-    logd[zero] = -np.inf
+        ld = np.sum(np.log(np.abs(diag)), axis=1)
+    s[zero] = 0.0
+    ld[zero] = -np.inf
+    sgn[ok], logd[ok] = s, ld
     return sgn, logd
 
 

@@ -379,8 +379,8 @@ class Explorer(widgets.VBox):
 
         Keeping limits (hysteresis) lets most slider moves redraw no axes.  ``grow`` (linear
         axes): limits that the data left are set to ``grow`` times the data's span, the room
-        added on the side(s) the data left, so that a slider dragged on while the data still grow keeps them for the next
-        moves (new limits are new ticks: a complete draw).
+        added on the side(s) the data left, so that a slider dragged on while the data still
+        grow keeps them for the next moves (new limits are new ticks: a complete draw).
         """
         get, put = (ax.get_xlim, ax.set_xlim) if axis == "x" else (ax.get_ylim, ax.set_ylim)
         c0, c1 = get()
@@ -389,8 +389,9 @@ class Explorer(widgets.VBox):
         if inside and (f(hi) - f(lo)) >= shrink * (f(c1) - f(c0)):
             return
         if not inside and grow > 1.0 and not log:
-            # the room goes to the side(s) the data left (a range from 0 keeps its 0)
-            out_lo, out_hi = lo < c0, hi > c1
+            # the room goes to the side(s) the data left: data from 0 that outgrow the top
+            # keep their lower limit
+            out_lo, out_hi = int(lo < c0), int(hi > c1)
             pad = (grow - 1.0) * (hi - lo) / (out_lo + out_hi)
             lo, hi = lo - pad * out_lo, hi + pad * out_hi
         put(lo, hi)

@@ -371,12 +371,16 @@ class MstmmExplorer(Explorer):
             v = characteristic_view(self.chain, n, function="scaled", n_grid=300, modes=self._modes,
                                     margin=margin)
         self.characteristic = v
+        # drawn up to the next mode's root: past it the curve would cross zero without a
+        # marker and the count would leave its axis (the grid reaches the axis' end, up to
+        # 1.15 / 0.75 omega_n with the hysteresis)
+        shown = v.counts <= n
         if self.function_note is None:
-            self.char_line.set_data(v.omega, v.values)
+            self.char_line.set_data(v.omega[shown], v.values[shown])
         else:
             self.char_line.set_data(np.empty(0), np.empty(0))
         self.root_markers.set_data(v.modes.omega, np.zeros(n))
-        self.count_line.set_data(v.omega, v.counts)
+        self.count_line.set_data(v.omega[shown], v.counts[shown])
         self.orth_image.set_data(normalized_matrix(o.mass))
         # scale, ticks and limits change only when needed (hysteresis: linthresh within a
         # decade, the peak within 3 decades), so most moves redraw only the animated artists
