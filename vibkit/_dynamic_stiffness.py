@@ -95,11 +95,11 @@ def to_band(A: np.ndarray, b: int) -> np.ndarray:
     return out
 
 
-def _row_sums(A: np.ndarray, b: int | None, d: np.ndarray) -> np.ndarray:
+def _row_sums(A: np.ndarray, b: int | None, d: np.ndarray, absolute: bool = False) -> np.ndarray:
     """sum_j |A_ij| d_i d_j for every row i (d of shape (..., n)); A dense (b None) or band
-    rows (see :func:`to_band`)."""
+    rows (see :func:`to_band`); ``absolute``: A holds |A| already."""
     if b is None:
-        return d * (d @ np.abs(A))          # A symmetric
+        return d * (d @ (A if absolute else np.abs(A)))          # A symmetric
     n = A.shape[1]
     out = np.zeros(d.shape)
     for u in range(2 * b + 1):
@@ -162,7 +162,7 @@ class Pencil:
             self.C = to_band(C, self.b) if self.damped else np.zeros_like(self.K)
         else:
             self.K, self.M, self.C = K, M, C
-        self._solvers, self._sturm = {}, None
+        self._solvers, self._sturm, self._abs_M = {}, None, None
         with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
             # Gershgorin: lambda_max(A, M) <= max_i sum_j |A_ij| d_i d_j / floor, with d = M_ii^-1/2
             # (lumped: floor 1, the rows of M^-1/2 A M^-1/2) or d = 2**e, the exact scaling to
@@ -186,6 +186,14 @@ class Pencil:
         self.screen = not self.reach      # undamped, or damping that may miss a mode
 
     # -- bounds (once per system) ----------------------------------------------------------
+    def abs_M(self) -> np.ndarray:
+        """|M| in this pencil's storage, kept after the first call (the screen takes the row
+        sums of D |M| D at every frequency; a dense |M| costs as much as the sums)."""
+        if self._abs_M is None:
+            self._abs_M = np.abs(self.M)
+            self._abs_M.setflags(write=False)
+        return self._abs_M
+
     def _diag(self, A: np.ndarray) -> np.ndarray:
         return np.diagonal(A) if self.b is None else A[self.b]
 
@@ -327,7 +335,7 @@ def _screen_terms(p: Pencil, pe: np.ndarray, ws: np.ndarray):
     dK = (p._diag(p.K)[None] * f) * f
     dM = (ws * ws)[:, None] * p._diag(p.M)[None]
     e = pow2_exponents(np.maximum(dK, dM))
-    rs = np.max(_row_sums(p.M, p.b, np.ldexp(1.0, e)), axis=-1)      # ||D M D||_inf
+    rs = np.max(_row_sums(p.abs_M(), p.b, np.ldexp(1.0, e), absolute=True), axis=-1)   # ||D M D||_inf
     lam_s = (p.lam * f[:, 0]) * f[:, 0]                               # lam / sig²
     beta = 1.01 * rs * (RESONANCE_RTOL * ws * ws + RESONANCE_FLOOR * np.maximum(lam_s, ws * ws))
     return np.ldexp(1.0, -e), beta
