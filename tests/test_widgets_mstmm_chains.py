@@ -19,7 +19,7 @@ References and tolerances
   the largest |(X, Y)|.
 * The first bending mode of a straight planar cantilever at angle a moves normal to its axis
   only, as cosh - cos - s (sinh - sin) (closed form at the computed beta), to 1e-8 relative
-  (the cosh/sinh cancellation of the closed form at x = L, as in tests/test_widgets.py).
+  (the cosh/sinh cancellation of the closed form at x = L, as in tests/test_widgets_mstmm.py).
 * Statics: the L-frame tip under F = (0, 1) by Castigliano (exact rationals,
   tests/_planar_reference.l_frame_castigliano); an inclined cantilever tip
   X = sin a cos a (L/EA - L^3/(3 EI)), Y = cos^2 a L^3/(3 EI) + sin^2 a L/EA (its transverse
@@ -421,7 +421,7 @@ def test_response_loads_default_and_refusals():
     assert float(ex.static.X[-1]) == pytest.approx(1.0 / 100.0, rel=RTOL_SAME)    # F L / EA
 
 
-# -- drawing: fast path (the layout test: tests/test_widgets.py) -------------------------------
+# -- drawing: fast path (the layout test: tests/test_widgets_figures.py) -----------------------
 def _frame(ex):
     return np.array(ex.figure.canvas.buffer_rgba(), copy=True)
 
