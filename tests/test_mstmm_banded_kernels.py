@@ -100,3 +100,43 @@ def test_stacked_slogdet_is_each_matrix_own():
     keep = [0, 2, 4, 5]
     np.testing.assert_array_equal(sg2[keep], sg[keep])
     np.testing.assert_array_equal(ld2[keep], ld[keep])
+
+
+def test_null_vectors_of_a_stack_are_each_frequency_own():
+    """mode_vectors._null_chunk factorises the stack of all frequencies at once; a frequency
+    whose band holds a non-finite entry is solved on its own (here: the clean band), and the
+    others are exactly what they are without it (reference: the same call on the clean
+    stack; each null vector also against its frequency's one-frequency null_states, to 1e-10
+    of the vector's size after fixing the sign)."""
+    from vibkit import mstmm as tm
+    from vibkit.mstmm import mode_vectors
+    from vibkit.mstmm.dynamic_stiffness import chain_stiffness
+    from vibkit.mstmm.eigen import _shooting
+
+    c = tm.Chain([tm.Beam(EI=1.0, rhoA=1.0, L=0.5), tm.LumpedMass(m=0.3), tm.Beam(EI=1.0, rhoA=1.0, L=0.5)])
+    w = tm.modes(c, n=4).omega
+    sysm, _ = _shooting(c, float(w[-1]) * 1.1, chain_stiffness(c))
+    clean = mode_vectors._null_chunk(sysm, w, 0)
+
+    class Poisoned:
+        def __init__(self, inner):
+            self.inner = inner
+
+        def __getattr__(self, name):
+            return getattr(self.inner, name)
+
+        def band(self, ws):
+            Ab, l, u = self.inner.band(ws)
+            if ws.size > 1:
+                Ab = Ab.copy()
+                Ab[1, 3, 2] = np.nan
+            return Ab, l, u
+
+    mixed = mode_vectors._null_chunk(Poisoned(sysm), w, 0)
+    keep = [0, 2, 3]
+    np.testing.assert_array_equal(mixed[keep], clean[keep])
+    for k in range(w.size):
+        one = sysm.null_states(float(w[k]), 1)[0]
+        a, b = mixed[k].ravel(), one.ravel()
+        b = b * np.sign(a @ b) * np.linalg.norm(a) / np.linalg.norm(b)
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(a).max()

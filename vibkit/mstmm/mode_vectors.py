@@ -109,10 +109,16 @@ def _null_chunk(sysm, w, rng_seed):
 
     Ab, l, u = sysm.band(w)                           # (nb, N, l + u + 1), rows equilibrated
     nb, N, _ = Ab.shape
+    # a matrix with a non-finite entry is left to the one-frequency path below: in the stack
+    # it would pass NaN multipliers on to the next block
+    bad = ~np.isfinite(Ab).all(axis=(1, 2))
+    if bad.any():
+        Ab = Ab.copy()
+        Ab[bad] = 0.0
+        Ab[bad, :, l] = 1.0                           # identity in its place
     ab = lapack_band(Ab, l, u)
     gbtrf, gbtrs = get_lapack_funcs(("gbtrf", "gbtrs"), (ab,))
     lu, piv, info = gbtrf(ab, l, u, overwrite_ab=True)
-    bad = np.zeros(nb, bool)
     if info != 0:         # an exactly zero pivot (the matrix is singular at the root): replaced
         zero = np.flatnonzero(lu[l + u] == 0.0)     # by eps |A| (rows are equilibrated: |A| = 1),
         lu[l + u, zero] = np.finfo(float).eps       # the factors of A + E, |E| <= eps |A|
