@@ -194,7 +194,8 @@ def integrate(accel, t: np.ndarray, y0: np.ndarray, *, omega_max: float, breakpo
     ``rhs(tau, y)``, if given, is the same right-hand side [x', accel(tau, x, x')] computed
     at once (a linear system's one matrix product: the same equations, the same
     integration, to rounding).  ``load_accel(tau)``, if given, is accel(tau, 0, 0) computed
-    without the zero state (the probes' values, the same numbers).
+    without the zero state (the probes' values, the same numbers).  With both given,
+    ``accel`` is not used (None).
     """
     p = y0.size // 2
     if t.size == 1:

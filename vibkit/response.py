@@ -454,10 +454,8 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
         Minv = cho_solve(cf, np.eye(n))
         MK, MC = cho_solve(cf, system.K), cho_solve(cf, system.C)
 
-        def accel(tau, x, v):
-            return Minv @ f(tau) - MC @ v - MK @ x
-
-        # the first-order form y' = A y + [0; M⁻¹ f] in one product (half the time per step)
+        # x'' = M⁻¹ f - M⁻¹C x' - M⁻¹K x in its first-order form y' = A y + [0; M⁻¹ f], one
+        # product per evaluation (half the time per step)
         A = np.zeros((2 * n, 2 * n))
         A[:n, n:] = np.eye(n)
         A[n:, :n], A[n:, n:] = -MK, -MC
@@ -469,7 +467,7 @@ def forced_response(system: System, t, force, x0=None, v0=None, *, method: str =
 
         w2max = float(np.linalg.norm(MK, np.inf))   # >= largest omega^2
         sampled = fun is None   # piecewise linear: restart at every sample, nothing hidden between
-        y = integrate(accel, t, np.r_[x0, v0], omega_max=np.sqrt(w2max),
+        y = integrate(None, t, np.r_[x0, v0], omega_max=np.sqrt(w2max),
                       breakpoints=t[1:-1] if sampled else bp,
                       follow_spacing=not sampled, rhs=rhs, load_accel=lambda tau: Minv @ f(tau))
         return _response(t, y[:n], y[n:], system, "direct (DOP853)")

@@ -74,7 +74,8 @@ from ..errors import ModelError, ParameterError
 from .inertia import bordered_ldl
 from .dofs import PointDofs, redundant_supports
 from .kinds import KIND
-from .members import piece_clamped_count, piece_phase, piece_rigid_forces, piece_stiffness
+from .members import (distinct_pieces, piece_clamped_count, piece_phase, piece_rigid_forces,
+                      piece_stiffness)
 from .rigid import exact_rank, rigid_motions
 
 __all__ = ["beam_stiffness_entries", "beam_rigid_forces", "wave_rigid_force", "DynamicStiffness", "chain_stiffness",
@@ -271,14 +272,7 @@ class DynamicStiffness:
         self._rho = np.array([max(f.rho for f in fields[p[0]]) for p in pieces])
         # equal pieces (equal members, equal lengths: a beam cut evenly, [beam] * 100) share
         # their frequency-dependent functions: computed once per distinct piece
-        keys, where = {}, []
-        for m, ell in zip(self.members, self.ell.tolist()):
-            try:
-                where.append(keys.setdefault((m, ell), len(keys)))
-            except TypeError:                      # pragma: no cover - unhashable field values
-                where.append(keys.setdefault((id(m), ell), len(keys)))
-        self._u_where = np.array(where, int)
-        rep = np.unique(self._u_where, return_index=True)[1] if where else np.zeros(0, int)
+        self._u_where, rep = distinct_pieces(self.members, self.ell)
         self._u_members = [self.members[i] for i in rep]
         self._u_ell, self._u_rho = self.ell[rep], self._rho[rep]
         self._u_times = np.bincount(self._u_where, minlength=rep.size).astype(np.int64)

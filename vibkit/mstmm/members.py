@@ -277,16 +277,28 @@ def piece_transfer(members, x, kind, *, w, aligned: bool = False):
     return out
 
 
+def distinct_pieces(members, lengths):
+    """Equal pieces (the same member, the same length: a beam cut evenly, ``[beam] * 100``)
+    once: ``(where, reps)``, piece ``p`` is distinct piece ``where[p]``, whose first piece is
+    ``reps[where[p]]`` (int arrays).  A member with unhashable field values is its own."""
+    index, where, reps = {}, [], []
+    for p, (m, ell) in enumerate(zip(members, np.asarray(lengths, float).tolist())):
+        try:
+            u = index.setdefault((m, ell), len(reps))
+        except TypeError:                          # pragma: no cover - unhashable field values
+            u = index.setdefault((id(m), ell), len(reps))
+        if u == len(reps):
+            reps.append(p)
+        where.append(u)
+    return np.array(where, int), np.array(reps, int)
+
+
 def transfer_plan(members, x, kind):
     """How :func:`member_transfer` batches pieces: ``(where, n_unique, batches)`` -- equal
     pieces (a beam cut into equal elements) share one matrix (piece ``p`` has distinct matrix
     ``where[p]``), pieces of one field layout one call."""
     x = np.asarray(x, float)
-    unique, where = {}, np.empty(x.size, int)
-    for p, m in enumerate(members):
-        where[p] = unique.setdefault((m, float(x[p])), len(unique))
-    first = {u: p for p, u in reversed(list(enumerate(where)))}
-    reps = [first[u] for u in range(len(unique))]
+    where, reps = distinct_pieces(members, x)
     groups = {}
     for u, p in enumerate(reps):
         groups.setdefault(tuple(f.law for f in members[p].fields(kind)), []).append(u)

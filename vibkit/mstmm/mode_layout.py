@@ -14,7 +14,7 @@ from functools import cached_property
 import numpy as np
 
 from .kinds import KIND
-from .members import _rotations, member_transfer
+from .members import _rotations, distinct_pieces, member_transfer
 
 __all__ = ["N_GAUSS", "ENERGY_SLOT", "ModeLayout"]
 
@@ -121,15 +121,10 @@ class ModeLayout:
     def _distinct(self):
         """Equal pieces (same member, same length) once: ``(members, lengths, where, pieces
         of each)``."""
-        index, ms, ls, where = {}, [], [], []
-        for m, (_, _, _, _, ell) in zip(self.members, self.pieces):
-            u = index.setdefault((m, ell), len(ms))
-            if u == len(ms):
-                ms.append(m)
-                ls.append(ell)
-            where.append(u)
-        where = np.array(where, int)
-        return ms, np.array(ls, float), where, [np.flatnonzero(where == u) for u in range(len(ms))]
+        lengths = np.array([p[4] for p in self.pieces], float)
+        where, reps = distinct_pieces(self.members, lengths)
+        ms = [self.members[i] for i in reps]
+        return ms, lengths[reps], where, [np.flatnonzero(where == u) for u in range(len(ms))]
 
     def piece_transfer(self, w) -> np.ndarray:
         """Transfer matrices over every whole piece at ``w`` (any shape): ``w.shape + (P, s, s)``."""

@@ -95,6 +95,26 @@ def lapack_band(Ab, l, u):
     return ab
 
 
+def stacked_lu(Ab, l, u):
+    """LU with partial pivoting (LAPACK ``gbtrf``) of the block-diagonal stack of the band
+    matrices ``Ab`` (:func:`lapack_band`): ``(lu, piv, info, bad)``.  Pivoting never leaves a
+    block (its rows have zeros in the other blocks' columns, and a multiplier across a
+    block's end is 0 over a finite or zero pivot); a matrix with a non-finite entry would pass
+    NaN multipliers on to its neighbours, so it is factorised as the identity in its place
+    and flagged in ``bad`` (nb,)."""
+    from scipy.linalg import get_lapack_funcs
+
+    bad = ~np.isfinite(Ab).all(axis=(1, 2))
+    if bad.any():
+        Ab = Ab.copy()
+        Ab[bad] = 0.0
+        Ab[bad, :, l] = 1.0
+    ab = lapack_band(Ab, l, u)
+    (gbtrf,) = get_lapack_funcs(("gbtrf",), (ab,))
+    lu, piv, info = gbtrf(ab, l, u, overwrite_ab=True)
+    return lu, piv, info, bad
+
+
 @functools.lru_cache(maxsize=64)
 def _inside(N: int, l: int, u: int) -> np.ndarray:
     """Which band slots ``(N, l + u + 1)`` of one block lie inside its columns (read-only)."""
@@ -109,16 +129,9 @@ def _null_chunk(sysm, w, rng_seed):
 
     Ab, l, u = sysm.band(w)                           # (nb, N, l + u + 1), rows equilibrated
     nb, N, _ = Ab.shape
-    # a matrix with a non-finite entry is left to the one-frequency path below: in the stack
-    # it would pass NaN multipliers on to the next block
-    bad = ~np.isfinite(Ab).all(axis=(1, 2))
-    if bad.any():
-        Ab = Ab.copy()
-        Ab[bad] = 0.0
-        Ab[bad, :, l] = 1.0                           # identity in its place
-    ab = lapack_band(Ab, l, u)
-    gbtrf, gbtrs = get_lapack_funcs(("gbtrf", "gbtrs"), (ab,))
-    lu, piv, info = gbtrf(ab, l, u, overwrite_ab=True)
+    # a matrix with a non-finite entry (bad) is left to the one-frequency path below
+    lu, piv, info, bad = stacked_lu(Ab, l, u)
+    (gbtrs,) = get_lapack_funcs(("gbtrs",), (lu,))
     if info != 0:         # an exactly zero pivot (the matrix is singular at the root): replaced
         zero = np.flatnonzero(lu[l + u] == 0.0)     # by eps |A| (rows are equilibrated: |A| = 1),
         lu[l + u, zero] = np.finfo(float).eps       # the factors of A + E, |E| <= eps |A|

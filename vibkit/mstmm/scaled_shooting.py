@@ -75,33 +75,22 @@ def banded_slogdet(Ab: np.ndarray, l: int, u: int):
     pivot is exactly zero, both NaN for a matrix with a non-finite entry.  Each matrix's
     result is its own (the same as factorised alone).
     """
-    from scipy.linalg import get_lapack_funcs
-
-    from .mode_vectors import lapack_band
+    from .mode_vectors import stacked_lu
 
     nw, N, _ = Ab.shape
-    sgn, logd = np.full(nw, np.nan), np.full(nw, np.nan)
-    ok = np.isfinite(Ab).all(axis=(1, 2))
-    if not ok.any():
-        return sgn, logd
-    fin = Ab if ok.all() else Ab[ok]
-    n = fin.shape[0]
-    # one factorisation of the block-diagonal stack of the finite matrices: partial pivoting
-    # never leaves a block (its rows have zeros in the other blocks' columns, and every
-    # multiplier across a block's end is 0 / a finite or zero pivot: 0, or skipped)
-    ab = lapack_band(fin, l, u)
-    (gbtrf,) = get_lapack_funcs(("gbtrf",), (ab,))
-    lu, piv, _ = gbtrf(ab, l, u, overwrite_ab=True)
-    diag = lu[l + u].reshape(n, N)
-    piv = piv.reshape(n, N) - N * np.arange(n, dtype=piv.dtype)[:, None]
+    if not nw:
+        return np.zeros(0), np.zeros(0)
+    lu, piv, _, bad = stacked_lu(Ab, l, u)
+    diag = lu[l + u].reshape(nw, N)
+    piv = piv.reshape(nw, N) - N * np.arange(nw, dtype=piv.dtype)[:, None]
     swaps = np.count_nonzero(piv != np.arange(N, dtype=piv.dtype), axis=1)
     zero = np.any(diag == 0.0, axis=1)
-    s = np.where(swaps % 2, -1.0, 1.0) * np.prod(np.sign(diag), axis=1)
+    sgn = np.where(swaps % 2, -1.0, 1.0) * np.prod(np.sign(diag), axis=1)
     with np.errstate(divide="ignore"):
-        ld = np.sum(np.log(np.abs(diag)), axis=1)
-    s[zero] = 0.0
-    ld[zero] = -np.inf
-    sgn[ok], logd[ok] = s, ld
+        logd = np.sum(np.log(np.abs(diag)), axis=1)
+    sgn[zero] = 0.0
+    logd[zero] = -np.inf
+    sgn[bad] = logd[bad] = np.nan
     return sgn, logd
 
 
@@ -142,6 +131,7 @@ class ScaledShooting:
         # wavelength scaling floor: 1 / (total member length), i.e. the static wavelength
         self._ltot = float(sum(e.length for e in chain.elements if e.is_member)) or 1.0
         self._point_reps = self._representatives()
+        self._member_indices = [i for i, e in enumerate(chain.elements) if e.is_member]
         self.steps = self._group(self._pieces(float(omega_design)))
         self.n_st = len(self.steps) + 1
         self.N = self.s * self.n_st
@@ -166,14 +156,18 @@ class ScaledShooting:
         """``{element: components}`` -> the set of ``(element, component)`` pairs."""
         return frozenset((j, c) for j, comps in dict(passive).items() for c in comps)
 
+    def _nearest_member(self, j):
+        """The member nearest (by element index) to element ``j``, the first of two as near;
+        None in a chain without members."""
+        cont = self._member_indices
+        return self.chain.elements[min(cont, key=lambda c: abs(c - j))] if cont else None
+
     def _pieces(self, wd):
         """(element, x0, length, growth at design) of every piece, members cut at GROUP_CAP:
         a member piece's growth is its lambda, a point element's that of :meth:`_point_growth`
         (``inf``: a step of its own)."""
         pieces, lams, grow = [], {}, {}
-        els = self.chain.elements
-        cont = [i for i, e in enumerate(els) if e.is_member]
-        for j, e in enumerate(els):
+        for j, e in enumerate(self.chain.elements):
             if e.is_member:
                 if e not in lams:                  # equal members: one phase
                     lams[e] = float(e.phase(wd, self.kind))
@@ -186,8 +180,8 @@ class ScaledShooting:
             # refined with are propagated through a step at omega = 0: a ground spring
             # would add its force to them), keep a step of their own
             grounded = any(ground and k > 0 for _, k, _, ground in e.springs(self.kind))
-            if cont and not e.fixed_components(self.kind) and not grounded:
-                ref = els[min(cont, key=lambda c: abs(c - j))]
+            if self._member_indices and not e.fixed_components(self.kind) and not grounded:
+                ref = self._nearest_member(j)
                 key = (self._point_reps[j], ref)
                 if key not in grow:                # equal elements beside equal members: once
                     grow[key] = self._point_growth(j, ref, wd)
@@ -232,13 +226,9 @@ class ScaledShooting:
         end stations' scales do not cancel from the determinant, so they depend on the chain
         alone, never on how its pieces are grouped into steps (which changes with the design
         frequency): the characteristic function stays a function of omega alone."""
-        els = self.chain.elements
-        cont = [i for i, e in enumerate(els) if e.is_member]
-        out = []
-        for k in range(self.n_st):
-            j = self.steps[k][0][0] if k < len(self.steps) else len(els) - 1
-            out.append(els[min(cont, key=lambda c: abs(c - j))] if cont else None)
-        return out
+        last = len(self.chain.elements) - 1
+        return [self._nearest_member(self.steps[k][0][0] if k < len(self.steps) else last)
+                for k in range(self.n_st)]
 
     # -- scaling ------------------------------------------------------------------------
     def scales(self, w):
@@ -444,8 +434,6 @@ class ScaledShooting:
         the element's own station): ``station`` is a station scaled alike (its scales are
         those numbers), or None when no station is (then the member's scales are computed).
         Equal elements scaled alike are one entry, counted ``times``."""
-        els = self.chain.elements
-        cont = [i for i, e in enumerate(els) if e.is_member]
         unique = {e: u for u, e in enumerate(self._ref_unique)}
         station_of = {}
         for k, u in enumerate(self._ref_index):
@@ -456,8 +444,8 @@ class ScaledShooting:
                 e = self.undamped[j]
                 if ell or e is None or e.fixed_components(self.kind):
                     continue
-                if cont:
-                    ref = els[min(cont, key=lambda c: abs(c - j))]
+                if self._member_indices:
+                    ref = self._nearest_member(j)
                     u = unique.get(ref)
                     at = station_of.get(u) if u is not None else None
                 else:                              # every point element has its own station

@@ -100,6 +100,14 @@ class CharacteristicView:
     function: str
 
 
+def _ceil_digits(x: float, digits: int = 6) -> float:
+    """``x`` > 0 rounded up to ``digits`` significant digits (0 stays 0)."""
+    if x <= 0:
+        return np.ceil(x)
+    unit = 10.0 ** (np.floor(np.log10(x)) - (digits - 1))
+    return unit * np.ceil(x / unit)
+
+
 def characteristic_view(chain, n_modes: int, *, function: str = "scaled", n_grid: int = 400,
                         margin: float = 1.15, modes=None) -> CharacteristicView:
     """Characteristic function, mode count and the lowest ``n_modes`` modes of an MSTMM chain.
@@ -359,9 +367,7 @@ class MstmmExplorer(Explorer):
         w_top = float(self._modes.omega[-1])
         margin = 1.15
         if w_top > 0:
-            unit = 10.0 ** (np.floor(np.log10(margin * w_top)) - 5)
-            self.fit_limits(self.char_ax, "x", 0.0, unit * np.ceil(margin * w_top / unit),
-                            shrink=0.75, grow=1.2)
+            self.fit_limits(self.char_ax, "x", 0.0, _ceil_digits(margin * w_top), shrink=0.75, grow=1.2)
             margin = max(margin, self.char_ax.get_xlim()[1] / w_top)
         try:
             v = characteristic_view(self.chain, n, function=self.function.value, n_grid=300,
@@ -394,9 +400,7 @@ class MstmmExplorer(Explorer):
                 self.char_ax.set_ylim(-big, big)
                 self._reserve_label_room()
         if w_top <= 0:                     # only rigid-body modes: the grid ends at omega_top
-            top = float(v.omega[-1])
-            unit = 10.0 ** (np.floor(np.log10(top)) - 5) if top > 0 else 1.0
-            self.fit_limits(self.char_ax, "x", 0.0, unit * np.ceil(top / unit), shrink=0.75)
+            self.fit_limits(self.char_ax, "x", 0.0, _ceil_digits(float(v.omega[-1])), shrink=0.75)
         if self.function_note is not None:
             title = "naive determinant: not defined here (see below)"
         elif v.function == "scaled":
